@@ -22,8 +22,17 @@ import numpy as np
 
 from .params import DiskParams
 
-__all__ = ["Regime", "LinearCoefficients", "linear_coefficients", "rolling_force",
+__all__ = ["TIE_BAND", "Regime", "LinearCoefficients", "linear_coefficients", "rolling_force",
            "contact_velocity", "contact_force"]
+
+
+#: Relative width of the boundary tie band of the switching rule (MODEL.md section 6):
+#: at ``vc = 0`` a rolling force with ``| |P_r| - mu_s m g | <= TIE_BAND * mu_s m g``
+#: is "on the boundary", and the direction in which ``|P_r|`` is moving decides:
+#: outward -> slip in direction ``sign(P_r)``, inward (or stationary) -> roll.
+#: Both solvers of the package use this value; it is far wider than the float64
+#: error of an analytic event (~1e-15 relative) and narrower than any physical margin.
+TIE_BAND = 1e-9
 
 
 class Regime(str, enum.Enum):
