@@ -3,7 +3,11 @@
 from .params import DiskParams
 from .regimes import Regime
 from .solution import EndReason, Segment, Solution
+from .closed_form import ClosedForm
+from .events import EventSearchError
+from .solver import SegmentLimitError, solve
 
-__all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution"]
+__all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
+           "EventSearchError", "SegmentLimitError"]
 
 __version__ = "0.1.0"

@@ -1,0 +1,244 @@
+"""The exact piecewise solver: regime -> closed form -> next event -> switching rule.
+
+Switching rules (MODEL.md section 6)
+------------------------------------
+* **Roll -> slip** when ``|P_r|`` reaches ``mu_s m g``; the slip direction is
+  ``s = sign(P_r)``.  The slip starts with ``vc = 0`` exactly.
+* **End of slip ``s``** when ``s vc`` decreases through 0.  With ``P_r`` the
+  rolling force at that instant and ``band = TIE_BAND * mu_s m g``:
+  ``|P_r| <= mu_s m g - band``: roll (``theta' = x'/R`` is set exactly);
+  ``|P_r| >= mu_s m g + band``: reversal, slip ``-s`` starting from ``vc = 0``
+  (``theta' = x'/R``; the change is the located root's residue, a few ulps);
+  otherwise the **tie rule**: slip in direction ``sign(P_r)`` if ``|P_r|`` is
+  moving outward under the rolling dynamics, roll if not.
+* **Initial state**: ``vc0 != 0`` (beyond ``4 eps max(|x'|, R|theta'|)``)
+  starts a slip in direction ``sign(vc0)``; ``vc0 = 0`` rolls below the band,
+  slips in direction ``sign(P_r)`` above it and uses the tie rule inside it.
+* ``mu_s == mu_k`` is allowed; ``mu_s < mu_k`` is rejected by :class:`DiskParams`.
+* A guard on the number of segments raises :class:`SegmentLimitError` with the
+  time and state, instead of looping forever.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .closed_form import ClosedForm
+from .events import ScanStats, find_exit
+from .params import DiskParams
+from .regimes import TIE_BAND, Regime
+from .solution import EndReason, Segment, Solution
+
+__all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError",
+           "check_time_span", "check_state"]
+
+_EPS = 2.220446049250313e-16
+
+
+class SegmentLimitError(RuntimeError):
+    """More segments than ``max_segments``: a runaway switching loop."""
+
+
+# ---------------------------------------------------------------------- validation
+def check_time_span(t0, t_end) -> tuple[float, float]:
+    """Validate ``t0`` and ``t_end``; ``ValueError`` naming the argument."""
+    try:
+        t0f = float(t0)
+    except (TypeError, ValueError):
+        raise ValueError(f"t0 must be a real number, got {t0!r}") from None
+    if not math.isfinite(t0f):
+        raise ValueError(f"t0 must be finite, got {t0!r}")
+    try:
+        tef = float(t_end)
+    except (TypeError, ValueError):
+        raise ValueError(f"t_end must be a real number, got {t_end!r}") from None
+    if not math.isfinite(tef):
+        raise ValueError(f"t_end must be finite, got {t_end!r}")
+    if not tef > t0f:
+        raise ValueError(f"t_end must be greater than t0, got t_end={t_end!r} <= t0={t0!r}")
+    return t0f, tef
+
+
+def check_state(params: DiskParams, y0) -> tuple[float, float, float, float]:
+    """Validate ``y0 = (x, x_dot, theta, theta_dot)``; ``None`` is rest at ``x = L``."""
+    if y0 is None:
+        return (params.L, 0.0, 0.0, 0.0)
+    try:
+        arr = np.asarray(y0, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"y0 must be four finite numbers (x, x_dot, theta, theta_dot), "
+                         f"got {y0!r}") from None
+    if arr.shape != (4,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"y0 must be four finite numbers (x, x_dot, theta, theta_dot), got {y0!r}")
+    return tuple(float(v) for v in arr)
+
+
+# ---------------------------------------------------------------------- switching
+def _rolling_force_and_rate(params: DiskParams, t: float, x: float, xd: float):
+    """``P_r`` and ``dP_r/dt`` under the rolling dynamics at a state."""
+    w = params.omega
+    wt = w * t
+    Q = params.F * math.sin(wt) - params.c * xd - params.k * (x - params.L)
+    xdd = Q / params.m_eff
+    Qd = params.F * w * math.cos(wt) - params.c * xdd - params.k * xd
+    omg = params.one_minus_gamma
+    return omg * Q, omg * Qd
+
+
+def _tie_decision(P: float, dP: float) -> Regime:
+    if (P > 0.0 and dP > 0.0) or (P < 0.0 and dP < 0.0):
+        return Regime.slip(1 if P > 0.0 else -1)
+    return Regime.ROLL
+
+
+def initial_regime(params: DiskParams, t: float, y) -> Regime:
+    """The regime a run starting at state ``y`` and time ``t`` begins in."""
+    x, xd, th, thd = y
+    vc = xd - params.R * thd
+    if abs(vc) > 4.0 * _EPS * max(abs(xd), abs(params.R * thd)):
+        return Regime.slip(1 if vc > 0.0 else -1)
+    P, dP = _rolling_force_and_rate(params, t, x, xd)
+    thr = params.static_limit
+    band = TIE_BAND * thr
+    aP = abs(P)
+    if aP <= thr - band:
+        return Regime.ROLL
+    if aP >= thr + band:
+        return Regime.slip(1 if P > 0.0 else -1)
+    return _tie_decision(P, dP)
+
+
+def next_regime(params: DiskParams, regime: Regime, t: float, y) -> tuple[Regime, EndReason]:
+    """Regime after an exit event of ``regime`` at time ``t`` and state ``y``."""
+    x, xd = y[0], y[1]
+    P, dP = _rolling_force_and_rate(params, t, x, xd)
+    if regime is Regime.ROLL:
+        return Regime.slip(1 if P >= 0.0 else -1), EndReason.SLIP_ONSET
+    thr = params.static_limit
+    band = TIE_BAND * thr
+    aP = abs(P)
+    if aP <= thr - band:
+        return Regime.ROLL, EndReason.STICK
+    if aP >= thr + band:
+        return Regime.slip(-regime.sign), EndReason.REVERSAL
+    new = _tie_decision(P, dP)
+    if new is Regime.ROLL or new is regime:
+        # slip s cannot continue through vc = 0 (its s vc' <= 0 there); a tie that
+        # points back into the same direction (possible only for mu_s ~ mu_k) rolls
+        return Regime.ROLL, EndReason.STICK
+    return new, EndReason.REVERSAL
+
+
+# ---------------------------------------------------------------------- one segment
+def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start, t_max: float,
+                    *, vc_start: float | None = None, refine: str = "newton",
+                    stats: ScanStats | None = None) -> Segment:
+    """Integrate one regime exactly from ``(t_start, y_start)`` to its first exit
+    event or to ``t_max``.  The returned segment's ``end_reason`` says what
+    comes next (:func:`next_regime` gives the regime)."""
+    regime = Regime(regime)
+    cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
+    sig = find_exit(cf, t_max - t_start, params.static_limit, refine=refine, stats=stats)
+    if sig is None:
+        t_end = t_max
+        y_end = cf.state_scalar(t_max - t_start)
+        reason = EndReason.T_END
+    else:
+        t_end = t_start + sig
+        y_end = cf.state_scalar(sig)
+        reason = None
+    for v in y_end:
+        if not math.isfinite(v):
+            raise FloatingPointError(
+                f"non-finite state {y_end!r} at t={t_end!r} at the end of a {regime.value} "
+                f"segment that started at t={t_start!r} from {tuple(y_start)!r}")
+    if reason is None:
+        _, reason = next_regime(params, regime, t_end, y_end)
+    return Segment(regime, t_start, t_end, y_start, y_end, reason, cf)
+
+
+# ---------------------------------------------------------------------- the run
+def _default_max_segments(params: DiskParams, span: float) -> int:
+    freqs = [params.w_roll, math.sqrt(params.k / params.m)]
+    if params.omega > 0.0:
+        freqs.append(params.omega)
+    periods = span * max(freqs) / (2.0 * math.pi)
+    return int(10_000 + 100 * periods)
+
+
+def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
+          max_segments: int | None = None, refine: str = "newton") -> Solution:
+    """Exact motion of the roll-slip disk on ``[t0, t_end]``.
+
+    Parameters
+    ----------
+    params : DiskParams
+    t_end : float
+        End of the time span [s]; must be finite and greater than ``t0``.
+    y0 : sequence of 4 floats, optional
+        ``(x, x_dot, theta, theta_dot)`` at ``t0``; default rest at ``x = L``,
+        ``theta = 0`` (rolling).
+    t0 : float
+        Start time [s].  The forcing is ``F sin(omega t)`` in absolute time.
+    max_segments : int, optional
+        Guard against runaway switching; default ``10000`` plus 100 per period
+        of the fastest time scale in the span.
+    refine : {"newton", "brentq"}
+        Root refinement of event brackets (see :mod:`rollslip_analytic.events`).
+
+    Returns
+    -------
+    Solution
+        ``segments`` hold :class:`~rollslip_analytic.closed_form.ClosedForm`
+        objects as their dense output.
+
+    Raises
+    ------
+    ValueError
+        For a bad ``t0``, ``t_end``, ``y0``, ``max_segments`` or ``refine``,
+        before any work.
+    SegmentLimitError, EventSearchError, FloatingPointError
+        When the run cannot continue, with the time and state.
+    """
+    if not isinstance(params, DiskParams):
+        raise ValueError(f"params must be a DiskParams, got {type(params).__name__}")
+    t0f, tef = check_time_span(t0, t_end)
+    y = check_state(params, y0)
+    if refine not in ("newton", "brentq"):
+        raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
+    if max_segments is None:
+        max_segments = _default_max_segments(params, tef - t0f)
+    elif not (isinstance(max_segments, (int, np.integer)) and max_segments >= 1):
+        raise ValueError(f"max_segments must be a positive integer, got {max_segments!r}")
+
+    wall = time.perf_counter()
+    stats = ScanStats()
+    regime = initial_regime(params, t0f, y)
+    vc_start = None
+    segments = []
+    t = t0f
+    R = params.R
+    while True:
+        if len(segments) >= max_segments:
+            raise SegmentLimitError(
+                f"more than max_segments={max_segments} segments: stopped at t={t!r} in "
+                f"regime {regime.value} with state {y!r}")
+        seg = advance_segment(params, regime, t, y, tef, vc_start=vc_start, refine=refine,
+                              stats=stats)
+        segments.append(seg)
+        if seg.end_reason is EndReason.T_END:
+            break
+        t = seg.t_end
+        x, xd, th, thd = seg.y_end
+        new, _ = next_regime(params, regime, t, seg.y_end)
+        thd = xd / R          # every switch happens at vc = 0: make it exact
+        y = (x, xd, th, thd)
+        vc_start = 0.0 if new.is_slip else None
+        regime = new
+    wall = time.perf_counter() - wall
+    return Solution(params, tuple(segments), t0f, tef, method="analytic",
+                    stats={"n_eval": stats.n_eval, "n_skip": stats.n_skip,
+                           "n_refine": stats.n_refine, "wall_time": wall})
