@@ -63,6 +63,73 @@ _UNDER, _CRITICAL, _OVER = "underdamped", "critical", "overdamped"
 _BOUND_SAFETY = 1.0 + 1e-9
 
 
+class _RegimeConstants:
+    """Everything about a regime that does not depend on the start state."""
+
+    def __init__(self, params: DiskParams, regime: Regime) -> None:
+        regime = Regime(regime)
+        self.regime = regime
+        self.s = regime.sign
+        self.inv_R = 1.0 / params.R
+        self.I_R2 = params.I / (params.R * params.R)
+        co = linear_coefficients(params, regime)
+        self.coeffs = co
+        p, q, A, C, w = co.p, co.q, co.A, co.C, co.omega
+        self.p, self.q, self.A, self.C, self.omega = p, q, A, C, w
+        self.theta_acc = co.theta_acc
+        hp = 0.5 * p
+        self.hp = hp
+        om2 = q - hp * hp
+        self.Om = self.kappa = 0.0
+        if om2 > 0.0:
+            self.kind = _UNDER
+            self.Om = math.sqrt(om2)
+            self.lam_slow = self.lam_fast = hp
+        elif om2 == 0.0:
+            self.kind = _CRITICAL
+            self.lam_slow = self.lam_fast = hp
+        else:
+            self.kind = _OVER
+            kappa = math.sqrt(-om2)
+            self.kappa = kappa
+            self.lam_slow = q / (hp + kappa)      # = p/2 - kappa without cancellation
+            self.lam_fast = hp + kappa
+        self.yc = C / q
+        Z = complex(q - w * w, p * w)
+        self.dd = self.kind == _UNDER and abs(Z) < RESONANCE_SWITCH * max(q, w * w)
+        self.a1 = self.a2 = self.invd = 0j
+        self.om_minus = self.om_plus = 0.0
+        self.invZr = self.invZi = 0.0
+        if self.dd:
+            self.om_minus = w - self.Om
+            self.om_plus = w + self.Om
+            self.a1 = complex(hp, self.om_minus)
+            self.a2 = complex(hp, self.om_plus)
+            self.invd = 1.0 / (self.a2 - self.a1)
+        else:
+            iz = 1.0 / Z
+            self.invZr, self.invZi = iz.real, iz.imag
+        self._powers = None
+        self.beat = w - self.Om
+
+    def sig_powers(self):
+        """``((i w)^k, r1^k for k = 0..5, |a1|)`` for the analytic-signal bounds."""
+        if self._powers is None:
+            w, hp, Om = self.omega, self.hp, self.Om
+            r1 = complex(-hp, Om)
+            self._powers = ([(1j * w) ** k for k in range(6)], [r1 ** k for k in range(6)],
+                            abs(complex(hp, w - Om)))
+        return self._powers
+
+
+def _regime_constants(params: DiskParams, regime) -> _RegimeConstants:
+    cache = params._derived.setdefault("_regime_constants", {})
+    rc = cache.get(regime)
+    if rc is None:
+        rc = cache[regime] = _RegimeConstants(params, regime)
+    return rc
+
+
 class ClosedForm:
     """The exact motion in one regime from a start state.
 
@@ -90,75 +157,54 @@ class ClosedForm:
         "p", "q", "A", "C", "omega", "hp", "Om", "kappa", "lam_slow", "lam_fast",
         "yc", "u0", "u1", "al0", "al1", "Wr", "Wi", "sphi", "cphi", "dd",
         "a1", "a2", "invd", "om_minus", "om_plus", "theta0", "thetad0", "theta_acc",
-        "x0", "v0", "R", "inv_R", "I_R2", "s", "_env", "_bc", "_sigrep",
+        "x0", "v0", "R", "inv_R", "I_R2", "s", "_env", "_bc", "_sigrep", "_rc",
     )
 
     def __init__(self, params: DiskParams, regime: Regime, t_start: float, y_start,
                  vc_start: float | None = None) -> None:
-        regime = Regime(regime)
-        x0, v0, th0, thd0 = (float(v) for v in y_start)
+        rc = _regime_constants(params, regime)
+        x0, v0, th0, thd0 = y_start
+        x0, v0, th0, thd0 = float(x0), float(v0), float(th0), float(thd0)
         self.params = params
-        self.regime = regime
-        self.t_start = float(t_start)
+        self.regime = rc.regime
+        self.t_start = t_start = float(t_start)
         self.y_start = (x0, v0, th0, thd0)
         self.R = params.R
-        self.inv_R = 1.0 / params.R
-        self.I_R2 = params.I / (params.R * params.R)
-        self.s = regime.sign
-        co = linear_coefficients(params, regime)
-        self.coeffs = co
-        p, q, A, C, w = co.p, co.q, co.A, co.C, co.omega
+        self.inv_R = rc.inv_R
+        self.I_R2 = rc.I_R2
+        self.s = rc.s
+        self.coeffs = rc.coeffs
+        p, q, A, C, w = rc.p, rc.q, rc.A, rc.C, rc.omega
         self.p, self.q, self.A, self.C, self.omega = p, q, A, C, w
-        self.theta_acc = co.theta_acc
+        self.theta_acc = rc.theta_acc
         self.x0, self.v0 = x0, v0
         self.theta0, self.thetad0 = th0, thd0
-        if regime is Regime.ROLL:
+        if rc.s == 0:
             self.vc_start = 0.0
         else:
-            self.vc_start = float(v0 - params.R * thd0) if vc_start is None else float(vc_start)
-
-        hp = 0.5 * p
-        self.hp = hp
-        om2 = q - hp * hp
-        self.Om = self.kappa = 0.0
-        if om2 > 0.0:
-            self.kind = _UNDER
-            self.Om = math.sqrt(om2)
-            self.lam_slow = self.lam_fast = hp
-        elif om2 == 0.0:
-            self.kind = _CRITICAL
-            self.lam_slow = self.lam_fast = hp
-        else:
-            self.kind = _OVER
-            kappa = math.sqrt(-om2)
-            self.kappa = kappa
-            self.lam_slow = q / (hp + kappa)      # = p/2 - kappa without cancellation
-            self.lam_fast = hp + kappa
-
-        phi = math.fmod(w * self.t_start, 2.0 * math.pi)
-        self.sphi, self.cphi = math.sin(phi), math.cos(phi)
-        y0 = x0 - params.L
-        self.yc = C / q
-        self.u0 = y0 - self.yc
+            self.vc_start = (v0 - params.R * thd0) if vc_start is None else float(vc_start)
+        self.hp = rc.hp
+        self.kind = rc.kind
+        self.Om, self.kappa = rc.Om, rc.kappa
+        self.lam_slow, self.lam_fast = rc.lam_slow, rc.lam_fast
+        phi = math.fmod(w * t_start, 2.0 * math.pi)
+        self.sphi, self.cphi = sphi, cphi = math.sin(phi), math.cos(phi)
+        self.yc = yc = rc.yc
+        self.u0 = u0 = x0 - params.L - yc
         self.u1 = v0
-        Z = complex(q - w * w, p * w)
-        scale = max(q, w * w)
-        self.dd = self.kind == _UNDER and abs(Z) < RESONANCE_SWITCH * scale
-        self.a1 = self.a2 = self.invd = 0j
-        self.om_minus = self.om_plus = 0.0
-        if self.dd:
-            self.om_minus = w - self.Om
-            self.om_plus = w + self.Om
-            self.a1 = complex(hp, self.om_minus)
-            self.a2 = complex(hp, self.om_plus)
-            self.invd = 1.0 / (self.a2 - self.a1)
+        self.dd = rc.dd
+        self.a1, self.a2, self.invd = rc.a1, rc.a2, rc.invd
+        self.om_minus, self.om_plus = rc.om_minus, rc.om_plus
+        if rc.dd:
             self.Wr = self.Wi = 0.0
-            self.al0, self.al1 = self.u0, self.u1
+            self.al0, self.al1 = u0, v0
         else:
-            W = complex(self.cphi, self.sphi) / Z
-            self.Wr, self.Wi = W.real, W.imag
-            self.al0 = self.u0 - A * self.Wi
-            self.al1 = self.u1 - A * w * self.Wr
+            zr, zi = rc.invZr, rc.invZi           # W = e^{i phi} / Z
+            self.Wr = Wr = cphi * zr - sphi * zi
+            self.Wi = Wi = cphi * zi + sphi * zr
+            self.al0 = u0 - A * Wi
+            self.al1 = v0 - A * w * Wr
+        self._rc = rc
         self._env = None
         self._bc = None
         self._sigrep = None
@@ -352,12 +398,31 @@ class ClosedForm:
     def _bound_constants(self):
         """Per-segment constants of the bounds in :meth:`probe` (computed once).
 
-        ``|y^(k)| <= |h^(k)(0)| max|Phi0| + |h^(k+1)(0)| max|Phi1| + forced_k``,
-        where ``h`` is the homogeneous part of the representation in use and
-        ``forced_k`` bounds the k-th derivative of the forced part.
+        Underdamped, particular+homogeneous form: the analytic-signal bound
+        ``|y^(k)| <= |F_k + B_k e^{-a1 s}|`` with its Lipschitz constant (tight:
+        it keeps the cancellation between transient and forced response).
+        Otherwise: ``|y^(k)| <= |h^(k)(0)| max|Phi0| + |h^(k+1)(0)| max|Phi1| + forced_k``,
+        where ``h`` is the homogeneous part and ``forced_k`` bounds the k-th
+        derivative of the forced part.
         """
+        rc = self._rc
         ka = 4 if self.s == 0 else 3
         kb = ka + 1
+        if self.kind == _UNDER and not self.dd:
+            # y - yc = Re(Fc e^{i w s} + beta e^{r1 s})
+            Fc = complex(self.A * self.Wi, -self.A * self.Wr)       # -i A W
+            beta = complex(self.al0, -(self.hp * self.al0 + self.al1) / self.Om)
+            pw, pr, aa1 = rc.sig_powers()
+            sr = [rc.beat]
+            for k in (ka, kb):
+                Fk = pw[k] * Fc
+                Bk = pr[k] * beta
+                sr += [Fk, Bk, abs(Bk) * aa1]
+            # rounding of the complex sum: a few ulps of the parts' sizes
+            sr += [1e-14 * (abs(sr[1]) + abs(sr[2])), 1e-14 * (abs(sr[4]) + abs(sr[5]))]
+            self._sigrep = sr
+            self._bc = ()
+            return self._bc
         if self.kind == _UNDER:
             lim_inf = 1.0 / self.Om
             m0_cap = math.sqrt(self.q) / self.Om
@@ -388,21 +453,6 @@ class ClosedForm:
                            for j in range(1, k + 1))
                 bc += [c0, A * abs(self.invd) * rest]
         self._bc = bc
-        if self.kind == _UNDER and not self.dd:
-            # y - yc = Re(Fc e^{i w s} + beta e^{r1 s}); k-th derivative amplitudes
-            Om, hp = self.Om, self.hp
-            Fc = -1j * self.A * complex(self.Wr, self.Wi)
-            beta = complex(self.al0, -(hp * self.al0 + self.al1) / Om)
-            r1 = complex(-hp, Om)
-            a1 = complex(hp, w - Om)
-            sr = [w - Om]
-            for k in (ka, kb):
-                Fk = (1j * w) ** k * Fc
-                Bk = r1 ** k * beta
-                # rounding of the complex sum: a few ulps of the parts' sizes
-                sr += [Fk, Bk, abs(Bk) * abs(a1)]
-            sr += [1e-14 * (abs(sr[1]) + abs(sr[2])), 1e-14 * (abs(sr[4]) + abs(sr[5]))]
-            self._sigrep = sr
         return bc
 
     # ------------------------------------------------------------------ rigorous bounds

@@ -107,33 +107,36 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
     ``f + d1 h + (d2/2 +/- M3 w/6) h^2``.
     """
     safe = _first_root(f, d1, 0.5 * M2)
-    if safe > H:
-        safe = H
     sure = _first_root(f, d1, -0.5 * M2)
+    if safe >= H:
+        return H, (sure if sure <= H else math.inf)
     w = H
-    for _ in range(6):
-        if w <= safe:
-            break
+    for _ in range(3):
         c3 = M3 * w / 6.0
-        r = _first_root(f, d1, 0.5 * d2 + c3)
-        if r >= w:
+        if _first_root(f, d1, 0.5 * d2 + c3) >= w:
             safe = w
             break
         rl = _first_root(f, d1, 0.5 * d2 - c3)
         if rl <= w and rl < sure:
             sure = rl
         w *= 0.5
+        if w <= safe:
+            break
     if sure > H:
         sure = math.inf
     return safe, sure
 
 
+#: Largest scan step, as a fraction of the shortest period in the problem.
+STEP_CAP_PERIODS = 0.25
+
+
 def _step_cap(cf: ClosedForm) -> float:
-    """Largest scan step: a quarter of the shortest period in the problem."""
+    """Largest scan step: ``STEP_CAP_PERIODS`` of the shortest period in the problem."""
     freqs = [math.sqrt(cf.q)]
     if cf.omega > 0.0:
         freqs.append(cf.omega)
-    return 0.5 * math.pi / max(freqs)
+    return STEP_CAP_PERIODS * 2.0 * math.pi / max(freqs)
 
 
 def _start_step(d1: float, d2: float, M2: float, M3: float, H: float) -> float:
@@ -257,10 +260,12 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
             env = None
     sig = 0.0
     next_global = 0
+    next_env = 0.0
     for it in range(_MAX_ITER):
         if sig >= smax:
             return None
-        if env is not None:
+        if env is not None and sig >= next_env:
+            next_env = sig + cap
             # slowly varying amplitude of P_r: skip stretches where it stays below mu_s m g
             dec = math.exp(-hp * sig)
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
@@ -274,7 +279,7 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
                     stats.n_skip += 1
                     sig += w
                     continue
-        elif cf.s == 0 and it >= next_global:
+        if env is None and cf.s == 0 and it >= next_global:
             if cf.global_exit_bound(sig) < env_thr:
                 return None
             next_global = it + 64

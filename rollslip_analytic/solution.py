@@ -46,6 +46,8 @@ class EndReason(str, enum.Enum):
 
 
 def _state_tuple(name: str, value) -> tuple[float, float, float, float]:
+    if type(value) is tuple and len(value) == 4 and all(type(v) is float for v in value):
+        return value
     arr = np.asarray(value, dtype=float)
     if arr.shape != (4,):
         raise ValueError(f"{name} must hold four numbers (x, x_dot, theta, theta_dot), got {value!r}")
@@ -82,10 +84,13 @@ class Segment:
     dense: Callable[[np.ndarray], np.ndarray] = field(repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "regime", Regime(self.regime))
-        object.__setattr__(self, "end_reason", EndReason(self.end_reason))
-        object.__setattr__(self, "y_start", _state_tuple("y_start", self.y_start))
-        object.__setattr__(self, "y_end", _state_tuple("y_end", self.y_end))
+        setattr_ = object.__setattr__
+        if type(self.regime) is not Regime:
+            setattr_(self, "regime", Regime(self.regime))
+        if type(self.end_reason) is not EndReason:
+            setattr_(self, "end_reason", EndReason(self.end_reason))
+        setattr_(self, "y_start", _state_tuple("y_start", self.y_start))
+        setattr_(self, "y_end", _state_tuple("y_end", self.y_end))
         if not (math.isfinite(self.t_start) and math.isfinite(self.t_end)) or self.t_end < self.t_start:
             raise ValueError(f"segment times must satisfy t_start <= t_end, got "
                              f"t_start={self.t_start!r}, t_end={self.t_end!r}")

@@ -139,7 +139,11 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
     """Integrate one regime exactly from ``(t_start, y_start)`` to its first exit
     event or to ``t_max``.  The returned segment's ``end_reason`` says what
     comes next (:func:`next_regime` gives the regime)."""
-    regime = Regime(regime)
+    return _advance(params, Regime(regime), t_start, tuple(float(v) for v in y_start), t_max,
+                    vc_start, refine, stats)[0]
+
+
+def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
     sig = find_exit(cf, t_max - t_start, params.static_limit, refine=refine, stats=stats)
     if sig is None:
@@ -155,9 +159,10 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
             raise FloatingPointError(
                 f"non-finite state {y_end!r} at t={t_end!r} at the end of a {regime.value} "
                 f"segment that started at t={t_start!r} from {tuple(y_start)!r}")
+    new = None
     if reason is None:
-        _, reason = next_regime(params, regime, t_end, y_end)
-    return Segment(regime, t_start, t_end, y_start, y_end, reason, cf)
+        new, reason = next_regime(params, regime, t_end, y_end)
+    return Segment(regime, t_start, t_end, y_start, y_end, reason, cf), new
 
 
 # ---------------------------------------------------------------------- the run
@@ -226,14 +231,12 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
             raise SegmentLimitError(
                 f"more than max_segments={max_segments} segments: stopped at t={t!r} in "
                 f"regime {regime.value} with state {y!r}")
-        seg = advance_segment(params, regime, t, y, tef, vc_start=vc_start, refine=refine,
-                              stats=stats)
+        seg, new = _advance(params, regime, t, y, tef, vc_start, refine, stats)
         segments.append(seg)
-        if seg.end_reason is EndReason.T_END:
+        if new is None:
             break
         t = seg.t_end
         x, xd, th, thd = seg.y_end
-        new, _ = next_regime(params, regime, t, seg.y_end)
         thd = xd / R          # every switch happens at vc = 0: make it exact
         y = (x, xd, th, thd)
         vc_start = 0.0 if new.is_slip else None

@@ -1,0 +1,202 @@
+"""The per-regime closed forms: ODE, initial values, every damping case, resonance, bounds."""
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from rollslip_analytic import ClosedForm, DiskParams, Regime
+from rollslip_analytic.closed_form import RESONANCE_SWITCH
+from rollslip_analytic.regimes import linear_coefficients
+
+THESIS = DiskParams.thesis(omega=0.815, mu_s=0.01)
+Y0 = (1.013, 0.021, 0.3, 0.017)
+
+
+def mp_reference(co, t_s, y0, v0, sig, dps=60):
+    """Textbook solution of y'' + p y' + q y = A sin(w t) + C at high precision:
+    particular A Im(e^{i w t}/Z) + C/q plus c1 e^{r1 s} + c2 e^{r2 s}.  Valid for
+    distinct roots and Z != 0; 60 digits absorb the cancellation near either."""
+    with mp.workdps(dps):
+        p, q, A, C, w = (mp.mpf(v) for v in (co.p, co.q, co.A, co.C, co.omega))
+        ts, y0, v0 = mp.mpf(t_s), mp.mpf(y0), mp.mpf(v0)
+        Z = q - w * w + 1j * p * w
+        disc = mp.sqrt(mp.mpc(p * p - 4 * q))
+        r1, r2 = (-p + disc) / 2, (-p - disc) / 2
+
+        def part(t):
+            e = mp.expjpi(w * t / mp.pi)
+            return (A * e / Z).imag + C / q, (A * 1j * w * e / Z).imag
+
+        yp0, vp0 = part(ts)
+        h0, h1 = y0 - yp0, v0 - vp0
+        c2 = (h1 - r1 * h0) / (r2 - r1)
+        c1 = h0 - c2
+        out = []
+        for s in sig:
+            s = mp.mpf(s)
+            yp, vp = part(ts + s)
+            y = yp + (c1 * mp.exp(r1 * s) + c2 * mp.exp(r2 * s)).real
+            v = vp + (c1 * r1 * mp.exp(r1 * s) + c2 * r2 * mp.exp(r2 * s)).real
+            out.append((float(y), float(v)))
+        return np.array(out).T
+
+
+def cases():
+    p = THESIS
+    yield "thesis roll", p, Regime.ROLL
+    yield "thesis slip+", p, Regime.SLIP_POS
+    yield "thesis slip-", p, Regime.SLIP_NEG
+    # rolling critical damping is c = 2 sqrt(k m_eff); slip critical is 2 sqrt(k m)
+    crit_roll = 2 * math.sqrt(p.k * p.m_eff)
+    yield "near-critical roll (1e-8 above)", p.replace(c=crit_roll * (1 + 1e-8)), Regime.ROLL
+    yield "near-critical roll (1e-8 below)", p.replace(c=crit_roll * (1 - 1e-8)), Regime.ROLL
+    yield "overdamped slip", p.replace(c=7.0), Regime.SLIP_POS
+    yield "overdamped roll", p.replace(c=50.0), Regime.ROLL
+    yield "near resonance slip (c=0, 1e-8 detuned)", p.replace(c=0.0, omega=1 + 1e-8), Regime.SLIP_NEG
+    yield "near resonance roll (c=1e-9, 1e-8 detuned)", \
+        p.replace(c=1e-9, omega=math.sqrt(2 / 3) * (1 - 1e-8)), Regime.ROLL
+    yield "light damping exactly tuned slip", p.replace(c=1e-8, omega=1.0), Regime.SLIP_POS
+    yield "static (omega=0)", p.replace(omega=0.0), Regime.SLIP_POS
+
+
+@pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
+def test_matches_high_precision_reference(name, params, regime):
+    # relative 1e-9 of the state scale within 1e-8 of the critical-damping and
+    # resonance boundaries (issue 2); the reference is the textbook form at 60 digits
+    t_s = 123.4
+    cf = ClosedForm(params, regime, t_s, Y0)
+    co = linear_coefficients(params, regime)
+    sig = np.array([0.0, 1e-6, 0.37, 1.9, 7.3, 25.0, 61.0])
+    ref = mp_reference(co, t_s, Y0[0] - params.L, Y0[1], sig)
+    got = cf(t_s + sig)
+    scale_y = max(np.max(np.abs(ref[0])), 1e-300)
+    scale_v = max(np.max(np.abs(ref[1])), 1e-300)
+    assert np.max(np.abs(got[0] - params.L - ref[0])) <= 1e-9 * scale_y
+    assert np.max(np.abs(got[1] - ref[1])) <= 1e-9 * scale_v
+
+
+@pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
+def test_ode_residual_in_integral_form(name, params, regime):
+    """y' integrates to y and (A sin + C - p y' - q y) integrates to y': together the
+    closed form satisfies its ODE.  Gauss-Legendre with 20 nodes on pieces of at
+    most 0.1 s (the fastest time scale here is 1/33 s) is exact to roundoff for
+    these smooth integrands, so 1e-10 of the scale leaves a margin of ~1e4."""
+    t_s = 50.0
+    cf = ClosedForm(params, regime, t_s, Y0)
+    co = linear_coefficients(params, regime)
+    rng = np.random.default_rng(7)
+    nodes, weights = np.polynomial.legendre.leggauss(20)
+    for a, b in np.sort(rng.uniform(0, 20, size=(6, 2)), axis=1):
+        n = max(1, int(math.ceil((b - a) / 0.1)))
+        edges = np.linspace(a, b, n + 1)
+        mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+        tt = t_s + (mid[:, None] + half[:, None] * nodes[None, :]).ravel()
+        st = cf(tt)
+        y, v = st[0] - params.L, st[1]
+        acc = co.A * np.sin(co.omega * tt) + co.C - co.p * v - co.q * y
+        w = (half[:, None] * weights[None, :]).ravel()
+        ends = cf(np.array([t_s + a, t_s + b]))       # rows x, x_dot at a and b
+        scale_y = max(np.max(np.abs(y)), abs(co.C / co.q), 1e-12)
+        scale_v = max(np.max(np.abs(v)), 1e-12)
+        assert abs(np.dot(w, v) - (ends[0, 1] - ends[0, 0])) <= 1e-10 * scale_y
+        assert abs(np.dot(w, acc) - (ends[1, 1] - ends[1, 0])) <= 1e-10 * scale_v
+
+
+def test_initial_values_are_reproduced():
+    for _, params, regime in cases():
+        cf = ClosedForm(params, regime, 10.0, Y0)
+        st = cf.state_scalar(0.0)
+        # a couple of ulps: the start value is a sum of the parts of the representation
+        assert st[0] == pytest.approx(Y0[0], rel=1e-14)
+        assert st[1] == pytest.approx(Y0[1], rel=1e-12, abs=1e-15)
+        assert st[2] == Y0[2]
+        if regime is Regime.ROLL:
+            assert st[3] == pytest.approx(Y0[1] / params.R, rel=1e-12)
+        else:
+            assert st[3] == Y0[3]
+
+
+def test_free_decay_matches_characteristic_roots():
+    # F = 0: y = Re(c e^{r t}) with r the roots of r^2 + p r + q (numpy.roots)
+    p = THESIS.replace(F=0.0, c=0.4)
+    for regime in Regime:
+        co = linear_coefficients(p, regime)
+        r1, r2 = np.roots([1.0, co.p, co.q])
+        y0, v0 = 0.05 - co.C / co.q, -0.02
+        c2 = (v0 - r1 * y0) / (r2 - r1)
+        c1 = y0 - c2
+        t = np.linspace(0, 30, 301)
+        exact = (c1 * np.exp(r1 * t) + c2 * np.exp(r2 * t)).real + co.C / co.q
+        cf = ClosedForm(p, regime, 0.0, (p.L + 0.05, -0.02, 0.0, 0.0))
+        assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 1e-13   # absolute; amplitude 0.05
+
+
+def test_exact_resonance_secular_growth():
+    # c = 0 and omega^2 = q: D = 0; particular part -(A/(2w)) t cos(w t)
+    p = THESIS.replace(c=0.0, omega=1.0)                 # slip: q = k/m = 1
+    co = linear_coefficients(p, Regime.SLIP_POS)
+    w, A, C = co.omega, co.A, co.C
+    t = np.linspace(0.0, 200.0, 2001)
+    # from y(0) = C/q (= C), y'(0) = 0: y = C + A/(2 w^2) sin(w t) - A/(2 w) t cos(w t)
+    exact = C + A / (2 * w * w) * np.sin(w * t) - A / (2 * w) * t * np.cos(w * t)
+    cf = ClosedForm(p, Regime.SLIP_POS, 0.0, (p.L + C, 0.0, 0.0, 0.0))
+    assert cf.dd
+    assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 1e-13 * np.max(np.abs(exact))
+    # and it keeps growing linearly: amplitude ~ A t / (2 w)
+    assert np.max(np.abs(exact[-200:] - C)) > 0.9 * A * 200 / (2 * w)
+
+
+def test_agrees_with_scipy_every_damping_case():
+    # DOP853 at rtol 1e-13 is accurate to ~1e-12 of the scale over 40 s
+    for _, params, regime in cases():
+        co = linear_coefficients(params, regime)
+        t_s = 3.0
+
+        def rhs(t, z):
+            return [z[1], co.A * math.sin(co.omega * t) + co.C - co.p * z[1] - co.q * z[0]]
+        sol = solve_ivp(rhs, (t_s, t_s + 40), [Y0[0] - params.L, Y0[1]], method="DOP853",
+                        rtol=1e-13, atol=1e-16, dense_output=True)
+        tt = np.linspace(t_s, t_s + 40, 97)
+        ref = sol.sol(tt)
+        got = ClosedForm(params, regime, t_s, Y0)(tt)
+        assert np.max(np.abs(got[0] - params.L - ref[0])) <= 1e-10 * np.max(np.abs(ref[0]))
+
+
+def test_forms_agree_across_the_resonance_switch():
+    # the two representations of the forced response are the same function: on either
+    # side of the switch |Z| = RESONANCE_SWITCH * q the solutions must be continuous
+    p = THESIS.replace(c=0.0)
+    q = 1.0                                              # slip: k/m
+    w_switch = math.sqrt(q / (1 - RESONANCE_SWITCH))     # |Z| = w^2 - q = 1e-3 w^2 there
+    a = ClosedForm(p.replace(omega=w_switch * (1 - 1e-12)), Regime.SLIP_POS, 7.0, Y0)
+    b = ClosedForm(p.replace(omega=w_switch * (1 + 1e-12)), Regime.SLIP_POS, 7.0, Y0)
+    assert a.dd != b.dd
+    t = 7.0 + np.linspace(0, 50, 101)
+    # the frequencies differ by 2e-12 relative: states differ by < 1e-9 of the scale
+    assert np.max(np.abs(a(t)[0] - b(t)[0])) <= 1e-9 * np.max(np.abs(a(t)[0] - p.L))
+
+
+def test_long_horizon_local_time_no_overflow():
+    # thesis eqs. 29-48 in absolute time overflow once p t_s / 2 > 709; local time cannot
+    p = THESIS.replace(c=3.0)
+    cf = ClosedForm(p, Regime.SLIP_POS, 1e5, Y0)
+    st = cf(1e5 + np.linspace(0, 1000, 11))
+    assert np.all(np.isfinite(st))
+
+
+@pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
+def test_derivative_bounds_hold(name, params, regime):
+    """probe()'s M2, M3 bound |f''|, |f'''| of the exit function on the window; the
+    event guarantee rests on this.  Checked densely, f''' by differencing f''."""
+    cf = ClosedForm(params, regime, 17.0, Y0)
+    H = 1.7
+    for s0 in (0.0, 0.9, 13.0):
+        _, _, _, M2, M3 = cf.probe(s0, H)
+        ss = np.linspace(s0, s0 + H, 4001)
+        d2 = np.array([cf.exit3(s)[2] for s in ss])
+        assert np.max(np.abs(d2)) <= M2
+        d3 = np.diff(d2) / np.diff(ss)       # mean-value points: each is a value of f'''
+        assert np.max(np.abs(d3)) <= M3
