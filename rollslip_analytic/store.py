@@ -1,0 +1,375 @@
+"""Resumable storage of sweep points in an embedded SQLite file.
+
+A :class:`SweepStore` holds one row per computed point of a frequency sweep
+(:func:`rollslip_analytic.analysis.sweep`).  A point is identified by
+:func:`point_key`, a SHA-256 hash of the *full* parameter set of that point
+(all eleven :class:`~rollslip_analytic.params.DiskParams` fields, with the
+point's ``omega`` and ``mu_s``), the run length ``periods``, the discarded
+transient ``discard`` and :data:`METRICS_VERSION`.  Two sweeps that share
+points therefore share rows, whatever grids they were started with, and a
+change of any parameter is a different point.
+
+Design
+------
+* **One transaction per point.**  :meth:`SweepStore.put_result` and
+  :meth:`SweepStore.put_error` commit before they return, so a sweep that is
+  interrupted (Ctrl-C, ``SIGKILL``, a crash) loses at most the points that
+  were still being computed.
+* **WAL journal** (``PRAGMA journal_mode=WAL``) with ``synchronous=NORMAL``:
+  a commit survives the death of the writing process; only an operating-system
+  crash or power loss can drop the last few commits (never corrupt the file).
+  Readers (e.g. a progress monitor in another process) never block the writer.
+* **Only the parent process writes.**  Sweep workers return plain data; the
+  process that runs :func:`~rollslip_analytic.analysis.sweep` is the only one
+  that opens the store.  Several such processes may share a file (SQLite locks
+  it; ``timeout`` is the busy wait), but nothing else coordinates them.
+* **Exact floats.**  Metrics are stored as SQLite ``REAL`` (IEEE double, bit
+  exact) and the parameters as JSON written with ``repr`` precision, so a
+  resumed sweep returns exactly the numbers of an uninterrupted one.  SQLite
+  has no NaN: a NaN metric is stored as ``NULL`` and read back as NaN.
+* A point whose computation raised is stored with ``status = 'error'`` and the
+  error text (and traceback); it counts as finished on resume.  Call
+  :meth:`SweepStore.clear_errors` to have such points retried.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as _dt
+import hashlib
+import json
+import math
+import os
+import sqlite3
+from dataclasses import dataclass, field
+from typing import Iterable, Iterator, Mapping
+
+__all__ = ["METRIC_NAMES", "PARAM_NAMES", "METRICS_VERSION", "SweepStore", "PointRecord",
+           "point_key", "write_points_csv", "read_points_csv"]
+
+#: The steady-state metrics stored per point, in column order.
+METRIC_NAMES = ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power",
+                "slip_fraction", "slips_per_period", "theta_drift")
+
+#: The :class:`~rollslip_analytic.params.DiskParams` fields, in column order.
+PARAM_NAMES = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
+
+#: Part of every point key: bump it when the definition or the numerical method of
+#: the metrics changes, so that old rows are not silently reused.
+METRICS_VERSION = 1
+
+_SCHEMA_VERSION = 1
+
+_CSV_COLUMNS = PARAM_NAMES + ("periods", "discard", "status") + METRIC_NAMES + ("error",)
+
+
+def _canonical_params(params: Mapping) -> dict:
+    missing = [name for name in PARAM_NAMES if name not in params]
+    if missing:
+        raise ValueError(f"params is missing {missing}; pass DiskParams.to_dict() (I resolved)")
+    out = {}
+    for name in PARAM_NAMES:
+        value = float(params[name])
+        if not math.isfinite(value):
+            raise ValueError(f"params[{name!r}] must be finite, got {params[name]!r}")
+        out[name] = value
+    return out
+
+
+def point_key(params: Mapping, periods: int, discard: int) -> str:
+    """The store key of one sweep point.
+
+    Parameters
+    ----------
+    params : mapping
+        All eleven parameter fields of the point (``DiskParams.to_dict()``),
+        including its ``omega`` and ``mu_s``.
+    periods, discard : int
+        Run length and discarded transient, in forcing periods.
+
+    Returns
+    -------
+    str
+        Hex SHA-256 of a canonical JSON document of the parameters (floats at
+        ``repr`` precision, so bit-different values give different keys),
+        ``periods``, ``discard`` and :data:`METRICS_VERSION`.
+    """
+    doc = {"params": _canonical_params(params), "periods": int(periods),
+           "discard": int(discard), "metrics_version": METRICS_VERSION}
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("ascii")).hexdigest()
+
+
+@dataclass(frozen=True)
+class PointRecord:
+    """One stored point.
+
+    Attributes
+    ----------
+    key : str
+        :func:`point_key` of the point.
+    params : dict
+        The eleven parameter fields.
+    periods, discard : int
+    status : {"ok", "error"}
+    metrics : dict
+        ``METRIC_NAMES -> float`` (NaN for an error row).
+    error : str or None
+        ``"ExceptionType: message"`` of a failed point.
+    traceback : str or None
+    elapsed : float
+        Worker wall time [s] (informative only; not part of the result).
+    created : str
+        ISO time of the commit.
+    """
+
+    key: str
+    params: dict
+    periods: int
+    discard: int
+    status: str
+    metrics: dict = field(default_factory=dict)
+    error: str | None = None
+    traceback: str | None = None
+    elapsed: float = math.nan
+    created: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def _nan_to_none(value: float):
+    value = float(value)
+    return None if math.isnan(value) else value
+
+
+def _none_to_nan(value) -> float:
+    return math.nan if value is None else float(value)
+
+
+class SweepStore:
+    """An SQLite file of finished sweep points (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The database file; created (with its directory) if missing.
+    timeout : float
+        Seconds to wait for a lock held by another connection.
+
+    The store is a context manager; :meth:`close` it when done.  It is not
+    meant to be shared between threads or pickled to worker processes.
+    """
+
+    def __init__(self, path, *, timeout: float = 30.0) -> None:
+        self.path = os.fspath(path)
+        directory = os.path.dirname(os.path.abspath(self.path))
+        os.makedirs(directory, exist_ok=True)
+        # isolation_level=None: autocommit; every write below is its own explicit transaction.
+        self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        self._conn.execute("PRAGMA journal_mode=WAL")
+        self._conn.execute("PRAGMA synchronous=NORMAL")
+        self._create()
+
+    # ------------------------------------------------------------------ schema
+    def _create(self) -> None:
+        metric_cols = ",\n".join(f"    {name} REAL" for name in METRIC_NAMES)
+        with self._transaction() as cur:
+            cur.execute("CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
+            cur.execute(
+                f"""CREATE TABLE IF NOT EXISTS points (
+    key TEXT PRIMARY KEY,
+    params TEXT NOT NULL,
+    omega REAL NOT NULL,
+    mu_s REAL NOT NULL,
+    periods INTEGER NOT NULL,
+    discard INTEGER NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('ok', 'error')),
+{metric_cols},
+    error TEXT,
+    traceback TEXT,
+    elapsed REAL,
+    created TEXT NOT NULL
+)""")
+            cur.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
+                        (str(_SCHEMA_VERSION),))
+            row = cur.execute("SELECT value FROM meta WHERE name = 'schema_version'").fetchone()
+        if int(row[0]) != _SCHEMA_VERSION:
+            raise RuntimeError(f"{self.path}: store schema version {row[0]} is not supported "
+                               f"(this code writes version {_SCHEMA_VERSION})")
+
+    class _Tx:
+        def __init__(self, conn):
+            self.conn = conn
+
+        def __enter__(self):
+            self.cur = self.conn.cursor()
+            self.cur.execute("BEGIN IMMEDIATE")
+            return self.cur
+
+        def __exit__(self, exc_type, exc, tb):
+            if exc_type is None:
+                self.cur.execute("COMMIT")
+            else:
+                self.cur.execute("ROLLBACK")
+            self.cur.close()
+            return False
+
+    def _transaction(self):
+        if self._conn is None:
+            raise RuntimeError(f"store {self.path} is closed")
+        return SweepStore._Tx(self._conn)
+
+    # ------------------------------------------------------------------ writing
+    def _put(self, key, params, periods, discard, status, metrics, error, traceback, elapsed):
+        params = _canonical_params(params)
+        if key != point_key(params, periods, discard):
+            raise ValueError("key does not match point_key(params, periods, discard)")
+        values = [None if metrics is None else _nan_to_none(metrics[name]) for name in METRIC_NAMES]
+        created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+        placeholders = ", ".join("?" * (11 + len(METRIC_NAMES)))
+        with self._transaction() as cur:
+            cur.execute(
+                f"INSERT OR REPLACE INTO points (key, params, omega, mu_s, periods, discard, status, "
+                f"{', '.join(METRIC_NAMES)}, error, traceback, elapsed, created) "
+                f"VALUES ({placeholders})",
+                [key, json.dumps(params), params["omega"], params["mu_s"], int(periods),
+                 int(discard), status, *values, error, traceback,
+                 None if elapsed is None else _nan_to_none(elapsed), created])
+
+    def put_result(self, key: str, params: Mapping, periods: int, discard: int,
+                   metrics: Mapping, elapsed: float | None = None) -> None:
+        """Record (and commit) a finished point.  ``metrics`` maps every name of
+        :data:`METRIC_NAMES` to a float."""
+        self._put(key, params, periods, discard, "ok", metrics, None, None, elapsed)
+
+    def put_error(self, key: str, params: Mapping, periods: int, discard: int, error: str,
+                  traceback: str | None = None, elapsed: float | None = None) -> None:
+        """Record (and commit) a point whose computation raised."""
+        self._put(key, params, periods, discard, "error", None, str(error), traceback, elapsed)
+
+    def clear_errors(self) -> int:
+        """Delete every error row (so a resumed sweep retries them); returns how many."""
+        with self._transaction() as cur:
+            cur.execute("DELETE FROM points WHERE status = 'error'")
+            return cur.rowcount
+
+    # ------------------------------------------------------------------ reading
+    def _record(self, row) -> PointRecord:
+        key, params, periods, discard, status = row[:5]
+        metrics = {name: _none_to_nan(v) for name, v in zip(METRIC_NAMES, row[5:5 + len(METRIC_NAMES)])}
+        error, traceback, elapsed, created = row[5 + len(METRIC_NAMES):]
+        return PointRecord(key=key, params=json.loads(params), periods=int(periods),
+                           discard=int(discard), status=status, metrics=metrics, error=error,
+                           traceback=traceback, elapsed=_none_to_nan(elapsed), created=created)
+
+    _SELECT = ("SELECT key, params, periods, discard, status, " + ", ".join(METRIC_NAMES)
+               + ", error, traceback, elapsed, created FROM points")
+
+    def get(self, keys: Iterable[str]) -> dict:
+        """The stored records among ``keys``, as ``{key: PointRecord}``."""
+        if self._conn is None:
+            raise RuntimeError(f"store {self.path} is closed")
+        keys = list(dict.fromkeys(keys))
+        out = {}
+        chunk = 500                      # stay below SQLite's bound-parameter limit
+        for i in range(0, len(keys), chunk):
+            part = keys[i:i + chunk]
+            q = f"{self._SELECT} WHERE key IN ({', '.join('?' * len(part))})"
+            for row in self._conn.execute(q, part):
+                out[row[0]] = self._record(row)
+        return out
+
+    def records(self) -> Iterator[PointRecord]:
+        """Every stored point, ordered by ``mu_s``, ``omega``, then key."""
+        if self._conn is None:
+            raise RuntimeError(f"store {self.path} is closed")
+        for row in self._conn.execute(self._SELECT + " ORDER BY mu_s, omega, key").fetchall():
+            yield self._record(row)
+
+    def __len__(self) -> int:
+        if self._conn is None:
+            raise RuntimeError(f"store {self.path} is closed")
+        return int(self._conn.execute("SELECT COUNT(*) FROM points").fetchone()[0])
+
+    def counts(self) -> dict:
+        """``{"ok": n_ok, "error": n_error}``."""
+        out = {"ok": 0, "error": 0}
+        for status, n in self._conn.execute("SELECT status, COUNT(*) FROM points GROUP BY status"):
+            out[status] = int(n)
+        return out
+
+    def to_csv(self, path) -> str:
+        """Write every stored point to ``path`` in the format of :func:`write_points_csv`."""
+        rows = []
+        for rec in self.records():
+            rows.append({**rec.params, "periods": rec.periods, "discard": rec.discard,
+                         "status": rec.status, **rec.metrics, "error": rec.error})
+        return write_points_csv(path, rows)
+
+    # ------------------------------------------------------------------ lifetime
+    def close(self) -> None:
+        if self._conn is not None:
+            self._conn.close()
+            self._conn = None
+
+    def __enter__(self) -> "SweepStore":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        state = "closed" if self._conn is None else f"{len(self)} points"
+        return f"SweepStore({self.path!r}, {state})"
+
+
+# ---------------------------------------------------------------------- CSV
+def _fmt(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if math.isnan(value) else repr(value)
+    return str(value)
+
+
+def write_points_csv(path, rows: Iterable[Mapping]) -> str:
+    """Write sweep points as CSV, one row per point.
+
+    Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
+    (``ok``/``error``), the metrics of :data:`METRIC_NAMES` and ``error``.
+    Floats are written with ``repr`` precision (exact round trip); a missing or
+    NaN metric is an empty field.  Returns the path.
+    """
+    path = os.fspath(path)
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(_CSV_COLUMNS)
+        for row in rows:
+            writer.writerow([_fmt(row.get(name)) for name in _CSV_COLUMNS])
+    return path
+
+
+def read_points_csv(path) -> list:
+    """Read a file written by :func:`write_points_csv` back into a list of dicts
+    (floats for parameters and metrics, NaN for empty metrics, ints for
+    ``periods``/``discard``, ``None`` for an empty ``error``)."""
+    out = []
+    with open(os.fspath(path), newline="", encoding="utf-8") as fh:
+        reader = csv.DictReader(fh)
+        missing = [c for c in _CSV_COLUMNS if c not in (reader.fieldnames or ())]
+        if missing:
+            raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
+        for raw in reader:
+            row = {name: float(raw[name]) for name in PARAM_NAMES}
+            row["periods"] = int(raw["periods"])
+            row["discard"] = int(raw["discard"])
+            row["status"] = raw["status"]
+            for name in METRIC_NAMES:
+                row[name] = float(raw[name]) if raw[name] != "" else math.nan
+            row["error"] = raw["error"] or None
+            out.append(row)
+    return out
