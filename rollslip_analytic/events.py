@@ -141,22 +141,28 @@ def _step_cap(cf: ClosedForm) -> float:
 
 def _start_step(d1: float, d2: float, M2: float, M3: float, H: float) -> float:
     """Length of a first interval ``(0, h]`` on which an exit function that is 0
-    at the start (a segment starting on the boundary) is proven negative,
-    excluding at most a roundoff-sized stretch next to 0; 0 if none is proven."""
+    at the start (a segment starting on the boundary) is proven negative; 0 if
+    none is proven.
+
+    Two bounds, the better one is used: ``f(h) <= d1 h + M2 h^2/2`` (needs
+    ``d1 < 0``) and ``f(h) <= h (d1 + d2 h/2 + M3 h^2/6)`` (needs ``d2 < 0``
+    when ``d1`` is zero to rounding, as at a slip onset with ``mu_s == mu_k``).
+    A ``d1`` of rounding size and either sign is treated as 0 in the second,
+    i.e. a roundoff-long stretch next to the start is not examined.
+    """
+    h1 = 0.0
     if d1 < 0.0:
-        h = 2.0 * (-d1) / M2 if M2 > 0.0 else H
-        return min(H, h * _SAFE)
-    # d1 ~ 0 (mu_s == mu_k, or a tie): f(h) <= h (d1 + d2 h/2 + M3 h^2/6)
-    if d2 >= 0.0:
-        return 0.0
-    d1 = max(d1, 0.0)
-    c2, c1, c0 = M3 / 6.0, 0.5 * d2, d1
-    if c2 <= 0.0:
-        return H
-    disc = c1 * c1 - 4.0 * c2 * c0
-    if disc <= 0.0:
-        return 0.0
-    return min(H, (-c1 + math.sqrt(disc)) / (2.0 * c2) * _SAFE)
+        h1 = H if M2 <= 0.0 else min(H, 2.0 * (-d1) / M2 * _SAFE)
+    h2 = 0.0
+    if d2 < 0.0:
+        c2, c1, c0 = M3 / 6.0, 0.5 * d2, max(d1, 0.0)
+        if c2 <= 0.0:
+            h2 = H
+        else:
+            disc = c1 * c1 - 4.0 * c2 * c0
+            if disc > 0.0:
+                h2 = min(H, (-c1 + math.sqrt(disc)) / (2.0 * c2) * _SAFE)
+    return max(h1, h2)
 
 
 def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,

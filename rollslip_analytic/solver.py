@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from .closed_form import ClosedForm
-from .events import ScanStats, find_exit
+from .events import EventSearchError, ScanStats, find_exit
 from .params import DiskParams
 from .regimes import TIE_BAND, Regime
 from .solution import EndReason, Segment, Solution
@@ -226,6 +226,7 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     segments = []
     t = t0f
     R = params.R
+    zero_run = 0
     while True:
         if len(segments) >= max_segments:
             raise SegmentLimitError(
@@ -235,6 +236,11 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         segments.append(seg)
         if new is None:
             break
+        zero_run = zero_run + 1 if seg.t_end == seg.t_start else 0
+        if zero_run > 8:
+            raise EventSearchError(
+                f"the switching rules chatter: {zero_run} zero-length segments in a row at "
+                f"t={t!r}, last regime {regime.value}, state {seg.y_end!r}")
         t = seg.t_end
         x, xd, th, thd = seg.y_end
         thd = xd / R          # every switch happens at vc = 0: make it exact

@@ -1,0 +1,152 @@
+"""Event location: adversarial near-grazing cases and the accuracy of located events.
+
+The guarantee (rollslip_analytic.events): every scan step is proven free of
+crossings by Taylor bounds, so an overshoot of the threshold is found however
+thin it is, as long as it exceeds the float64 evaluation error (~1e-16 of the
+threshold).  These tests build exit functions whose extremum lies a chosen
+relative distance delta above or below the threshold and check both sides.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from rollslip_analytic import ClosedForm, DiskParams, EndReason, Regime, solve
+from rollslip_analytic.events import ScanStats, find_exit
+from rollslip_analytic.regimes import linear_coefficients
+
+DELTAS = [1e-3, 1e-6, 1e-8, 1e-10]
+PHASES = [0.0, 0.13, 0.29, 0.41, 0.58, 0.77, 0.93]
+
+
+def steady_rolling(omega=0.7, delta=0.0, t0=0.0, c=0.02):
+    """Parameters and start state whose rolling force is the pure sinusoid
+    P_r = P_amp sin(omega t + psi), with mu_s m g = P_amp (1 - delta)."""
+    base = DiskParams.thesis(omega=omega, mu_s=10.0, c=c, mu_k=0.0)
+    co = linear_coefficients(base, Regime.ROLL)
+    Z = complex(co.q - omega ** 2, co.p * omega)
+    e = complex(math.cos(omega * t0), math.sin(omega * t0))
+    y = co.A * (e / Z).imag
+    v = co.A * omega * (e / Z).real
+    p_amp = base.one_minus_gamma * base.m_eff * omega ** 2 * co.A / abs(Z)
+    mu_s = p_amp * (1 - delta) / (base.m * base.g)
+    params = base.replace(mu_s=mu_s)
+    return params, (params.L + y, v, 0.0, v / params.R), p_amp
+
+
+@pytest.mark.parametrize("delta", DELTAS)
+@pytest.mark.parametrize("phase", PHASES)
+def test_thin_overshoot_of_slip_threshold_is_found(delta, phase):
+    p, y0, p_amp = steady_rolling(delta=delta)
+    t0 = phase * p.period
+    p, y0, p_amp = steady_rolling(delta=delta, t0=t0)
+    sol = solve(p, t0 + 3 * p.period, y0=y0, t0=t0)
+    first = sol.segments[0]
+    assert first.regime is Regime.ROLL
+    assert first.end_reason is EndReason.SLIP_ONSET
+    # the first peak of |P_r| comes within half a period
+    assert first.t_end - t0 <= 0.5 * p.period * (1 + 1e-9)
+    # the located time is where |P_r| = mu_s m g: the relative residual is roundoff
+    # (a few ulps of the terms of P_r, amplified by nothing: we compare values)
+    P = sol.contact_force(first.t_end, side="left")
+    assert abs(abs(P) - p.static_limit) <= 1e-13 * p.static_limit
+
+
+@pytest.mark.parametrize("delta", DELTAS)
+@pytest.mark.parametrize("phase", PHASES)
+def test_near_miss_does_not_slip(delta, phase):
+    t0 = phase * 9.0
+    p, y0, _ = steady_rolling(delta=-delta, t0=t0)
+    sol = solve(p, t0 + 20 * p.period, y0=y0, t0=t0)
+    assert sol.n_segments == 1 and sol.segments[0].regime is Regime.ROLL
+
+
+@pytest.mark.parametrize("refine", ["newton", "brentq"])
+def test_event_time_matches_closed_form_crossing(refine):
+    # P_r = P_amp sin(w t + psi) with psi known: the crossing time has a formula.
+    # delta = 1e-2 keeps the crossing well-conditioned (slope ~ sqrt(2 delta) P_amp w),
+    # so the time is accurate to roundoff: 1e-12 relative to t leaves a margin
+    p, y0, p_amp = steady_rolling(delta=1e-2)
+    sol = solve(p, 2 * p.period, y0=y0, refine=refine)
+    co = linear_coefficients(p, Regime.ROLL)
+    Z = complex(co.q - p.omega ** 2, co.p * p.omega)
+    # P_r = (I/R^2) y'' = -(I/R^2) w^2 A Im(e^{iwt}/Z) = P_amp sin(w t + psi)
+    psi = math.atan2((-1 / Z).imag, (-1 / Z).real)
+    # |P_r| grows through the threshold where sin(w t + psi) = +-mu_s m g / P_amp
+    # moving outward: phase angles asin(r) and pi + asin(r)
+    phase = math.asin(p.static_limit / p_amp)
+    cands = []
+    for k in range(-1, 3):
+        for ph in (phase, math.pi + phase):
+            t = (ph - psi + 2 * math.pi * k) / p.omega
+            if t > 0:
+                cands.append(t)
+    t_exact = min(cands)
+    assert sol.segments[0].t_end == pytest.approx(t_exact, rel=1e-12)
+
+
+def _slip_case(vc_gap):
+    """A slip+ segment whose s*vc has an interior minimum of vc_gap (relative to its
+    scale) above 0 (vc_gap > 0) or below 0 (< 0).  Found by bisection on theta_dot0."""
+    p = DiskParams.thesis(omega=0.9, mu_s=0.05, F=0.4, c=0.05)
+    x0, xd0 = p.L + 0.02, 0.05
+
+    def min_vc(thd0):
+        cf = ClosedForm(p, Regime.SLIP_POS, 0.0, (x0, xd0, 0.0, thd0))
+        ss = np.linspace(0.05, 12.0, 12001)
+        vc = cf(ss)[1] - p.R * cf(ss)[3]
+        interior = np.flatnonzero((vc[1:-1] < vc[:-2]) & (vc[1:-1] < vc[2:])) + 1
+        assert interior.size, "the design needs an interior local minimum of vc"
+        i = int(interior[0])
+
+        def f(s):
+            st = cf(np.array([s]))
+            return float(st[1, 0] - p.R * st[3, 0])
+        res = minimize_scalar(f, bounds=(ss[i - 1], ss[i + 1]), method="bounded",
+                              options={"xatol": 1e-12})
+        return res.fun, res.x, cf
+    lo, hi = -1.0, 1.0               # theta_dot0: larger -> smaller vc
+    # find theta_dot0 where the interior minimum of vc is exactly 0
+    vlo = min_vc(lo)[0]
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if (min_vc(mid)[0] > 0) == (vlo > 0):
+            lo = mid
+        else:
+            hi = mid
+    thd0 = 0.5 * (lo + hi)
+    scale = abs(xd0) + p.R * abs(thd0)
+    # shift theta_dot0 so that the minimum sits vc_gap * scale away from 0
+    thd = thd0 - vc_gap * scale / p.R
+    m, s_min, cf = min_vc(thd)
+    return p, (x0, xd0, 0.0, thd), m, s_min, scale
+
+
+@pytest.mark.parametrize("gap", [1e-4, 1e-7, 1e-9])
+def test_slip_end_grazing(gap):
+    # interior minimum of vc just above 0: the slip goes on past it
+    p, y0, m, s_min, scale = _slip_case(gap)
+    assert 0 < m < 10 * gap * scale
+    cf = ClosedForm(p, Regime.SLIP_POS, 0.0, y0)
+    sig = find_exit(cf, 2 * s_min, p.static_limit, stats=ScanStats())
+    assert sig is None or sig > s_min
+    # just below 0: the slip must end before the minimum
+    p, y0, m, s_min, scale = _slip_case(-gap)
+    assert -10 * gap * scale < m < 0
+    cf = ClosedForm(p, Regime.SLIP_POS, 0.0, y0)
+    sig = find_exit(cf, 2 * s_min, p.static_limit, stats=ScanStats())
+    assert sig is not None and sig < s_min
+    v, _ = cf.exit_scalar(sig)
+    assert abs(v) <= 1e-12 * scale      # located on vc = 0 to roundoff of the scale
+
+
+def test_slip_never_ends_at_its_own_start():
+    # roll -> slip at the threshold with mu_s == mu_k: vc' = 0 at the start, the slip
+    # grows quadratically; the event function starts at exactly 0 and must not fire
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004, mu_k=0.004)
+    sol = solve(p, 300 * p.period)
+    slips = [s for s in sol.segments if s.regime.is_slip]
+    assert slips
+    assert min(s.duration for s in slips) > 1e-3 * p.period

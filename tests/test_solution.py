@@ -1,0 +1,94 @@
+"""Solution: OdeSolution-like evaluation, the breakpoint rule, derived quantities."""
+
+import json
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams, Regime, Segment, solve
+
+P = DiskParams.thesis(omega=0.815, mu_s=0.004)
+SOL = solve(P, 150 * P.period)
+
+
+def test_shapes():
+    assert SOL(10.0).shape == (4,)
+    assert SOL(np.linspace(0, 100, 7)).shape == (4, 7)
+    assert SOL(np.zeros((3, 5))).shape == (4, 3, 5)
+    assert SOL.contact_velocity(np.linspace(0, 100, 7)).shape == (7,)
+    assert np.ndim(SOL.contact_force(3.0)) == 0
+    assert isinstance(SOL.regime_at(3.0), Regime)
+    assert SOL.regime_at(np.array([3.0, 4.0])).shape == (2,)
+
+
+def test_vectorised_equals_pointwise_and_unsorted_input():
+    rng = np.random.default_rng(3)
+    t = rng.uniform(0, SOL.t_end, 500)
+    vec = SOL(t)
+    for i in (0, 17, 499):
+        assert np.array_equal(vec[:, i], SOL(t[i]))
+    seg = SOL.segments[SOL.segment_index(t[5])]
+    assert np.array_equal(vec[:, 5], seg(t[5]))
+
+
+def test_breakpoint_rule():
+    k = 3
+    tb = SOL.segments[k].t_start           # a switch: segment k-1 ends, k starts
+    assert SOL.segment_index(tb) == k      # right limit by default
+    assert SOL.segment_index(tb, side="left") == k - 1
+    left, right = SOL(tb, side="left"), SOL(tb)
+    # the state is continuous: both closed forms agree at the switch to roundoff
+    assert np.allclose(left, right, rtol=1e-12, atol=1e-14)
+    # the contact force jumps there: slip force on one side, rolling force on the other
+    s_prev, s_next = SOL.segments[k - 1], SOL.segments[k]
+    f_left, f_right = SOL.contact_force(tb, side="left"), SOL.contact_force(tb)
+    for seg, f in ((s_prev, f_left), (s_next, f_right)):
+        if seg.regime.is_slip:
+            assert f == seg.regime.sign * P.kinetic_force
+    assert SOL.regime_at(tb) is s_next.regime and SOL.regime_at(tb, side="left") is s_prev.regime
+    # the ends use the only side there is
+    assert SOL.segment_index(SOL.t0, side="left") == 0
+    assert SOL.segment_index(SOL.t_end) == SOL.n_segments - 1
+
+
+def test_outside_span_raises():
+    for bad in (-1e-9, SOL.t_end * (1 + 1e-12), np.nan):
+        with pytest.raises(ValueError, match="t"):
+            SOL(bad)
+    with pytest.raises(ValueError, match="outside"):
+        SOL.contact_force(np.array([1.0, SOL.t_end + 1]))
+    with pytest.raises(ValueError, match="side"):
+        SOL(1.0, side="middle")
+
+
+def test_derived_quantities():
+    t = np.linspace(0, SOL.t_end, 20001)
+    y = SOL(t)
+    vc = SOL.contact_velocity(t)
+    sgn = SOL.slip_sign(t)
+    assert np.all(vc[sgn == 0] == 0.0)
+    assert np.allclose(vc[sgn != 0], (y[1] - P.R * y[3])[sgn != 0], rtol=0, atol=1e-15)
+    pw = SOL.power(t)
+    # while slipping P = s mu_k m g and P vc = mu_k m g |vc| >= 0
+    assert np.all(pw >= 0) and np.allclose(pw, P.kinetic_force * np.abs(vc), rtol=1e-15, atol=0)
+
+
+def test_structure_and_export():
+    bp = SOL.breakpoints
+    assert bp[0] == 0.0 and bp[-1] == SOL.t_end and np.all(np.diff(bp) > 0)
+    assert len(SOL.switch_times) == SOL.n_segments - 1
+    doc = json.loads(SOL.to_json())
+    assert doc["method"] == "analytic" and len(doc["segments"]) == SOL.n_segments
+    assert doc["segments"][1]["regime"] in ("roll", "slip+", "slip-")
+    assert DiskParams.from_dict(doc["params"]) == P
+    seg = SOL.segments[1]
+    assert isinstance(seg, Segment) and seg.coefficients["regime"] == seg.regime.value
+    assert "segments" in repr(SOL)
+
+
+def test_segment_validates_its_state():
+    seg = SOL.segments[0]
+    with pytest.raises(ValueError, match="y_start"):
+        Segment(seg.regime, 0.0, 1.0, (1.0, 2.0), seg.y_end, seg.end_reason, seg.dense)
+    with pytest.raises(ValueError, match="t_start"):
+        Segment(seg.regime, 2.0, 1.0, seg.y_start, seg.y_end, seg.end_reason, seg.dense)
