@@ -183,9 +183,9 @@ class Solution:
     def _as_times(self, t) -> np.ndarray:
         t_arr = np.asarray(t, dtype=float)
         if t_arr.size:
-            lo, hi = np.nanmin(t_arr), np.nanmax(t_arr)
             if np.isnan(t_arr).any():
                 raise ValueError("t contains NaN")
+            lo, hi = np.min(t_arr), np.max(t_arr)
             if lo < self.t0 or hi > self.t_end:
                 bad = lo if lo < self.t0 else hi
                 raise ValueError(f"t={bad!r} is outside the solution's time span "

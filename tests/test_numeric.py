@@ -428,6 +428,37 @@ def test_mu_s_equal_mu_k():
     assert vc[1] / vc[0] == pytest.approx(4.0, rel=0.02)   # next order term ~ h^3 / h^2 = h
 
 
+@pytest.mark.parametrize("rel", [-1e-13, 0.0, 1e-13])
+def test_mu_s_equal_mu_k_slip_start_with_rounding_slope(rel):
+    # with mu_s == mu_k a slip starts at vc = 0 with vc' = (P_r - mu_k m g)/(m (1-gamma)),
+    # zero up to rounding; a slightly wrong-signed vc' (rel < 0) must not end it at its start
+    p = DiskParams.thesis(omega=0.815, mu_s=0.003)
+    v = -0.02                                         # P_r > 0 and x_dot < 0: |P_r| growing
+    x = p.L + (-p.c * v - p.kinetic_force * (1 + rel) / p.one_minus_gamma) / p.k
+    assert float(rolling_force_rate(p, 0.0, x, v)) > 0
+    seg = integrate_segment(p, "slip+", 0.0, (x, v, 0.0, v / p.R), 30.0)
+    assert seg.duration == pytest.approx(1.08224, rel=1e-4)   # same slip for all three rel
+    assert seg.end_reason is EndReason.STICK
+
+
+@pytest.mark.parametrize("regime, sign, v", [("roll", +1, 0.02), ("roll", -1, -0.02),
+                                              ("slip+", -1, 0.0), ("slip-", +1, 0.0)])
+def test_integrate_segment_never_fires_at_its_start(regime, sign, v):
+    # start states sitting on (or past) the exit threshold: |P_r| = lim (1 + 1e-7) moving
+    # inward for rolling; vc = 0 with vc' of the wrong sign for a slip.  The documented
+    # arming rule: an exit function not strictly before its threshold at the start is only
+    # armed once it has been strictly before it, so the segment cannot end at t_start.
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    rel = 1e-7 if regime == "roll" else 1.0
+    y0 = _boundary_state(p, 0.0, v, sign, rel)
+    seg = integrate_segment(p, regime, 0.0, y0, 5.0)
+    assert seg.t_end > 0.5                                 # far from the start point
+    if regime == "roll":
+        assert float(rolling_force_rate(p, 0.0, y0[0], y0[1])) * sign < 0   # inward
+        t = np.linspace(0.01, seg.t_end, 100)
+        assert np.all(np.abs(pr_of(p, t, seg(t))) < p.static_limit)          # then inside
+
+
 def test_max_segments_guard():
     p = DiskParams.thesis(omega=0.815, mu_s=0.004)
     with pytest.raises(RuntimeError, match=r"max_segments=3.*t="):
