@@ -441,21 +441,26 @@ def test_mu_s_equal_mu_k_slip_start_with_rounding_slope(rel):
     assert seg.end_reason is EndReason.STICK
 
 
-@pytest.mark.parametrize("regime, sign, v", [("roll", +1, 0.02), ("roll", -1, -0.02),
-                                              ("slip+", -1, 0.0), ("slip-", +1, 0.0)])
-def test_integrate_segment_never_fires_at_its_start(regime, sign, v):
+@pytest.mark.parametrize("regime, sign, v, dvc", [
+    ("roll", +1, 0.02, 0.0), ("roll", -1, -0.02, 0.0),
+    ("slip+", -1, 0.0, 0.0), ("slip-", +1, 0.0, 0.0),
+    ("slip+", -1, 0.02, 1e-15), ("slip-", +1, 0.02, -1e-15)])
+def test_integrate_segment_never_fires_at_its_start(regime, sign, v, dvc):
     # start states sitting on (or past) the exit threshold: |P_r| = lim (1 + 1e-7) moving
-    # inward for rolling; vc = 0 with vc' of the wrong sign for a slip.  The documented
-    # arming rule: an exit function not strictly before its threshold at the start is only
-    # armed once it has been strictly before it, so the segment cannot end at t_start.
+    # inward for rolling; vc = 0, or s*vc = 1e-15 (inside VC_REL_TOL), with vc' of the wrong
+    # sign for a slip.  The documented arming rule: an exit function not strictly before
+    # its threshold at the start is armed only once it has been strictly before it, so the
+    # segment cannot end at t_start.
     p = DiskParams.thesis(omega=0.815, mu_s=0.004)
     rel = 1e-7 if regime == "roll" else 1.0
     y0 = _boundary_state(p, 0.0, v, sign, rel)
+    y0 = (y0[0], y0[1], y0[2], (y0[1] - dvc) / p.R)
+    assert abs(vc_of(p, y0) - dvc) < 1e-17
     seg = integrate_segment(p, regime, 0.0, y0, 5.0)
     assert seg.t_end > 0.5                                 # far from the start point
     if regime == "roll":
         assert float(rolling_force_rate(p, 0.0, y0[0], y0[1])) * sign < 0   # inward
-        t = np.linspace(0.01, seg.t_end, 100)
+        t = np.linspace(0.01, seg.t_end, 100)[:-1]          # (it may end at the other side)
         assert np.all(np.abs(pr_of(p, t, seg(t))) < p.static_limit)          # then inside
 
 
