@@ -43,6 +43,7 @@ steps free of crossings.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -157,7 +158,7 @@ class ClosedForm:
         "p", "q", "A", "C", "omega", "hp", "Om", "kappa", "lam_slow", "lam_fast",
         "yc", "u0", "u1", "al0", "al1", "Wr", "Wi", "sphi", "cphi", "dd",
         "a1", "a2", "invd", "om_minus", "om_plus", "theta0", "thetad0", "theta_acc",
-        "x0", "v0", "R", "inv_R", "I_R2", "s", "_env", "_bc", "_sigrep", "_rc",
+        "x0", "v0", "R", "inv_R", "I_R2", "s", "_env", "_bc", "_sigrep", "_rc", "_cs", "_kc",
     )
 
     def __init__(self, params: DiskParams, regime: Regime, t_start: float, y_start,
@@ -208,6 +209,13 @@ class ClosedForm:
         self._env = None
         self._bc = None
         self._sigrep = None
+        if rc.kind == _UNDER and not rc.dd:
+            self._kc = (rc.hp, rc.Om, w, sphi, cphi, yc, self.al0, self.al1, A, self.Wr,
+                        self.Wi, q, p)
+            self._cs = self._core_under
+        else:
+            self._kc = None
+            self._cs = functools.partial(self._core, M=math)
 
     # ------------------------------------------------------------------ evaluation core
     def _core(self, sig, M):
@@ -268,6 +276,21 @@ class ClosedForm:
             yd = -q * al0 * phi1 + al1 * (phi0 - self.p * phi1) + A * w * (Wr * cw - Wi * sw)
         return y, yd, s_abs, c_abs, E
 
+    def _core_under(self, sig, exp=math.exp, cos=math.cos, sin=math.sin):
+        """Scalar fast path of :meth:`_core` for the underdamped particular+homogeneous
+        form (the common case); same arithmetic, fewer lookups."""
+        hp, Om, w, sphi, cphi, yc, al0, al1, A, Wr, Wi, q, p = self._kc
+        E = exp(-hp * sig)
+        x = Om * sig
+        cO, sO = cos(x), sin(x)
+        phi1 = E * (sO / Om)
+        phi0 = E * cO + hp * phi1
+        xw = w * sig
+        cw, sw = cos(xw), sin(xw)
+        y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
+        yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
+        return y, yd, sphi * cw + cphi * sw, cphi * cw - sphi * sw, E
+
     def _theta(self, sig, y, yd):
         if self.s == 0:
             return self.theta0 + (y - (self.x0 - self.params.L)) * self.inv_R, yd * self.inv_R
@@ -304,13 +327,13 @@ class ClosedForm:
     # ------------------------------------------------------------------ scalar fast paths
     def state_scalar(self, sig: float):
         """``(x, x_dot, theta, theta_dot)`` at local time ``sig`` (floats)."""
-        y, yd, _, _, _ = self._core(sig, math)
+        y, yd, _, _, _ = self._cs(sig)
         th, thd = self._theta(sig, y, yd)
         return (y + self.params.L, yd, th, thd)
 
     def derivatives_scalar(self, sig: float):
         """``(y, y', y'', y''', y'''')`` at local time ``sig`` (``y = x - L``)."""
-        y, yd, s_abs, c_abs, _ = self._core(sig, math)
+        y, yd, s_abs, c_abs, _ = self._cs(sig)
         A, p, q, w = self.A, self.p, self.q, self.omega
         ydd = A * s_abs - p * yd - q * y + self.C
         yddd = A * w * c_abs - p * ydd - q * yd
@@ -323,7 +346,7 @@ class ClosedForm:
         Rolling: ``(P_r, dP_r/dt)``, the rolling contact force [N].
         Slip ``s``: ``(s vc, s dvc/dt)``, which is positive during the slip.
         """
-        y, yd, s_abs, c_abs, _ = self._core(sig, math)
+        y, yd, s_abs, c_abs, _ = self._cs(sig)
         A, p, q = self.A, self.p, self.q
         ydd = A * s_abs - p * yd - q * y + self.C
         if self.s == 0:
@@ -336,7 +359,7 @@ class ClosedForm:
 
     def exit3(self, sig: float):
         """Exit quantity with its first and second time derivatives at ``sig``."""
-        y, yd, s_abs, c_abs, _ = self._core(sig, math)
+        y, yd, s_abs, c_abs, _ = self._cs(sig)
         A, p, q, w = self.A, self.p, self.q, self.omega
         ydd = A * s_abs - p * yd - q * y + self.C
         yddd = A * w * c_abs - p * ydd - q * yd
@@ -352,7 +375,7 @@ class ClosedForm:
         """Exit quantity ``f`` and its first two derivatives at ``sig``, with
         rigorous bounds ``M2``, ``M3`` of the second and third derivatives'
         magnitudes on ``[sig, sig + H]`` (one evaluation of the closed form)."""
-        y, yd, s_abs, c_abs, E = self._core(sig, math)
+        y, yd, s_abs, c_abs, E = self._cs(sig)
         A, p, q, w = self.A, self.p, self.q, self.omega
         ydd = A * s_abs - p * yd - q * y + self.C
         yddd = A * w * c_abs - p * ydd - q * yd

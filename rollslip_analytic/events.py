@@ -107,9 +107,9 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
     ``f + d1 h + (d2/2 +/- M3 w/6) h^2``.
     """
     safe = _first_root(f, d1, 0.5 * M2)
-    sure = _first_root(f, d1, -0.5 * M2)
     if safe >= H:
-        return H, (sure if sure <= H else math.inf)
+        return H, math.inf            # proven free on the whole window: no crossing in it
+    sure = _first_root(f, d1, -0.5 * M2)
     w = H
     for _ in range(3):
         c3 = M3 * w / 6.0

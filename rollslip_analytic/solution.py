@@ -95,6 +95,14 @@ class Segment:
             raise ValueError(f"segment times must satisfy t_start <= t_end, got "
                              f"t_start={self.t_start!r}, t_end={self.t_end!r}")
 
+    @classmethod
+    def _trusted(cls, regime, t_start, t_end, y_start, y_end, end_reason, dense) -> "Segment":
+        """Construct without validation (for the solvers, which pass checked floats)."""
+        seg = object.__new__(cls)
+        seg.__dict__.update(regime=regime, t_start=t_start, t_end=t_end, y_start=y_start,
+                            y_end=y_end, end_reason=end_reason, dense=dense)
+        return seg
+
     @property
     def duration(self) -> float:
         return self.t_end - self.t_start

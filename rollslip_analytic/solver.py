@@ -162,7 +162,7 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     new = None
     if reason is None:
         new, reason = next_regime(params, regime, t_end, y_end)
-    return Segment(regime, t_start, t_end, y_start, y_end, reason, cf), new
+    return Segment._trusted(regime, t_start, t_end, y_start, y_end, reason, cf), new
 
 
 # ---------------------------------------------------------------------- the run
