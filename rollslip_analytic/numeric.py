@@ -1,8 +1,10 @@
 """Independent numerical cross-check: event-driven ODE integration with scipy.
 
 This module integrates the dimensional equations of motion of MODEL.md section 3
-with :func:`scipy.integrate.solve_ivp`, one call per regime segment, and switches
-regimes with its own implementation of the rules of MODEL.md section 6.  It is
+with :func:`scipy.integrate.solve_ivp`, one call per regime segment (segments
+longer than :data:`CHUNK_PERIODS` periods take several calls when grazing
+detection is on), and switches regimes with its own implementation of the rules
+of MODEL.md section 6.  It is
 deliberately independent of the closed-form solver of the package: it imports
 only :mod:`~rollslip_analytic.params`, :mod:`~rollslip_analytic.regimes` and
 :mod:`~rollslip_analytic.solution`.
@@ -48,17 +50,19 @@ armed sign change ``h < 0 -> h >= 0`` on this refined grid is then located with
 (or there was none), the segment is truncated there and counted as a hidden
 crossing.
 
-**Guarantee** (with ``detect_grazing=True``): the segment ends at the first
-crossing of an exit threshold, as represented by the dense output, provided
-every overshoot before it is *grid-bracketed*, i.e. its maximum lies strictly
-inside a grid sub-interval whose two end points have derivatives of opposite
-sign (+ then -), or the overshoot contains a grid point.  What can be missed:
-an overshoot whose rise and fall both lie in one sub-interval (two sign changes
-of the derivative between two grid points), i.e. an oscillation of the
-derivative faster than about ``1/SUBSTEPS_PER_PERIOD`` of the fastest natural or
-forcing period.  Accuracy is that of the dense output (about ``rtol`` relative):
-an overshoot smaller than the integration error cannot be resolved by any
-event logic, and its detection is then a coin toss.
+**Guarantee** (with ``detect_grazing=True``).  Let ``h`` be evaluated on the dense
+output.  Every armed upward crossing of 0 by ``h`` is found (and the segment
+ends at the first one) if its overshoot (the stretch where ``h >= 0``) either
+contains a grid point, or has its maximum bracketed by the *only* sign change
+(+ to -) of the derivative between two consecutive grid points.  The size of
+the overshoot does not matter, down to the accuracy of the dense output (about
+``rtol`` relative to the state), which is the only meaning an overshoot can
+have.  What can be missed: an overshoot lying entirely between two grid points
+whose derivatives have the same sign (rise and fall in one sub-interval), or
+whose sub-interval holds three or more derivative sign changes.  With grid
+spacing at most ``1/SUBSTEPS_PER_PERIOD`` of the shortest forcing or natural
+period that requires a derivative oscillating ~8 times faster than any
+time scale of the model.  For slips the same applies to minima of ``s vc``.
 
 With ``detect_grazing=False`` only the step-end sign changes of ``solve_ivp``
 are used: a naive event loop, kept for benchmarks and for demonstrating that
@@ -733,7 +737,11 @@ def integrate_segment(params: DiskParams, regime, t_start: float, y_start, t_max
     params : DiskParams
     regime : Regime or str
         ``"roll"``, ``"slip+"`` or ``"slip-"``.  The start state is used as
-        given (a rolling start with ``vc != 0`` keeps its ``vc`` constant).
+        given: a rolling start with ``vc != 0`` keeps its ``vc`` constant, and
+        an inconsistent start (``|P_r| > mu_s m g`` for rolling, ``vc``
+        moving against ``s`` for a slip) is integrated as such, its exit
+        function staying unarmed until it has been strictly before its
+        threshold.
     t_start : float
     y_start : sequence of 4 floats
         ``(x, x_dot, theta, theta_dot)`` at ``t_start``.
@@ -744,7 +752,10 @@ def integrate_segment(params: DiskParams, regime, t_start: float, y_start, t_max
     rtol : float
         Relative tolerance (scipy raises it to ``100 eps`` if lower).
     atol : float, array of 4 floats or None
-        Absolute tolerance; ``None`` means :func:`default_atol` of ``y_start``.
+        Absolute tolerance; ``None`` means :func:`default_atol` of ``y_start``
+        (which differs from the one ``solve_ode`` derives from its ``y0``: pass
+        ``atol`` explicitly to reproduce a segment of a ``solve_ode`` run, e.g.
+        ``sol.stats["atol"]``).
     detect_grazing : bool
         Look for hidden crossings inside steps (module docstring).
     max_step : float or None

@@ -307,6 +307,17 @@ def test_solution_shape_and_stats(thesis_run):
     assert sol(sol.t_end).shape == (4,)
 
 
+def test_integrate_segment_reproduces_solve_ode_segments(thesis_run):
+    # the segment-by-segment comparison entry point: same inputs, same segment
+    p, sol = thesis_run
+    atol = np.array(sol.stats["atol"])
+    for seg in sol.segments[:6]:
+        again = integrate_segment(p, seg.regime, seg.t_start, seg.y_start, sol.t_end,
+                                  rtol=sol.stats["rtol"], atol=atol)
+        assert again.end_reason is seg.end_reason
+        assert again.t_end == seg.t_end and again.y_end == seg.y_end   # deterministic
+
+
 def test_other_method_runs_and_agrees():
     # RK45 must reach the same first slip onset (the same physics, another integrator)
     p = DiskParams.thesis(omega=0.815, mu_s=0.004)
