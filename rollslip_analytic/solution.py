@@ -213,18 +213,29 @@ class Solution:
         return int(idx) if t_arr.ndim == 0 else idx
 
     def _grouped(self, t, side, func, rows):
-        """Apply ``func(segment, t_sub) -> (rows, n)`` per segment, vectorised."""
+        """Apply ``func(segment, t_sub) -> (rows, n)`` per segment, vectorised.
+
+        Times are sorted by segment once (no sort at all when they already are),
+        so each segment is evaluated on one contiguous slice."""
         t_arr = self._as_times(t)
         flat = np.atleast_1d(t_arr).ravel()
         idx = np.atleast_1d(self.segment_index(flat, side=side))
         out = np.empty((rows, flat.size), dtype=float)
         if flat.size:
-            order = np.argsort(idx, kind="stable")
-            sorted_idx = idx[order]
-            cuts = np.flatnonzero(np.diff(sorted_idx)) + 1
-            for chunk in np.split(order, cuts):
-                seg = self.segments[idx[chunk[0]]]
-                out[:, chunk] = func(seg, flat[chunk])
+            ordered = bool(np.all(idx[1:] >= idx[:-1]))
+            if ordered:
+                ts, si = flat, idx
+            else:
+                order = np.argsort(idx, kind="stable")
+                ts, si = flat[order], idx[order]
+            cuts = np.flatnonzero(si[1:] != si[:-1]) + 1
+            bounds = np.concatenate(([0], cuts, [si.size]))
+            res = out if ordered else np.empty_like(out)
+            segs = self.segments
+            for a, b in zip(bounds[:-1].tolist(), bounds[1:].tolist()):
+                res[:, a:b] = func(segs[si[a]], ts[a:b])
+            if not ordered:
+                out[:, order] = res
         if t_arr.ndim == 0:
             return out[:, 0]
         return out.reshape((rows,) + t_arr.shape)
