@@ -1,0 +1,94 @@
+"""Wall time of the thesis's full frequency sweep with 1 and 2 worker processes.
+
+Usage::
+
+    python benchmarks/bench_sweep.py [--quick] [--workers 1 2] [--json PATH]
+
+The sweep is the thesis's: mu_s = 0.004, 0.006, 0.008, 0.01, 10 times 201
+frequencies from 0.78 to 0.86 rad/s, each point a 1400-period run from rest
+with the metrics averaged over periods 1000 to 1400 (1005 points).  ``--quick``
+uses 21 frequencies instead (105 points).  Each worker count runs the whole
+sweep once through a ``ProcessPoolExecutor(max_workers=N)`` (pool start-up
+included, no store), and the results of every run are checked to be identical.
+The table reports points, wall time, points per second and the speedup over
+the first worker count; the JSON goes to ``benchmarks/out/bench_sweep.json``
+by default.  The issue's target is under 60 s on 2 cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import json
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+
+from rollslip_analytic import DiskParams
+from rollslip_analytic.analysis import METRIC_NAMES, THESIS_MU_S, sweep
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -> dict:
+    base = DiskParams.thesis()
+    omegas = np.linspace(0.78, 0.86, n_omega)
+    rows, reference = [], None
+    for n in worker_counts:
+        t0 = time.perf_counter()
+        with cf.ProcessPoolExecutor(max_workers=n) as ex:
+            result = sweep(base, omegas, THESIS_MU_S, periods=periods, discard=discard,
+                           executor=ex, progress=False)
+        wall = time.perf_counter() - t0
+        if reference is None:
+            reference = result
+        identical = all(np.array_equal(result.metric(k), reference.metric(k), equal_nan=True)
+                        for k in METRIC_NAMES)
+        points = result.stats["n_points"]
+        rows.append({"workers": n, "points": points, "wall_s": wall, "points_per_s": points / wall,
+                     "worker_cpu_s": result.stats["cpu_time"], "errors": len(result.errors),
+                     "identical_to_first": identical})
+    for row in rows:
+        row["speedup"] = rows[0]["wall_s"] / row["wall_s"]
+    return {"benchmark": "bench_sweep", "n_omega": n_omega, "mu_s": list(THESIS_MU_S),
+            "omega_range": [0.78, 0.86], "periods": periods, "discard": discard,
+            "python": sys.version.split()[0], "numpy": np.__version__,
+            "machine": platform.machine(), "cpu_count": os.cpu_count(),
+            "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
+            "rows": rows}
+
+
+def table(doc: dict) -> str:
+    head = f"{'workers':>7} {'points':>7} {'wall [s]':>9} {'points/s':>9} {'speedup':>8} {'same':>5}"
+    lines = [f"thesis sweep: {len(doc['mu_s'])} mu_s x {doc['n_omega']} omegas, "
+             f"{doc['periods']} periods each ({doc['cpu_count']} CPUs, "
+             f"load {doc['load_avg_1min']:.2f} before the last run)", head, "-" * len(head)]
+    for r in doc["rows"]:
+        lines.append(f"{r['workers']:>7d} {r['points']:>7d} {r['wall_s']:>9.2f} "
+                     f"{r['points_per_s']:>9.1f} {r['speedup']:>8.2f} "
+                     f"{'yes' if r['identical_to_first'] else 'NO':>5}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="21 frequencies instead of 201")
+    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2],
+                    help="worker counts to time (default 1 2)")
+    ap.add_argument("--json", metavar="PATH", default=os.path.join(HERE, "out", "bench_sweep.json"),
+                    help="where to write the JSON (default benchmarks/out/bench_sweep.json)")
+    args = ap.parse_args(argv)
+    doc = run(21 if args.quick else 201, args.workers)
+    print(table(doc))
+    os.makedirs(os.path.dirname(os.path.abspath(args.json)), exist_ok=True)
+    with open(args.json, "w") as fh:
+        json.dump(doc, fh, indent=1)
+    print(f"wrote {args.json}")
+    return 0 if all(r["identical_to_first"] and not r["errors"] for r in doc["rows"]) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,389 @@
+"""Steady-state metrics (known answers, convergence, energy balance), sweeps, and the
+thesis's conclusions (Chapter 3) on a coarse grid.
+
+Runtime: about 10-20 s on 2 cores (the coarse thesis sweep is ~75 full 1400-period runs).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams, Regime, solve
+from rollslip_analytic.analysis import (METRIC_NAMES, THESIS_MU_S, SteadyStateMetrics, SweepResult,
+                                        steady_state_metrics, sweep, sweep_point)
+from rollslip_analytic.figures import slip_cap
+
+SQRT2 = math.sqrt(2.0)
+
+
+def _run(params, periods=1400):
+    return solve(params, periods * params.period)
+
+
+def _rolling_amplitude(p):
+    """Steady amplitude of m_eff y'' + c y' + k y = F sin(omega t)."""
+    return p.F / math.hypot(p.k - p.m_eff * p.omega ** 2, p.c * p.omega)
+
+
+def _slip_amplitude(p):
+    """Steady amplitude of m y'' + c y' + k y = F sin(omega t) (frictionless slip)."""
+    return p.F / math.hypot(p.k - p.m * p.omega ** 2, p.c * p.omega)
+
+
+# ====================================================================== known answers
+@pytest.mark.parametrize("omega", [0.7, 0.8165, 0.83, 1.0])
+def test_pure_rolling_rms_is_linear_amplitude_over_sqrt2(omega):
+    # mu_s = 100 can never slip; c = 0.3 decays the transient as exp(-c t / (2 m_eff)) =
+    # exp(-0.1 t), i.e. by exp(-600) or more before period 1000, so the window holds a pure
+    # sinusoid and its RMS over a whole number of periods is exactly X / sqrt(2).
+    p = DiskParams.thesis(omega=omega, mu_s=100.0, c=0.3)
+    sol = _run(p)
+    assert sol.n_segments == 1 and sol.segments[0].regime is Regime.ROLL
+    m = steady_state_metrics(sol)
+    # 1e-12: the closed form and the window ends carry ~1e-16 relative rounding; the
+    # quadrature nodes sit at absolute times ~1e4 s whose ulp (2e-12 s) shifts the samples,
+    # a ~1e-14 relative effect on the mean of a smooth integrand.
+    assert m.rms_displacement == pytest.approx(_rolling_amplitude(p) / SQRT2, rel=1e-12)
+    assert m.slip_fraction == 0.0
+    assert m.slips_per_period == 0.0
+    assert m.rms_slip_velocity == 0.0
+    assert m.rms_power == 0.0 and m.mean_power == 0.0
+    # theta = theta0 + (x - x0)/R while rolling and x is periodic: the drift is rounding,
+    # |x(t1) - x(t0)| / R / (t1 - t0) with |x| ~ 1 m, i.e. ~1e-16 / 3000 s.
+    assert abs(m.theta_drift) < 1e-15
+
+
+@pytest.mark.parametrize("omega", [0.7, 0.9, 1.3])
+def test_frictionless_slip_known_answers(omega):
+    # mu_s = mu_k = 0: no friction, so theta' stays 0 and vc = x'; rolling is never possible
+    # (|P_r| > 0 = mu_s m g) and every zero of x' is a reversal, two per period.  x is the
+    # linear oscillator m y'' + c y' + k y = F sin, settled (c = 0.05: exp(-0.025 t), t > 4800 s).
+    p = DiskParams.thesis(omega=omega, mu_s=0.0, mu_k=0.0, c=0.05)
+    m = steady_state_metrics(_run(p))
+    X = _slip_amplitude(p)
+    # 1e-11: ~2800 events located to a few ulps of t ~ 1e4 s each (~1e-12 s) and the node
+    # rounding above; observed deviations are ~1e-13.
+    assert m.rms_displacement == pytest.approx(X / SQRT2, rel=1e-11)
+    assert m.rms_slip_velocity == pytest.approx(omega * X / SQRT2, rel=1e-11)
+    assert m.slip_fraction == 1.0
+    # two reversals per period; the count over 400 periods is exact, the window length in
+    # periods carries the rounding of (1400 - 1000) T.
+    assert m.slips_per_period == pytest.approx(2.0, rel=1e-12)
+    assert m.rms_power == 0.0 and m.mean_power == 0.0
+    assert abs(m.theta_drift) < 1e-14    # theta' = 0 up to rounding of the slip updates
+
+
+def _energy_balance(sol, a, b, per_period=4000):
+    """Mean contact power from the energy balance, by fine trapezoid integration of the
+    input and damper powers (an independent route to mean_power):
+    <P vc> = <F sin(omega t) x'> - <c x'^2> - (E(b) - E(a)) / (b - a)."""
+    p = sol.params
+    n = int((b - a) / p.period * per_period) + 1
+    t = np.union1d(np.linspace(a, b, n), sol.breakpoints[(sol.breakpoints > a) & (sol.breakpoints < b)])
+    x, xd, th, thd = sol(t)
+    f = p.F * np.sin(p.omega * t) * xd - p.c * xd ** 2
+    work = np.trapezoid(f, t) if hasattr(np, "trapezoid") else np.trapz(f, t)
+
+    def energy(y):
+        return 0.5 * p.m * y[1] ** 2 + 0.5 * p.I * y[3] ** 2 + 0.5 * p.k * (y[0] - p.L) ** 2
+
+    ya, yb = sol(a), sol(b)
+    return (work - (energy(yb) - energy(ya))) / (b - a), (x, xd, th, thd, t)
+
+
+@pytest.mark.parametrize("omega,mu_s", [(0.815, 0.004), (0.815, 0.01), (0.82, 0.006)])
+def test_mean_power_matches_energy_balance_and_sampling(omega, mu_s):
+    p = DiskParams.thesis(omega=omega, mu_s=mu_s)
+    sol = _run(p)
+    m = steady_state_metrics(sol)
+    assert m.mean_power > 0 and m.slip_fraction > 0
+    balance, (x, xd, th, thd, t) = _energy_balance(sol, m.t_start, m.t_end)
+    # The trapezoid rule with 4000 points per period has relative error ~(2 pi/4000)^2/12
+    # ~ 2e-7 of the input power (~1e-4 W here), and the mean contact power is of the same
+    # order: 1e-5 relative leaves a factor ~50 of margin.
+    assert m.mean_power == pytest.approx(balance, rel=1e-5)
+    # RMS of x - L and of vc by the same fine sampling; vc has kinks at slip ends, the
+    # grid includes every breakpoint, so the same 1e-5 holds.
+    trap = np.trapezoid if hasattr(np, "trapezoid") else np.trapz
+    span = m.t_end - m.t_start
+    rms_x = math.sqrt(trap((x - p.L) ** 2, t) / span)
+    vc = sol.contact_velocity(t)
+    rms_vc = math.sqrt(trap(vc ** 2, t) / span)
+    assert m.rms_displacement == pytest.approx(rms_x, rel=1e-5)
+    assert m.rms_slip_velocity == pytest.approx(rms_vc, rel=1e-5)
+    # P vc = mu_k m g |vc| while slipping: RMS power is exactly mu_k m g times RMS vc.
+    assert m.rms_power == pytest.approx(p.kinetic_force * m.rms_slip_velocity, rel=1e-13)
+
+
+@pytest.mark.parametrize("omega,mu_s", [(0.815, 0.004), (0.815, 0.01), (0.8165, 10.0)])
+def test_quadrature_is_converged(omega, mu_s):
+    sol = _run(DiskParams.thesis(omega=omega, mu_s=mu_s))
+    ref = steady_state_metrics(sol)
+    for kwargs in ({"nodes": 24}, {"max_piece": 0.0625}, {"nodes": 24, "max_piece": 0.0625}):
+        alt = steady_state_metrics(sol, **kwargs)
+        for name in ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power"):
+            a, b = getattr(ref, name), getattr(alt, name)
+            # the brief's convergence criterion: doubling the nodes (or halving the pieces)
+            # changes nothing beyond 1e-10 relative; observed ~1e-13, node-rounding noise.
+            assert abs(a - b) <= 1e-10 * abs(a), (name, kwargs, a, b)
+        # the exact (non-quadrature) metrics do not depend on the rule at all
+        assert alt.slip_fraction == ref.slip_fraction
+        assert alt.slips_per_period == ref.slips_per_period
+        assert alt.theta_drift == ref.theta_drift
+
+
+def test_periodic_roll_slip_counts_one_slip_per_period():
+    # omega = 0.815, mu_s = 0.004 settles on a periodic orbit with one slip- per forcing
+    # period (no slip+: the orbit is offset by the kinetic friction; the numerical ODE
+    # cross-check gives the same segment counts).
+    sol = _run(DiskParams.thesis(omega=0.815, mu_s=0.004))
+    m = steady_state_metrics(sol)
+    assert m.slips_per_period == pytest.approx(1.0, rel=1e-12)   # rounding of 400 T / T
+    in_window = [s for s in sol.segments if s.regime.is_slip and m.t_start <= s.t_start < m.t_end]
+    dur = sum(min(s.t_end, m.t_end) - max(s.t_start, m.t_start) for s in sol.segments
+              if s.regime.is_slip and s.t_end > m.t_start)
+    assert len(in_window) == 400
+    assert m.slip_fraction == pytest.approx(dur / (m.t_end - m.t_start), rel=1e-14)
+    th0, th1 = sol(np.array([m.t_start, m.t_end]))[2]
+    assert m.theta_drift == pytest.approx((th1 - th0) / (m.t_end - m.t_start), rel=1e-14)
+
+
+def test_window_arguments():
+    p = DiskParams.thesis(omega=0.815, mu_s=0.01)
+    sol = _run(p)
+    default = steady_state_metrics(sol)
+    assert default.t_start == 1000 * p.period and default.t_end == sol.t_end
+    explicit = steady_state_metrics(sol, 1000 * p.period, 1400 * p.period)
+    assert explicit == default
+    # periods= and mixed explicit / default ends
+    later = steady_state_metrics(sol, periods=(1200, 1400))
+    assert later.t_start == 1200 * p.period
+    mixed = steady_state_metrics(sol, t_start=1200 * p.period)
+    assert mixed == later
+    assert isinstance(default, SteadyStateMetrics)
+    assert set(default.to_dict()) == set(METRIC_NAMES)
+    with pytest.raises(ValueError, match="outside"):
+        steady_state_metrics(sol, periods=(1000, 1500))
+    with pytest.raises(ValueError, match="t_start < t_end"):
+        steady_state_metrics(sol, 5000.0, 4000.0)
+    with pytest.raises(ValueError, match="nodes"):
+        steady_state_metrics(sol, nodes=0)
+    with pytest.raises(ValueError, match="max_piece"):
+        steady_state_metrics(sol, max_piece=0.0)
+    with pytest.raises(dataclass_frozen_error()):
+        default.rms_power = 1.0
+
+
+def dataclass_frozen_error():
+    import dataclasses
+    return dataclasses.FrozenInstanceError
+
+
+def test_unforced_omega_zero_needs_explicit_window():
+    p = DiskParams.thesis(omega=0.0, mu_s=0.01)
+    sol = solve(p, 100.0, y0=(1.05, 0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="omega = 0"):
+        steady_state_metrics(sol)
+    m = steady_state_metrics(sol, 0.0, 100.0)
+    assert math.isnan(m.slips_per_period) and m.rms_displacement > 0
+
+
+# ====================================================================== the thesis's conclusions
+FID_OMEGAS = np.round(np.arange(0.800, 0.8351, 0.0025), 6)     # 15 points across resonance
+
+
+@pytest.fixture(scope="module")
+def thesis_grid():
+    with cf.ProcessPoolExecutor(max_workers=2) as ex:
+        return sweep(DiskParams.thesis(), FID_OMEGAS, THESIS_MU_S, executor=ex, progress=False)
+
+
+def test_sweep_result_shape_and_metadata(thesis_grid):
+    r = thesis_grid
+    assert r.shape == (5, len(FID_OMEGAS))
+    for name in METRIC_NAMES:
+        arr = r.metric(name)
+        assert arr.shape == r.shape and np.isfinite(arr).all()
+        assert not arr.flags.writeable
+    assert r.periods == 1400 and r.discard == 1000 and not r.errors
+    assert r.stats["n_computed"] == r.stats["n_points"] == 5 * len(FID_OMEGAS)
+    # a grid point equals a direct computation
+    i, j = 3, 6
+    direct = steady_state_metrics(_run(r.point_params(i, j))).to_dict()
+    assert {k: r.metric(k)[i, j] for k in METRIC_NAMES} == direct
+
+
+def test_mu_s_10_never_slips_and_is_the_linear_rolling_response(thesis_grid):
+    r = thesis_grid
+    i = list(r.mu_s_values).index(10.0)
+    assert (r.slip_fraction[i] == 0).all() and (r.rms_power[i] == 0).all()
+    expected = np.array([_rolling_amplitude(r.point_params(i, j)) / SQRT2
+                         for j in range(len(r.omegas))])
+    # Not exactly X/sqrt(2): at the thesis's c = 0.003 the transient from rest has decayed by
+    # exp(-c t/(2 m_eff)) ~ exp(-7.6) ~ 5e-4 at period 1000, and its beat with the forced
+    # response moves the RMS by about that fraction of the (comparable) transient amplitude.
+    np.testing.assert_allclose(r.rms_displacement[i], expected, rtol=5e-3)
+
+
+def test_lower_mu_s_caps_the_resonance_peak(thesis_grid):
+    r = thesis_grid
+    peaks = r.rms_displacement.max(axis=1)          # rows in THESIS_MU_S order (ascending)
+    assert np.all(np.diff(peaks) > 0), peaks
+    for i, mu in enumerate(r.mu_s_values):
+        if mu >= 1.0:
+            continue
+        j = int(np.argmax(r.rms_displacement[i]))
+        cap = float(slip_cap(r.point_params(i, j), r.omegas[j]))
+        # The cap mu_s g (m R^2/I)/omega^2/sqrt(2) bounds a *harmonic* rolling orbit; the
+        # capped orbit is not harmonic (it slips, and one-sided slips offset its mean), and the
+        # grid samples the plateau.  Observed ratios are 0.96-1.01; 10% still rejects every
+        # plausible mistake: no cap (4x higher), a missing sqrt(2) (41%), mu_k instead of mu_s
+        # (>= 33%), I/(mR^2) instead of mR^2/I (4x).
+        assert r.rms_displacement[i, j] == pytest.approx(cap, rel=0.10), (mu, r.omegas[j])
+        # ... and the plateau is flat: the capped curve stays within 10% of its peak wherever
+        # that mu_s slips.
+        slipping = r.slip_fraction[i] > 0
+        assert slipping.sum() >= 2
+        assert r.rms_displacement[i][slipping].min() >= 0.85 * r.rms_displacement[i, j]
+
+
+def test_slipping_band_widens_as_mu_s_falls(thesis_grid):
+    r = thesis_grid
+    finite = [i for i, mu in enumerate(r.mu_s_values) if mu < 1.0]   # ascending mu_s
+    widths, counts = [], []
+    for i in finite:
+        w = r.omegas[r.slip_fraction[i] > 0]
+        assert w.size, r.mu_s_values[i]
+        widths.append(w.max() - w.min())
+        counts.append(w.size)
+    # non-increasing with mu_s on the grid (0.0025 rad/s resolution), strictly over the range
+    assert all(a >= b for a, b in zip(widths, widths[1:])), widths
+    assert all(a >= b for a, b in zip(counts, counts[1:])), counts
+    assert widths[0] > widths[-1] and counts[0] > counts[-1]
+    # the bands are nested: a frequency that slips at some mu_s slips at every lower one
+    for lo, hi in zip(finite, finite[1:]):
+        assert np.all((r.slip_fraction[hi] > 0) <= (r.slip_fraction[lo] > 0))
+
+
+def test_lower_mu_s_lowers_slip_velocity_and_power(thesis_grid):
+    # Figs. 3-5 and 3-6: the slip velocity and the contact power near resonance fall with mu_s.
+    r = thesis_grid
+    finite = [i for i, mu in enumerate(r.mu_s_values) if mu < 1.0]
+    vmax = [r.rms_slip_velocity[i].max() for i in finite]
+    pmax = [r.rms_power[i].max() for i in finite]
+    assert np.all(np.diff(vmax) > 0), vmax
+    assert np.all(np.diff(pmax) > 0), pmax
+
+
+def test_thesis_time_series_cases():
+    # Fig. 3-1: omega = 0.83 rolls for all 1400 periods; Fig. 3-2: 0.815 roll-slips.
+    roll = _run(DiskParams.thesis(omega=0.83, mu_s=0.01))
+    assert roll.n_segments == 1 and roll.segments[0].regime is Regime.ROLL
+    m_roll = steady_state_metrics(roll)
+    assert m_roll.slip_fraction == 0.0 and m_roll.rms_slip_velocity == 0.0
+    rs = _run(DiskParams.thesis(omega=0.815, mu_s=0.01))
+    m_rs = steady_state_metrics(rs)
+    assert 0 < m_rs.slip_fraction < 0.5 and m_rs.slips_per_period > 0
+    assert m_rs.rms_slip_velocity > 0 and m_rs.mean_power > 0
+    # erratum 7: the text's 0.8315 rad/s would roll
+    assert _run(DiskParams.thesis(omega=0.8315, mu_s=0.01)).n_segments == 1
+
+
+# ====================================================================== sweep mechanics
+def test_sweep_serial_equals_pool_and_point_function():
+    base = DiskParams.thesis()
+    omegas, mus = [0.81, 0.8165, 0.83], [0.004, 10.0]
+    serial = sweep(base, omegas, mus, executor="serial")
+    also_serial = sweep(base, omegas, mus, executor=False)
+    with cf.ThreadPoolExecutor(2) as ex:
+        threaded = sweep(base, omegas, mus, executor=ex)
+    pooled = sweep(base, omegas, mus)               # default process pool
+    for other in (also_serial, threaded, pooled):
+        for name in METRIC_NAMES:
+            np.testing.assert_array_equal(other.metric(name), serial.metric(name))
+    point = sweep_point(base.to_dict(), 0.8165, 0.004, 1400, 1000)
+    assert point == {k: serial.metric(k)[0, 1] for k in METRIC_NAMES}
+    assert serial.stats["executor"] == "serial" and pooled.stats["executor"].startswith("Process")
+
+
+def test_sweep_duplicates_and_short_runs():
+    base = DiskParams.thesis()
+    r = sweep(base, [0.82, 0.82, 0.83], [0.01], periods=60, discard=20, executor="serial")
+    assert r.stats["n_points"] == 2
+    np.testing.assert_array_equal(r.rms_displacement[0, 0], r.rms_displacement[0, 1])
+    p = base.replace(omega=0.83, mu_s=0.01)
+    direct = steady_state_metrics(solve(p, 60 * p.period), periods=(20, 60))
+    assert r.rms_displacement[0, 2] == direct.rms_displacement
+
+
+def test_sweep_argument_errors():
+    base = DiskParams.thesis()
+    with pytest.raises(ValueError, match="discard"):
+        sweep(base, [0.8], [0.01], periods=100, discard=100)
+    with pytest.raises(ValueError, match="integers"):
+        sweep(base, [0.8], [0.01], periods=100.5, discard=10)
+    with pytest.raises(TypeError, match="DiskParams"):
+        sweep(base.to_dict(), [0.8], [0.01])
+    with pytest.raises(ValueError, match="empty"):
+        sweep(base, [], [0.01])
+    with pytest.raises(ValueError, match="finite"):
+        sweep(base, [0.8, float("nan")], [0.01])
+    with pytest.raises(TypeError, match="executor"):
+        sweep(base, [0.8], [0.01], executor="threads")
+
+
+def test_invalid_points_are_recorded_not_raised():
+    base = DiskParams.thesis()
+    r = sweep(base, [0.0, 0.83], [0.001, 0.01], periods=40, discard=10, executor="serial")
+    # mu_s = 0.001 < mu_k = 0.003 fails in DiskParams; omega = 0 has no forcing period
+    assert set(r.errors) == {(0, 0), (0, 1), (1, 0)}
+    assert "mu_s must be >= mu_k" in r.errors[(0, 1)]
+    assert r.errors[(1, 0)].startswith("ValueError")
+    for name in METRIC_NAMES:
+        arr = r.metric(name)
+        assert np.isnan(arr[0]).all() and np.isnan(arr[1, 0]) and np.isfinite(arr[1, 1])
+    assert r.stats["n_errors"] == 3
+
+
+def test_progress_bar_falls_back_silently(monkeypatch, capsys):
+    import sys
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    monkeypatch.setitem(sys.modules, "tqdm.auto", None)
+    r = sweep(DiskParams.thesis(), [0.83], [10.0], periods=20, discard=10, executor="serial",
+              progress=True)
+    assert np.isfinite(r.rms_displacement).all()
+    assert capsys.readouterr().err == ""
+
+
+def test_sweep_result_csv_round_trip(tmp_path):
+    base = DiskParams.thesis()
+    r = sweep(base, [0.815, 0.83], [0.001, 0.01], periods=60, discard=20, executor="serial")
+    path = r.to_csv(tmp_path / "grid.csv")
+    back = SweepResult.from_csv(path)
+    np.testing.assert_array_equal(back.omegas, r.omegas)
+    np.testing.assert_array_equal(back.mu_s_values, r.mu_s_values)
+    for name in METRIC_NAMES:
+        # bit-exact (floats are written with repr), NaN where the points failed
+        np.testing.assert_array_equal(back.metric(name), r.metric(name))
+    assert dict(back.errors) == dict(r.errors)
+    assert (back.periods, back.discard) == (60, 20)
+    for f in ("m", "R", "k", "c", "L", "F", "mu_k", "I", "g"):
+        assert getattr(back.base_params, f) == getattr(base, f)
+    assert back.point_params(1, 0) == base.replace(omega=0.815, mu_s=0.01)
+
+
+def test_dask_distributed_executor():
+    distributed = pytest.importorskip("dask.distributed")
+    base = DiskParams.thesis()
+    omegas, mus = [0.81, 0.83], [0.004, 0.01]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        r = sweep(base, omegas, mus, executor=client.get_executor())
+    ref = sweep(base, omegas, mus, executor="serial")
+    for name in METRIC_NAMES:
+        np.testing.assert_array_equal(r.metric(name), ref.metric(name))
