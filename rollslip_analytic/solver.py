@@ -94,11 +94,17 @@ def _tie_decision(P: float, dP: float) -> Regime:
     return Regime.ROLL
 
 
+def _vc_is_zero(params: DiskParams, y) -> bool:
+    """``vc0 = x' - R theta'`` is zero to within 4 ulps of its terms."""
+    xd, thd = y[1], y[3]
+    return abs(xd - params.R * thd) <= 4.0 * _EPS * max(abs(xd), abs(params.R * thd))
+
+
 def initial_regime(params: DiskParams, t: float, y) -> Regime:
     """The regime a run starting at state ``y`` and time ``t`` begins in."""
     x, xd, th, thd = y
     vc = xd - params.R * thd
-    if abs(vc) > 4.0 * _EPS * max(abs(xd), abs(params.R * thd)):
+    if not _vc_is_zero(params, y):
         return Regime.slip(1 if vc > 0.0 else -1)
     P, dP = _rolling_force_and_rate(params, t, x, xd)
     thr = params.static_limit
@@ -223,6 +229,10 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     stats = ScanStats()
     regime = initial_regime(params, t0f, y)
     vc_start = None
+    if regime.is_slip and _vc_is_zero(params, y):
+        # a slip started by the tie rule from vc0 = 0: make vc0 exactly 0, as at a switch
+        vc_start = 0.0
+        y = (y[0], y[1], y[2], y[1] / params.R)
     segments = []
     t = t0f
     R = params.R
