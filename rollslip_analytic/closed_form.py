@@ -113,13 +113,18 @@ class _RegimeConstants:
         self._powers = None
         self.beat = w - self.Om
 
-    def sig_powers(self):
-        """``((i w)^k, r1^k for k = 0..5, |a1|)`` for the analytic-signal bounds."""
+    def sig_powers(self, ka: int, kb: int):
+        """Regime constants of the analytic-signal bounds for derivative orders
+        ``ka``, ``kb``: ``(i w)^k``, ``r1^k``, ``|r1|^k |a1|``, ``|A/Z| w^k``, ``|r1|^k``."""
         if self._powers is None:
             w, hp, Om = self.omega, self.hp, self.Om
             r1 = complex(-hp, Om)
-            self._powers = ([(1j * w) ** k for k in range(6)], [r1 ** k for k in range(6)],
-                            abs(complex(hp, w - Om)))
+            a1 = abs(complex(hp, w - Om))
+            amp = abs(self.A) * math.hypot(self.invZr, self.invZi)
+            ks = (ka, kb)
+            self._powers = (tuple((1j * w) ** k for k in ks), tuple(r1 ** k for k in ks),
+                            tuple(abs(r1) ** k * a1 for k in ks), tuple(amp * w ** k for k in ks),
+                            tuple(abs(r1) ** k for k in ks))
         return self._powers
 
 
@@ -374,8 +379,12 @@ class ClosedForm:
     def probe(self, sig: float, H: float):
         """Exit quantity ``f`` and its first two derivatives at ``sig``, with
         rigorous bounds ``M2``, ``M3`` of the second and third derivatives'
-        magnitudes on ``[sig, sig + H]`` (one evaluation of the closed form)."""
-        y, yd, s_abs, c_abs, E = self._cs(sig)
+        magnitudes on ``[sig, sig + H]`` (one evaluation of the closed form; none at
+        ``sig = 0``, where the start state is known exactly)."""
+        if sig == 0.0:
+            y, yd, s_abs, c_abs, E = self.x0 - self.params.L, self.v0, self.sphi, self.cphi, 1.0
+        else:
+            y, yd, s_abs, c_abs, E = self._cs(sig)
         A, p, q, w = self.A, self.p, self.q, self.omega
         ydd = A * s_abs - p * yd - q * y + self.C
         yddd = A * w * c_abs - p * ydd - q * yd
@@ -386,8 +395,11 @@ class ClosedForm:
         if sr is not None:
             # analytic-signal bound: y^(k) = Re(e^{i w s} (F_k + B_k e^{-a1 s})), so on
             # [sig, sig+H]: |y^(k)| <= |F_k + B_k z| + |B_k| |a1| E H, z = e^{-a1 sig}
-            bs = sr[0] * sig
-            z = complex(E * math.cos(bs), -E * math.sin(bs))
+            if sig == 0.0:
+                z = 1.0
+            else:
+                bs = sr[0] * sig
+                z = complex(E * math.cos(bs), -E * math.sin(bs))
             EH = E * H
             Ma = abs(sr[1] + sr[2] * z) + sr[3] * EH + sr[7]
             Mb = abs(sr[4] + sr[5] * z) + sr[6] * EH + sr[8]
@@ -433,17 +445,16 @@ class ClosedForm:
         kb = ka + 1
         if self.kind == _UNDER and not self.dd:
             # y - yc = Re(Fc e^{i w s} + beta e^{r1 s})
-            Fc = complex(self.A * self.Wi, -self.A * self.Wr)       # -i A W
+            A = self.A
+            Fc = complex(A * self.Wi, -A * self.Wr)       # -i A W
             beta = complex(self.al0, -(self.hp * self.al0 + self.al1) / self.Om)
-            pw, pr, aa1 = rc.sig_powers()
-            sr = [rc.beat]
-            for k in (ka, kb):
-                Fk = pw[k] * Fc
-                Bk = pr[k] * beta
-                sr += [Fk, Bk, abs(Bk) * aa1]
-            # rounding of the complex sum: a few ulps of the parts' sizes
-            sr += [1e-14 * (abs(sr[1]) + abs(sr[2])), 1e-14 * (abs(sr[4]) + abs(sr[5]))]
-            self._sigrep = sr
+            pw, pr, lip, fmag, rmag = rc.sig_powers(ka, kb)
+            ab = abs(beta)
+            # [beat, F_a, B_a, |B_a| |a1|, F_b, B_b, |B_b| |a1|, round_a, round_b]; the
+            # rounding terms cover a few ulps of the parts' sizes in the complex sums
+            self._sigrep = (rc.beat, pw[0] * Fc, pr[0] * beta, lip[0] * ab,
+                            pw[1] * Fc, pr[1] * beta, lip[1] * ab,
+                            1e-14 * (fmag[0] + rmag[0] * ab), 1e-14 * (fmag[1] + rmag[1] * ab))
             self._bc = ()
             return self._bc
         if self.kind == _UNDER:
