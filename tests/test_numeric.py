@@ -176,13 +176,11 @@ def test_free_decay_while_rolling_matches_exact_linear_solution(c):
     B = (v0 + pp / 2 * x0) / Om
     t = np.linspace(0, t_end, 3001)
     exact = np.exp(-pp * t / 2) * (x0 * np.cos(Om * t) + B * np.sin(Om * t))
-    exact_v = np.gradient(exact, t)  # not used for the check, only as a sanity companion
     Y = sol(t)
     err = np.max(np.abs(Y[0] - p.L - exact))
     assert err < 1e-10 * x0        # rtol 1e-12 per step, ~10 oscillations: measured ~1e-11
     # rolling kinematics: theta follows x exactly
     assert np.max(np.abs(Y[2] - 0.3 - (Y[0] - Y[0][0]) / p.R)) < 1e-11  # rounding of 4 integrals
-    assert exact_v.shape == t.shape
 
 
 def test_steady_rolling_amplitude():
