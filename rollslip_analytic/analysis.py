@@ -39,6 +39,8 @@ frequencies, so the result is converged to rounding (``tests/test_analysis.py``
 checks that doubling the nodes or halving the pieces changes it by less than
 1e-10 relative).  Each segment is evaluated with one vectorised call of its
 ``dense`` output; the per-segment sums are added with :func:`math.fsum`.
+Sums avoid BLAS (whose rounding depends on its thread count), so a point gives
+bit-identical metrics in any process: serial, a process pool or a Dask worker.
 ``slip_fraction`` and ``slips_per_period`` are exact (sums of segment
 durations and a count).
 
@@ -222,13 +224,16 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
         weights = np.tile(wi * h, n_pieces)
         y = seg.dense(tt)
         disp = y[0] - L
-        int_y2.append(float(np.dot(weights, disp * disp)))
+        # np.sum (numpy's fixed pairwise order), never np.dot: BLAS splits long dot
+        # products over threads, so its rounding would depend on the thread count of the
+        # process (Dask workers run with one BLAS thread, a plain process with several).
+        int_y2.append(float(np.sum(weights * (disp * disp))))
         if seg.regime is not Regime.ROLL:
             vc = y[1] - R * y[3]
             pw = seg.regime.sign * fk * vc
-            int_vc2.append(float(np.dot(weights, vc * vc)))
-            int_pw.append(float(np.dot(weights, pw)))
-            int_pw2.append(float(np.dot(weights, pw * pw)))
+            int_vc2.append(float(np.sum(weights * (vc * vc))))
+            int_pw.append(float(np.sum(weights * pw)))
+            int_pw2.append(float(np.sum(weights * (pw * pw))))
 
     span = b - a
     th = solution(np.array([a, b]))[2]
