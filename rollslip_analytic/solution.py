@@ -152,8 +152,16 @@ class Solution:
             raise ValueError("a Solution needs at least one segment")
         object.__setattr__(self, "segments", segs)
         starts = np.array([s.t_start for s in segs], dtype=float)
+        ends = np.array([s.t_end for s in segs], dtype=float)
+        if starts[0] != self.t0 or ends[-1] != self.t_end or np.any(starts[1:] != ends[:-1]):
+            bad = np.flatnonzero(starts[1:] != ends[:-1])
+            where = (f"segment {bad[0]} ends at {ends[bad[0]]!r} but segment {bad[0] + 1} starts "
+                     f"at {starts[bad[0] + 1]!r}") if bad.size else (
+                f"segments span [{starts[0]!r}, {ends[-1]!r}], not [t0, t_end] = "
+                f"[{self.t0!r}, {self.t_end!r}]")
+            raise ValueError(f"segments must tile [t0, t_end] without gaps: {where}")
         object.__setattr__(self, "_starts", starts)
-        object.__setattr__(self, "_ends", np.array([s.t_end for s in segs], dtype=float))
+        object.__setattr__(self, "_ends", ends)
 
     # ------------------------------------------------------------------ structure
     @property
