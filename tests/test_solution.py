@@ -92,3 +92,13 @@ def test_segment_validates_its_state():
         Segment(seg.regime, 0.0, 1.0, (1.0, 2.0), seg.y_end, seg.end_reason, seg.dense)
     with pytest.raises(ValueError, match="t_start"):
         Segment(seg.regime, 2.0, 1.0, seg.y_start, seg.y_end, seg.end_reason, seg.dense)
+
+
+def test_solution_checks_tiling():
+    from rollslip_analytic import Solution
+    segs = SOL.segments[:3]
+    with pytest.raises(ValueError, match="tile"):
+        Solution(P, (segs[0], segs[2]), SOL.t0, segs[2].t_end)      # a gap
+    with pytest.raises(ValueError, match="tile"):
+        Solution(P, segs, SOL.t0 + 1.0, segs[2].t_end)              # wrong t0
+    assert Solution(P, segs, SOL.t0, segs[2].t_end).n_segments == 3
