@@ -206,17 +206,15 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     slip_time = []
     n_slips = 0
     for seg in solution.segments:
-        if seg.t_end <= a or seg.t_start >= b:
-            if seg.regime.is_slip and seg.t_start == a and seg.t_end == a:
-                n_slips += 1          # zero-length slip at the window start (never produced)
-            continue
+        if seg.t_start >= b:
+            break
+        if seg.regime.is_slip and seg.t_start >= a:
+            n_slips += 1
         lo, hi = max(seg.t_start, a), min(seg.t_end, b)
-        if seg.regime.is_slip:
-            if a <= seg.t_start < b:
-                n_slips += 1
-            slip_time.append(hi - lo)
         if hi <= lo:
             continue
+        if seg.regime.is_slip:
+            slip_time.append(hi - lo)
         n_pieces = max(1, math.ceil((hi - lo) / h_max))
         h = (hi - lo) / n_pieces
         starts = lo + h * np.arange(n_pieces)
