@@ -38,6 +38,7 @@ def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -
     omegas = np.linspace(0.78, 0.86, n_omega)
     rows, reference = [], None
     for n in worker_counts:
+        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
         t0 = time.perf_counter()
         with cf.ProcessPoolExecutor(max_workers=n) as ex:
             result = sweep(base, omegas, THESIS_MU_S, periods=periods, discard=discard,
@@ -50,26 +51,25 @@ def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -
         points = result.stats["n_points"]
         rows.append({"workers": n, "points": points, "wall_s": wall, "points_per_s": points / wall,
                      "worker_cpu_s": result.stats["cpu_time"], "errors": len(result.errors),
-                     "identical_to_first": identical})
+                     "identical_to_first": identical, "load_avg_before": load})
     for row in rows:
         row["speedup"] = rows[0]["wall_s"] / row["wall_s"]
     return {"benchmark": "bench_sweep", "n_omega": n_omega, "mu_s": list(THESIS_MU_S),
             "omega_range": [0.78, 0.86], "periods": periods, "discard": discard,
             "python": sys.version.split()[0], "numpy": np.__version__,
-            "machine": platform.machine(), "cpu_count": os.cpu_count(),
-            "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
-            "rows": rows}
+            "machine": platform.machine(), "cpu_count": os.cpu_count(), "rows": rows}
 
 
 def table(doc: dict) -> str:
-    head = f"{'workers':>7} {'points':>7} {'wall [s]':>9} {'points/s':>9} {'speedup':>8} {'same':>5}"
+    head = (f"{'workers':>7} {'points':>7} {'wall [s]':>9} {'points/s':>9} {'speedup':>8} "
+            f"{'same':>5} {'load before':>12}")
     lines = [f"thesis sweep: {len(doc['mu_s'])} mu_s x {doc['n_omega']} omegas, "
-             f"{doc['periods']} periods each ({doc['cpu_count']} CPUs, "
-             f"load {doc['load_avg_1min']:.2f} before the last run)", head, "-" * len(head)]
+             f"{doc['periods']} periods each ({doc['cpu_count']} CPUs; 'load before' is the "
+             f"1-minute load average, other processes included)", head, "-" * len(head)]
     for r in doc["rows"]:
         lines.append(f"{r['workers']:>7d} {r['points']:>7d} {r['wall_s']:>9.2f} "
                      f"{r['points_per_s']:>9.1f} {r['speedup']:>8.2f} "
-                     f"{'yes' if r['identical_to_first'] else 'NO':>5}")
+                     f"{'yes' if r['identical_to_first'] else 'NO':>5} {r['load_avg_before']:>12.2f}")
     return "\n".join(lines)
 
 
