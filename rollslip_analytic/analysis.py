@@ -578,7 +578,13 @@ def sweep(base_params: DiskParams, omegas, mu_s_values, periods: int = 1400, dis
     mus = _as_axis("mu_s_values", mu_s_values)
     if (omegas < 0).any():
         raise ValueError("omegas must be >= 0")
+    if not (executor is None or executor is False or executor == "serial"
+            or isinstance(executor, cf.Executor) or hasattr(executor, "submit")):
+        raise TypeError(f"executor must be a concurrent.futures.Executor, None, False or "
+                        f"'serial', got {executor!r}")
     worker = sweep_point if worker is None else worker
+    if not callable(worker):
+        raise TypeError(f"worker must be callable, got {worker!r}")
     base_dict = base_params.to_dict()
 
     # Unique points, cheapest-last (low mu_s slips more and costs more): longest jobs first.
