@@ -7,8 +7,11 @@ from .closed_form import ClosedForm
 from .events import EventSearchError
 from .solver import SegmentLimitError, solve
 from .numeric import solve_ode
+from .analysis import SteadyStateMetrics, SweepResult, steady_state_metrics, sweep
+from .store import SweepStore
 
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
-           "solve_ode", "EventSearchError", "SegmentLimitError"]
+           "solve_ode", "EventSearchError", "SegmentLimitError",
+           "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore"]
 
 __version__ = "0.1.0"
