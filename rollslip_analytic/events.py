@@ -102,29 +102,29 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
 
     Returns ``(h_safe, h_sure)``: ``f < 0`` on ``[0, h_safe)``, and ``f`` has
     reached 0 somewhere in ``(0, h_sure]`` (``h_sure = inf`` if not proven).
-    Two Taylor bounds are used, both rigorous for ``h <= H``:
-    ``f + d1 h +/- M2 h^2/2`` and, on ``h <= w``,
-    ``f + d1 h + (d2/2 +/- M3 w/6) h^2``.
+    The Taylor bounds used are rigorous for ``h <= w <= H``:
+    ``f + d1 h +/- M2 h^2/2`` and ``f + d1 h + (d2/2 +/- M3 w/6) h^2``; the
+    first root of an upper bound below ``w`` is a proven step.
     """
     safe = _first_root(f, d1, 0.5 * M2)
     if safe >= H:
         return H, math.inf            # proven free on the whole window: no crossing in it
+    c3 = M3 * H / 6.0
+    r = _first_root(f, d1, 0.5 * d2 + c3)
+    if r >= H:
+        return H, math.inf
+    if r > safe:
+        safe = r
+    w = 2.0 * safe
+    if w < H and _first_root(f, d1, 0.5 * d2 + M3 * w / 6.0) >= w:
+        safe = w
+    if d1 <= 0.0:
+        return safe, math.inf         # not rising: the lower bounds cannot reach 0 first
     sure = _first_root(f, d1, -0.5 * M2)
-    w = H
-    for _ in range(3):
-        c3 = M3 * w / 6.0
-        if _first_root(f, d1, 0.5 * d2 + c3) >= w:
-            safe = w
-            break
-        rl = _first_root(f, d1, 0.5 * d2 - c3)
-        if rl <= w and rl < sure:
-            sure = rl
-        w *= 0.5
-        if w <= safe:
-            break
-    if sure > H:
-        sure = math.inf
-    return safe, sure
+    rl = _first_root(f, d1, 0.5 * d2 - c3)
+    if rl < sure:
+        sure = rl
+    return safe, (sure if sure <= H else math.inf)
 
 
 #: Largest scan step, as a fraction of the shortest period in the problem.
@@ -254,9 +254,14 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
 
 def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: ScanStats,
           on_boundary: bool):
+    """The proven scan (see the module docstring) for one or two exit functions
+    ``side * v - level`` of the exit quantity ``v``: ``sides`` is
+    ``((+1, thr), (-1, thr))`` for rolling (``|P_r|`` reaching ``thr``) and
+    ``((-1, 0),)`` for a slip (``s vc`` reaching 0)."""
     cap = _step_cap(cf)
     probe = cf.probe
-    env = cf.rolling_envelope() if cf.s == 0 else None
+    rolling = len(sides) == 2
+    env = cf.rolling_envelope() if rolling else None
     env_thr = thr * _ENV_MARGIN
     if env is not None:
         ea, eb, ea1 = env
@@ -264,75 +269,133 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
         beat = ea1.imag
         if abs(ea) + abs_b > 1e6 * thr:      # bounds too loose to help (rounding)
             env = None
+    global_check = rolling and env is None
     sig = 0.0
     next_global = 0
     next_env = 0.0
-    for it in range(_MAX_ITER):
-        if sig >= smax:
-            return None
-        if env is not None and sig >= next_env:
-            next_env = sig + cap
-            # slowly varying amplitude of P_r: skip stretches where it stays below mu_s m g
-            dec = math.exp(-hp * sig)
-            z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
-            amp = abs(z)
-            if amp < env_thr:
-                lip = abs_b * abs_a1 * dec
-                w = math.inf if lip == 0.0 else (env_thr - amp) / lip
-                if sig + w >= smax:
+    n_eval = 0
+    inf = math.inf
+    try:
+        for it in range(_MAX_ITER):
+            rem = smax - sig
+            if rem <= 0.0:
+                return None
+            if env is not None and sig >= next_env:
+                next_env = sig + cap
+                # slowly varying amplitude of P_r: skip stretches where it stays below mu_s m g
+                dec = math.exp(-hp * sig)
+                z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
+                amp = abs(z)
+                if amp < env_thr:
+                    lip = abs_b * abs_a1 * dec
+                    w = inf if lip == 0.0 else (env_thr - amp) / lip
+                    if w >= rem:
+                        return None
+                    if w > cap:
+                        stats.n_skip += 1
+                        sig += w
+                        continue
+            if global_check and it >= next_global:
+                if cf.global_exit_bound(sig) < env_thr:
                     return None
-                if w > cap:
-                    stats.n_skip += 1
-                    sig += w
-                    continue
-        if env is None and cf.s == 0 and it >= next_global:
-            if cf.global_exit_bound(sig) < env_thr:
-                return None
-            next_global = it + 64
-        H = cap if cap < smax - sig else smax - sig
-        v, v1, v2, M2, M3 = probe(sig, H)
-        stats.n_eval += 1
-        best_safe = H
-        cross = None
-        for side, level in sides:
-            f, d1, d2 = side * v - level, side * v1, side * v2
+                next_global = it + 64
+            H = cap if cap < rem else rem
+            v, v1, v2, M2, M3 = probe(sig, H)
+            n_eval += 1
+            if rolling:
+                # the side |P_r| is on first; the far side (-|P_r| - thr <= -thr) is
+                # analysed fully only if its quadratic bound does not clear the step
+                if v >= 0.0:
+                    side, f, d1, d2 = 1.0, v - thr, v1, v2
+                else:
+                    side, f, d1, d2 = -1.0, -v - thr, -v1, -v2
+                level = thr
+            else:
+                side, level, f, d1, d2 = -1.0, 0.0, -v, -v1, -v2
             if f >= 0.0 or (on_boundary and sig == 0.0):
-                if sig == 0.0:
-                    # start on the boundary: prove a first interval, or exit at once
-                    h0 = _start_step(d1, d2, M2, M3, H)
-                    if h0 <= 0.0:
-                        return 0.0
-                    if h0 < best_safe:
-                        best_safe = h0
-                    continue
-                return sig
+                if sig != 0.0:
+                    return sig
+                # start on the boundary: prove a first interval, or exit at once
+                h0 = _start_step(d1, d2, M2, M3, H)
+                if h0 <= 0.0:
+                    return 0.0
+                if rolling:
+                    h0 = min(h0, _first_root(-side * v - thr, -d1, 0.5 * M2) * _SAFE)
+                if h0 >= rem:
+                    return None
+                sig = h0
+                continue
             safe, sure = _steps(f, d1, d2, M2, M3, H)
-            if safe < best_safe:
-                best_safe = safe
-            if sure != math.inf and (cross is None or sure < cross[1]):
-                cross = (safe, sure, side, level, f, d1, d2)
-        if cross is not None and cross[0] <= best_safe:
-            safe, sure, side, level, f, d1, d2 = cross
-            lo, hi = sig + safe * _SAFE, sig + sure
+            if rolling and _first_root(-side * v - thr, -d1, 0.5 * M2) < safe:
+                # the far side is not cleared for this step by its quadratic bound
+                out = _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats)
+                if out[0]:
+                    return out[1]
+                sig = out[1]
+                continue
+            if sure != inf:
+                lo, hi = sig + safe * _SAFE, sig + sure
 
-            def fun(x, side=side, level=level):
-                a, b, c = cf.exit3(x)
-                return side * a - level, side * b, side * c
-            if hi > smax:
-                fv = fun(smax)[0]
-                stats.n_eval += 1
-                if fv < 0.0:
-                    # the proven crossing may lie beyond the span: keep scanning
-                    sig = lo
-                    continue
-                hi = smax
-            return _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf.t_start, refine, stats)
-        if best_safe >= H:
-            if sig + H >= smax:
-                return None
-            sig += H
-        else:
-            sig += best_safe * _SAFE
+                def fun(x, side=side, level=level):
+                    a, b, c = cf.exit3(x)
+                    return side * a - level, side * b, side * c
+                if hi > smax:
+                    n_eval += 1
+                    if fun(smax)[0] < 0.0:
+                        # the proven crossing may lie beyond the span: keep scanning
+                        sig = lo
+                        continue
+                    hi = smax
+                return _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf.t_start, refine, stats)
+            if safe >= H:
+                if H >= rem:
+                    return None
+                sig += H
+            else:
+                sig += safe * _SAFE
+    finally:
+        stats.n_eval += n_eval
     raise EventSearchError(
         f"{cf.regime.value} event scan made no progress after {_MAX_ITER} points at "
         f"t={cf.t_start + sig!r} (segment start {cf.t_start!r}, state {cf.y_start!r})")
+
+
+def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats):
+    """One rolling scan step analysing both exit functions ``+-P_r - thr`` (when
+    ``|P_r|`` can swing across its whole range within the window).  Returns
+    ``(True, event_or_None)`` when the scan is over, else ``(False, next_sig)``."""
+    best_safe = H
+    cross = None
+    for side in (1.0, -1.0):
+        f, d1, d2 = side * v - thr, side * v1, side * v2
+        if f >= 0.0:
+            if sig != 0.0:
+                return True, sig
+            h0 = _start_step(d1, d2, M2, M3, H)
+            if h0 <= 0.0:
+                return True, 0.0
+            best_safe = min(best_safe, h0)
+            continue
+        safe, sure = _steps(f, d1, d2, M2, M3, H)
+        if safe < best_safe:
+            best_safe = safe
+        if sure != math.inf and (cross is None or sure < cross[1]):
+            cross = (safe, sure, side, f, d1, d2)
+    if cross is not None and cross[0] <= best_safe:
+        safe, sure, side, f, d1, d2 = cross
+        lo, hi = sig + safe * _SAFE, sig + sure
+
+        def fun(x, side=side):
+            a, b, c = cf.exit3(x)
+            return side * a - thr, side * b, side * c
+        if hi > smax:
+            stats.n_eval += 1
+            if fun(smax)[0] < 0.0:
+                return False, lo
+            hi = smax
+        return True, _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf.t_start, refine, stats)
+    if best_safe >= H:
+        if sig + H >= smax:
+            return True, None
+        return False, sig + H
+    return False, sig + best_safe * _SAFE
