@@ -78,6 +78,9 @@ class _RegimeConstants:
         p, q, A, C, w = co.p, co.q, co.A, co.C, co.omega
         self.p, self.q, self.A, self.C, self.omega = p, q, A, C, w
         self.theta_acc = co.theta_acc
+        self.R = params.R
+        self.taR = co.theta_acc * params.R        # R theta'' in slip (0 while rolling)
+        self.k_exit = self.I_R2 if self.s == 0 else 1.0
         hp = 0.5 * p
         self.hp = hp
         om2 = q - hp * hp
@@ -112,6 +115,8 @@ class _RegimeConstants:
             self.invZr, self.invZi = iz.real, iz.imag
         self._powers = None
         self.beat = w - self.Om
+        #: the event scan's largest step: a quarter of the shortest period in the problem
+        self.step_cap = 0.25 * 2.0 * math.pi / max(math.sqrt(q), w)
 
     def sig_powers(self, ka: int, kb: int):
         """Regime constants of the analytic-signal bounds for derivative orders
@@ -159,64 +164,58 @@ class ClosedForm:
     """
 
     __slots__ = (
-        "params", "regime", "t_start", "y_start", "vc_start", "coeffs", "kind",
-        "p", "q", "A", "C", "omega", "hp", "Om", "kappa", "lam_slow", "lam_fast",
-        "yc", "u0", "u1", "al0", "al1", "Wr", "Wi", "sphi", "cphi", "dd",
-        "a1", "a2", "invd", "om_minus", "om_plus", "theta0", "thetad0", "theta_acc",
-        "x0", "v0", "R", "inv_R", "I_R2", "s", "_env", "_bc", "_sigrep", "_rc", "_cs", "_kc",
+        "params", "regime", "t_start", "y_start", "vc_start", "u0", "u1", "al0", "al1",
+        "Wr", "Wi", "sphi", "cphi", "theta0", "thetad0", "x0", "v0",
+        "_env", "_bc", "_sigrep", "_rc", "_cs", "_kc", "_pk",
     )
+
+    def __getattr__(self, name):
+        # regime-level constants (p, q, A, C, omega, hp, kind, Om, kappa, dd, s,
+        # theta_acc, I_R2, ...) live in the regime's shared constants object
+        if name == "_rc":
+            raise AttributeError(name)
+        return getattr(self._rc, name)
 
     def __init__(self, params: DiskParams, regime: Regime, t_start: float, y_start,
                  vc_start: float | None = None) -> None:
         rc = _regime_constants(params, regime)
         x0, v0, th0, thd0 = y_start
         x0, v0, th0, thd0 = float(x0), float(v0), float(th0), float(thd0)
+        self._rc = rc
         self.params = params
         self.regime = rc.regime
         self.t_start = t_start = float(t_start)
         self.y_start = (x0, v0, th0, thd0)
-        self.R = params.R
-        self.inv_R = rc.inv_R
-        self.I_R2 = rc.I_R2
-        self.s = rc.s
-        self.coeffs = rc.coeffs
-        p, q, A, C, w = rc.p, rc.q, rc.A, rc.C, rc.omega
-        self.p, self.q, self.A, self.C, self.omega = p, q, A, C, w
-        self.theta_acc = rc.theta_acc
         self.x0, self.v0 = x0, v0
         self.theta0, self.thetad0 = th0, thd0
         if rc.s == 0:
-            self.vc_start = 0.0
+            vc0 = 0.0
         else:
-            self.vc_start = (v0 - params.R * thd0) if vc_start is None else float(vc_start)
-        self.hp = rc.hp
-        self.kind = rc.kind
-        self.Om, self.kappa = rc.Om, rc.kappa
-        self.lam_slow, self.lam_fast = rc.lam_slow, rc.lam_fast
+            vc0 = (v0 - params.R * thd0) if vc_start is None else float(vc_start)
+        self.vc_start = vc0
+        A, w = rc.A, rc.omega
         phi = math.fmod(w * t_start, 2.0 * math.pi)
         self.sphi, self.cphi = sphi, cphi = math.sin(phi), math.cos(phi)
-        self.yc = yc = rc.yc
-        self.u0 = u0 = x0 - params.L - yc
+        yc = rc.yc
+        y0 = x0 - params.L
+        self.u0 = u0 = y0 - yc
         self.u1 = v0
-        self.dd = rc.dd
-        self.a1, self.a2, self.invd = rc.a1, rc.a2, rc.invd
-        self.om_minus, self.om_plus = rc.om_minus, rc.om_plus
         if rc.dd:
-            self.Wr = self.Wi = 0.0
-            self.al0, self.al1 = u0, v0
+            self.Wr = self.Wi = Wr = Wi = 0.0
+            self.al0, self.al1 = al0, al1 = u0, v0
         else:
             zr, zi = rc.invZr, rc.invZi           # W = e^{i phi} / Z
             self.Wr = Wr = cphi * zr - sphi * zi
             self.Wi = Wi = cphi * zi + sphi * zr
-            self.al0 = u0 - A * Wi
-            self.al1 = v0 - A * w * Wr
-        self._rc = rc
+            self.al0 = al0 = u0 - A * Wi
+            self.al1 = al1 = v0 - A * w * Wr
         self._env = None
         self._bc = None
         self._sigrep = None
+        # packed constants of the scalar hot paths
+        self._pk = (A, rc.p, rc.q, w, rc.C, rc.k_exit, rc.s, rc.taR, vc0, v0, y0, sphi, cphi)
         if rc.kind == _UNDER and not rc.dd:
-            self._kc = (rc.hp, rc.Om, w, sphi, cphi, yc, self.al0, self.al1, A, self.Wr,
-                        self.Wi, q, p)
+            self._kc = (rc.hp, rc.Om, w, sphi, cphi, yc, al0, al1, A, Wr, Wi, rc.q, rc.p)
             self._cs = self._core_under
         else:
             self._kc = None
@@ -297,9 +296,11 @@ class ClosedForm:
         return y, yd, sphi * cw + cphi * sw, cphi * cw - sphi * sw, E
 
     def _theta(self, sig, y, yd):
-        if self.s == 0:
-            return self.theta0 + (y - (self.x0 - self.params.L)) * self.inv_R, yd * self.inv_R
-        ta = self.theta_acc
+        rc = self._rc
+        if rc.s == 0:
+            inv_R = rc.inv_R
+            return self.theta0 + (y - self._pk[10]) * inv_R, yd * inv_R
+        ta = rc.theta_acc
         return (self.theta0 + sig * (self.thetad0 + 0.5 * ta * sig), self.thetad0 + ta * sig)
 
     def __call__(self, t) -> np.ndarray:
@@ -351,47 +352,38 @@ class ClosedForm:
         Rolling: ``(P_r, dP_r/dt)``, the rolling contact force [N].
         Slip ``s``: ``(s vc, s dvc/dt)``, which is positive during the slip.
         """
-        y, yd, s_abs, c_abs, _ = self._cs(sig)
-        A, p, q = self.A, self.p, self.q
-        ydd = A * s_abs - p * yd - q * y + self.C
-        if self.s == 0:
-            yddd = A * self.omega * c_abs - p * ydd - q * yd
-            return self.I_R2 * ydd, self.I_R2 * yddd
-        s = self.s
-        ta_R = self.theta_acc * self.R
-        vc = self.vc_start + (yd - self.v0) - ta_R * sig
-        return s * vc, s * (ydd - ta_R)
+        v, v1, _ = self.exit3(sig)
+        return v, v1
 
     def exit3(self, sig: float):
         """Exit quantity with its first and second time derivatives at ``sig``."""
         y, yd, s_abs, c_abs, _ = self._cs(sig)
-        A, p, q, w = self.A, self.p, self.q, self.omega
-        ydd = A * s_abs - p * yd - q * y + self.C
+        A, p, q, w, C, k, s, taR, vc0, v0 = self._pk[:10]
+        ydd = A * s_abs - p * yd - q * y + C
         yddd = A * w * c_abs - p * ydd - q * yd
-        if self.s == 0:
-            k = self.I_R2
+        if s == 0:
             return k * ydd, k * yddd, k * (-A * w * w * s_abs - p * yddd - q * ydd)
-        s = self.s
-        ta_R = self.theta_acc * self.R
-        vc = self.vc_start + (yd - self.v0) - ta_R * sig
-        return s * vc, s * (ydd - ta_R), s * yddd
+        vc = vc0 + (yd - v0) - taR * sig
+        return s * vc, s * (ydd - taR), s * yddd
 
     def probe(self, sig: float, H: float):
         """Exit quantity ``f`` and its first two derivatives at ``sig``, with
         rigorous bounds ``M2``, ``M3`` of the second and third derivatives'
         magnitudes on ``[sig, sig + H]`` (one evaluation of the closed form; none at
         ``sig = 0``, where the start state is known exactly)."""
+        A, p, q, w, C, k, s, taR, vc0, v0, y0, sphi, cphi = self._pk
         if sig == 0.0:
-            y, yd, s_abs, c_abs, E = self.x0 - self.params.L, self.v0, self.sphi, self.cphi, 1.0
+            y, yd, s_abs, c_abs, E = y0, v0, sphi, cphi, 1.0
         else:
             y, yd, s_abs, c_abs, E = self._cs(sig)
-        A, p, q, w = self.A, self.p, self.q, self.omega
-        ydd = A * s_abs - p * yd - q * y + self.C
+        ydd = A * s_abs - p * yd - q * y + C
         yddd = A * w * c_abs - p * ydd - q * yd
-        bc = self._bc
-        if bc is None:
-            bc = self._bound_constants()
         sr = self._sigrep
+        if sr is None:
+            bc = self._bc
+            if bc is None:
+                bc = self._bound_constants()
+            sr = self._sigrep
         if sr is not None:
             # analytic-signal bound: y^(k) = Re(e^{i w s} (F_k + B_k e^{-a1 s})), so on
             # [sig, sig+H]: |y^(k)| <= |F_k + B_k z| + |B_k| |a1| E H, z = e^{-a1 sig}
@@ -405,14 +397,12 @@ class ClosedForm:
             Mb = abs(sr[4] + sr[5] * z) + sr[6] * EH + sr[8]
         else:
             Ma, Mb = self._generic_bounds(bc, sig, H, E)
-        if self.s == 0:
-            k = self.I_R2
+        ks = k * _BOUND_SAFETY
+        if s == 0:
             y4 = -A * w * w * s_abs - p * yddd - q * ydd
-            return k * ydd, k * yddd, k * y4, k * Ma * _BOUND_SAFETY, k * Mb * _BOUND_SAFETY
-        s = self.s
-        ta_R = self.theta_acc * self.R
-        vc = self.vc_start + (yd - self.v0) - ta_R * sig
-        return s * vc, s * (ydd - ta_R), s * yddd, Ma * _BOUND_SAFETY, Mb * _BOUND_SAFETY
+            return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb
+        vc = vc0 + (yd - v0) - taR * sig
+        return s * vc, s * (ydd - taR), s * yddd, ks * Ma, ks * Mb
 
     def _generic_bounds(self, bc, sig, H, E):
         """Bounds valid in every damping case (sum of the parts' magnitudes)."""
@@ -441,13 +431,13 @@ class ClosedForm:
         derivative of the forced part.
         """
         rc = self._rc
-        ka = 4 if self.s == 0 else 3
+        ka = 4 if rc.s == 0 else 3
         kb = ka + 1
-        if self.kind == _UNDER and not self.dd:
+        if rc.kind == _UNDER and not rc.dd:
             # y - yc = Re(Fc e^{i w s} + beta e^{r1 s})
-            A = self.A
+            A = rc.A
             Fc = complex(A * self.Wi, -A * self.Wr)       # -i A W
-            beta = complex(self.al0, -(self.hp * self.al0 + self.al1) / self.Om)
+            beta = complex(self.al0, -(rc.hp * self.al0 + self.al1) / rc.Om)
             pw, pr, lip, fmag, rmag = rc.sig_powers(ka, kb)
             ab = abs(beta)
             # [beat, F_a, B_a, |B_a| |a1|, F_b, B_b, |B_b| |a1|, round_a, round_b]; the
@@ -561,15 +551,16 @@ class ClosedForm:
         otherwise ``None``.  ``|a + b e^{-a1 sigma}|`` is the slowly varying
         amplitude of the rolling force (it changes at the beat frequency
         ``|omega - W|`` and decays at ``p/2``)."""
-        if self._env is not None or self.s != 0 or self.kind != _UNDER or self.dd:
+        rc = self._rc
+        if self._env is not None or rc.s != 0 or rc.kind != _UNDER or rc.dd:
             return self._env or None
-        k = self.I_R2
-        Om, hp = self.Om, self.hp
+        k = rc.I_R2
+        Om, hp, w = rc.Om, rc.hp, rc.omega
         beta = complex(self.al0, -(hp * self.al0 + self.al1) / Om)
         r1 = complex(-hp, Om)
-        a = k * 1j * self.A * self.omega ** 2 * complex(self.Wr, self.Wi)
+        a = k * 1j * rc.A * w * w * complex(self.Wr, self.Wi)
         b = k * r1 * r1 * beta
-        a1 = complex(hp, self.omega - Om)
+        a1 = complex(hp, w - Om)
         self._env = (a, b, a1)
         return self._env
 

@@ -127,16 +127,10 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
     return safe, (sure if sure <= H else math.inf)
 
 
-#: Largest scan step, as a fraction of the shortest period in the problem.
-STEP_CAP_PERIODS = 0.25
-
-
 def _step_cap(cf: ClosedForm) -> float:
-    """Largest scan step: ``STEP_CAP_PERIODS`` of the shortest period in the problem."""
-    freqs = [math.sqrt(cf.q)]
-    if cf.omega > 0.0:
-        freqs.append(cf.omega)
-    return STEP_CAP_PERIODS * 2.0 * math.pi / max(freqs)
+    """Largest scan step: a quarter of the shortest period in the problem (the
+    bounds are taken over windows of this length)."""
+    return cf._rc.step_cap
 
 
 def _start_step(d1: float, d2: float, M2: float, M3: float, H: float) -> float:
@@ -244,7 +238,7 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
     """
     if stats is None:
         stats = ScanStats()
-    if cf.s == 0:
+    if cf._rc.s == 0:
         return _scan(cf, sigma_max, threshold, ((1.0, threshold), (-1.0, threshold)), refine,
                      stats, on_boundary=False)
     # slip: g = -(s vc) must reach 0 from below; a slip started at a switch has vc = 0
@@ -265,7 +259,7 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
     env_thr = thr * _ENV_MARGIN
     if env is not None:
         ea, eb, ea1 = env
-        abs_b, abs_a1, hp = abs(eb), abs(ea1), cf.hp
+        abs_b, abs_a1, hp = abs(eb), abs(ea1), cf._rc.hp
         beat = ea1.imag
         if abs(ea) + abs_b > 1e6 * thr:      # bounds too loose to help (rounding)
             env = None
