@@ -106,7 +106,13 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
     ``f + d1 h +/- M2 h^2/2`` and ``f + d1 h + (d2/2 +/- M3 w/6) h^2``; the
     first root of an upper bound below ``w`` is a proven step.
     """
-    safe = _first_root(f, d1, 0.5 * M2)
+    # first root of f + d1 h + (M2/2) h^2 (inlined _first_root: this is the hot path)
+    af = -f
+    if M2 > 0.0:
+        root = math.sqrt(d1 * d1 + 2.0 * M2 * af)
+        safe = 2.0 * af / (d1 + root) if d1 > 0.0 else (root - d1) / M2
+    else:
+        safe = af / d1 if d1 > 0.0 else math.inf
     if safe >= H:
         return H, math.inf            # proven free on the whole window: no crossing in it
     c3 = M3 * H / 6.0
