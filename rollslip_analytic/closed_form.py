@@ -115,8 +115,9 @@ class _RegimeConstants:
             self.invZr, self.invZi = iz.real, iz.imag
         self._powers = None
         self.beat = w - self.Om
-        #: the event scan's largest step: a quarter of the shortest period in the problem
-        self.step_cap = 0.25 * 2.0 * math.pi / max(math.sqrt(q), w)
+        #: the event scan's largest step: 0.15 of the shortest period in the problem (tuned:
+        #: longer windows loosen the bounds, shorter ones cost more probes)
+        self.step_cap = 0.15 * 2.0 * math.pi / max(math.sqrt(q), w)
 
     def sig_powers(self, ka: int, kb: int):
         """Regime constants of the analytic-signal bounds for derivative orders

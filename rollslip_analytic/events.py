@@ -134,7 +134,7 @@ def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
 
 
 def _step_cap(cf: ClosedForm) -> float:
-    """Largest scan step: a quarter of the shortest period in the problem (the
+    """Largest scan step: 0.15 of the shortest period in the problem (the
     bounds are taken over windows of this length)."""
     return cf._rc.step_cap
 
