@@ -79,7 +79,7 @@ import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 from scipy.optimize import brentq
 
-from .params import DiskParams
+from .params import DiskParams, finite_real
 from .regimes import TIE_BAND, Regime, contact_velocity, rolling_force
 from .solution import EndReason, Segment, Solution
 
@@ -161,18 +161,6 @@ def _const(p: DiskParams) -> _Const:
 def _check_params(params) -> None:
     if not isinstance(params, DiskParams):
         raise TypeError(f"params must be a DiskParams, got {type(params).__name__}")
-
-
-def _finite_float(name: str, value) -> float:
-    if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}")
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite real number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return out
 
 
 def _state4(name: str, value) -> tuple:
@@ -380,7 +368,7 @@ def initial_regime(params: DiskParams, t: float, y) -> Regime:
     Regime
     """
     _check_params(params)
-    t = _finite_float("t", t)
+    t = finite_real("t", t)
     y = _state4("y", y)
     if not contact_velocity_is_zero(params, y[1], y[3]):
         vc0 = float(contact_velocity(params, y[1], y[3]))
@@ -783,8 +771,8 @@ def integrate_segment(params: DiskParams, regime, t_start: float, y_start, t_max
         regime = Regime(regime)
     except ValueError:
         raise ValueError(f"regime must be 'roll', 'slip+' or 'slip-', got {regime!r}") from None
-    t_start = _finite_float("t_start", t_start)
-    t_max = _finite_float("t_max", t_max)
+    t_start = finite_real("t_start", t_start)
+    t_max = finite_real("t_max", t_max)
     if not t_max > t_start:
         raise ValueError(f"t_max must be > t_start={t_start!r}, got {t_max!r}")
     y_start = _state4("y_start", y_start)
@@ -850,8 +838,8 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         the state becomes non-finite (message gives time and regime/state).
     """
     _check_params(params)
-    t0 = _finite_float("t0", t0)
-    t_end = _finite_float("t_end", t_end)
+    t0 = finite_real("t0", t0)
+    t_end = finite_real("t_end", t_end)
     if not t_end > t0:
         raise ValueError(f"t_end must be > t0={t0!r}, got {t_end!r}")
     if y0 is None:

@@ -10,15 +10,19 @@ is Coulomb with static coefficient ``mu_s`` and kinetic coefficient ``mu_k``.
 from __future__ import annotations
 
 import math
+
+import numpy as np
 from dataclasses import dataclass, field
 
-__all__ = ["DiskParams"]
+__all__ = ["DiskParams", "finite_real"]
 
 _FIELDS = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
 
 
-def _check_real(name: str, value) -> float:
-    if isinstance(value, bool):
+def finite_real(name: str, value) -> float:
+    """``value`` as a finite float, or ``ValueError`` naming ``name`` and the value.
+    Booleans are refused (``True`` is not a length)."""
+    if isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
         out = float(value)
@@ -76,7 +80,7 @@ class DiskParams:
             raw = getattr(self, name)
             if name == "I" and raw is None:
                 continue
-            values[name] = _check_real(name, raw)
+            values[name] = finite_real(name, raw)
         for name in ("m", "R", "k", "L", "g"):
             if values[name] <= 0.0:
                 raise ValueError(f"{name} must be > 0, got {values[name]!r}")

@@ -28,7 +28,7 @@ import numpy as np
 
 from .closed_form import ClosedForm
 from .events import EventSearchError, ScanStats, find_exit
-from .params import DiskParams
+from .params import DiskParams, finite_real
 from .regimes import TIE_BAND, Regime
 from .solution import EndReason, Segment, Solution
 
@@ -45,18 +45,8 @@ class SegmentLimitError(RuntimeError):
 # ---------------------------------------------------------------------- validation
 def check_time_span(t0, t_end) -> tuple[float, float]:
     """Validate ``t0`` and ``t_end``; ``ValueError`` naming the argument."""
-    try:
-        t0f = float(t0)
-    except (TypeError, ValueError):
-        raise ValueError(f"t0 must be a real number, got {t0!r}") from None
-    if not math.isfinite(t0f):
-        raise ValueError(f"t0 must be finite, got {t0!r}")
-    try:
-        tef = float(t_end)
-    except (TypeError, ValueError):
-        raise ValueError(f"t_end must be a real number, got {t_end!r}") from None
-    if not math.isfinite(tef):
-        raise ValueError(f"t_end must be finite, got {t_end!r}")
+    t0f = finite_real("t0", t0)
+    tef = finite_real("t_end", t_end)
     if not tef > t0f:
         raise ValueError(f"t_end must be greater than t0, got t_end={t_end!r} <= t0={t0!r}")
     return t0f, tef
