@@ -293,16 +293,10 @@ class Solution:
         return self._grouped(t, side, f, 1)[0]
 
     def power(self, t, side: str = "right"):
-        """Power dissipated at the contact, ``P vc`` [W] (0 while rolling)."""
-        p = self.params
-
-        def f(seg, tt):
-            if seg.regime is Regime.ROLL:
-                return np.zeros((1, tt.size))
-            y = seg.dense(tt)
-            return (seg.regime.sign * p.kinetic_force * _vc(p, y[1], y[3]))[None, :]
-
-        return self._grouped(t, side, f, 1)[0]
+        """Power dissipated at the contact, ``P vc`` [W]: ``mu_k m g |vc|`` while
+        slipping (``P = s mu_k m g``, ``sign(vc) = s``), 0 while rolling."""
+        return (self.params.kinetic_force * self.slip_sign(t, side=side)
+                * self.contact_velocity(t, side=side))
 
     # ------------------------------------------------------------------ export
     def to_records(self) -> list:
