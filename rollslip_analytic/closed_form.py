@@ -227,15 +227,16 @@ class ClosedForm:
         """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig`` using the
         function module ``M`` (``math`` for floats, ``numpy`` for arrays); ``E`` is
         the slowest homogeneous decay factor at ``sig`` (used by the bounds)."""
-        hp, q, w = self.hp, self.q, self.omega
-        kind = self.kind
+        rc = self._rc                      # regime constants: read once, not per use
+        hp, q, w, p, A, yc = rc.hp, rc.q, rc.omega, rc.p, rc.A, rc.yc
+        kind, dd = rc.kind, rc.dd
         if kind == _UNDER:
-            if self.dd:
+            if dd:
                 em1 = M.expm1(-hp * sig)
                 E = em1 + 1.0
             else:
                 E = M.exp(-hp * sig)
-            Om = self.Om
+            Om = rc.Om
             x = Om * sig
             cO, sO = M.cos(x), M.sin(x)
             phi1 = E * (sO / Om)
@@ -245,9 +246,9 @@ class ClosedForm:
             phi1 = E * sig
             phi0 = E + hp * phi1
         else:
-            e1 = M.exp(-self.lam_slow * sig)
-            phi1 = e1 * (-M.expm1(-2.0 * self.kappa * sig)) / (2.0 * self.kappa)
-            e2 = M.exp(-self.lam_fast * sig)
+            e1 = M.exp(-rc.lam_slow * sig)
+            phi1 = e1 * (-M.expm1(-2.0 * rc.kappa * sig)) / (2.0 * rc.kappa)
+            e2 = M.exp(-rc.lam_fast * sig)
             phi0 = 0.5 * (e1 + e2) + hp * phi1
             E = e1
         xw = w * sig
@@ -255,30 +256,28 @@ class ClosedForm:
         sphi, cphi = self.sphi, self.cphi
         s_abs = sphi * cw + cphi * sw          # sin(omega t)
         c_abs = cphi * cw - sphi * sw          # cos(omega t)
-        if self.dd:
+        if dd:
             # divided-difference form of the forced response (near resonance)
-            ym = -self.om_minus * sig
+            ym = -rc.om_minus * sig
             cy, sy, s2 = M.cos(ym), M.sin(ym), M.sin(0.5 * ym)
             ex1 = (em1 * cy - 2.0 * s2 * s2) + 1j * (E * sy)      # expm1(-a1 sigma)
-            a1 = self.a1
+            a1 = rc.a1
             if a1 == 0:
                 f1 = sig + 0j
             else:
                 f1 = -ex1 / a1
             cpl = cw * cO - sw * sO
             spl = sw * cO + cw * sO
-            f2 = (1.0 - E * (cpl - 1j * spl)) / self.a2
-            eG = (c_abs + 1j * s_abs) * (f1 - f2) * self.invd
-            A = self.A
-            y = self.yc + self.u0 * phi0 + self.u1 * phi1 + A * eG.imag
-            yd = (-q * self.u0 * phi1 + self.u1 * (phi0 - self.p * phi1)
+            f2 = (1.0 - E * (cpl - 1j * spl)) / rc.a2
+            eG = (c_abs + 1j * s_abs) * (f1 - f2) * rc.invd
+            y = yc + self.u0 * phi0 + self.u1 * phi1 + A * eG.imag
+            yd = (-q * self.u0 * phi1 + self.u1 * (phi0 - p * phi1)
                   + A * (w * eG.real + sphi * phi1))
         else:
-            A = self.A
             Wr, Wi = self.Wr, self.Wi
             al0, al1 = self.al0, self.al1
-            y = self.yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
-            yd = -q * al0 * phi1 + al1 * (phi0 - self.p * phi1) + A * w * (Wr * cw - Wi * sw)
+            y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
+            yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
         return y, yd, s_abs, c_abs, E
 
     def _core_under(self, sig, exp=math.exp, cos=math.cos, sin=math.sin):
@@ -410,12 +409,12 @@ class ClosedForm:
         s2 = sig + H
         lim = bc[0] if s2 > bc[0] else s2
         m1 = E * lim
-        m0 = E * (1.0 + self.hp * lim)
+        m0 = E * (1.0 + self._rc.hp * lim)
         if E * bc[1] < m0:
             m0 = E * bc[1]
         Ma = bc[2] * m0 + bc[3] * m1 + bc[4]
         Mb = bc[5] * m0 + bc[6] * m1 + bc[7]
-        if self.dd:
+        if self._rc.dd:
             j0 = 2.0 * s2 if 2.0 * s2 < bc[8] else bc[8]
             Ma += bc[9] * j0 + bc[10] * E
             Mb += bc[11] * j0 + bc[12] * E

@@ -180,13 +180,19 @@ def test_reversal_happens_and_is_consistent():
 
 
 def test_long_horizon_strong_damping_no_overflow():
-    # 1e5 s at c = 3: absolute-time exponentials (thesis eqs. 29-48) would overflow
+    # 1e5 s at c = 3: absolute-time exponentials (thesis eqs. 29-48) would need
+    # exp(p t_s / 2) = exp(1.5e5) at the late segment starts; local time cannot overflow
     p = DiskParams.thesis(c=3.0, F=1.0, mu_s=0.05)
     sol = solve(p, 1e5)
     t = np.linspace(0, 1e5, 100_001)
-    y = sol(t)
-    assert np.all(np.isfinite(y)) and np.all(np.isfinite(sol.contact_force(t)))
-    assert np.all(np.isfinite(sol.y_end))
+    assert np.all(np.isfinite(sol(t))) and np.all(np.isfinite(sol.contact_force(t)))
+    # a slipping run whose segments start near t = 1e5 (p/2 = 1.5 in slip)
+    q = DiskParams.thesis(c=3.0, F=10.0, mu_s=0.05, mu_k=0.03)
+    sol = solve(q, 1e5, t0=1e5 - 300.0)
+    assert sol.n_segments > 50 and sol.segments[-1].t_start > 1e5 - 10
+    t = np.linspace(sol.t0, sol.t_end, 30_001)
+    assert np.all(np.isfinite(sol(t))) and np.all(np.isfinite(sol.power(t)))
+    check_physics(sol)
 
 
 def test_segment_guard():
