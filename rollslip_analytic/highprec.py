@@ -1,0 +1,576 @@
+"""High-precision (mpmath) twin of the closed-form segments and of the event equations.
+
+This module re-derives, independently of :mod:`rollslip_analytic.closed_form`
+and :mod:`rollslip_analytic.events`, the exact solution of one regime from a
+start state (MODEL.md sections 3-6) and evaluates it in mpmath at
+``DEFAULT_DPS = 40`` significant digits (never fewer than ``MIN_DPS = 30``).  It
+is used to *confirm* float64 results of the exact solver segment by segment:
+event times and end states, and the ODE residual of a segment's dense output.
+
+Formulas
+--------
+Every regime is ``y'' + p y' + q y = A sin(omega t) + C`` with ``y = x - L``:
+rolling ``(p, q, A, C) = (c, k, F, 0) / m_eff``; slip ``s``:
+``(c/m, k/m, F/m, -s mu_k g)`` and ``theta'' = s mu_k m g R / I``.  All
+coefficients are formed in mpmath from the float64 fields of
+:class:`~rollslip_analytic.params.DiskParams` (taken as exact binary numbers),
+so the only approximation is the working precision.
+
+* Particular part (textbook): ``y_p = a_s sin(omega t) + a_c cos(omega t) + C/q``
+  with ``D = (q - omega^2)^2 + (p omega)^2``, ``a_s = A (q - omega^2)/D``,
+  ``a_c = -A p omega / D``.  At exact undamped resonance (``p = 0`` and
+  ``omega^2 = q`` in exact arithmetic of the binary inputs) ``D = 0`` and the
+  secular particular ``-(A/(2 omega)) sigma cos(omega t) + C/q`` is used
+  (``sigma = t - t_s``; ``sigma cos`` differs from ``t cos`` by a homogeneous
+  solution).  Near resonance the particular and homogeneous parts are both of
+  size ``A/sqrt(D)`` and cancel; the working precision is raised by the number
+  of digits that cancellation can cost, ``log10(max(q, omega^2)/sqrt(D))`` plus
+  10 guard digits, so the requested number of digits survives.
+* Homogeneous part in segment-local time ``sigma``:
+  ``h = exp(-p sigma/2) (h0 C(sigma) + B S(sigma))``, ``B = h0' + (p/2) h0``,
+  ``Omega^2 = q - p^2/4``; ``(C, S) = (cos(W sigma), sin(W sigma)/W)``,
+  ``(1, sigma)`` or ``(cosh(K sigma), sinh(K sigma)/K)`` for ``Omega^2 > 0``,
+  ``= 0`` (exact critical damping) and ``< 0``.  mpmath's exponent range is
+  unbounded, so nothing overflows, and ``sin(W s)/W`` is accurate however
+  small ``W`` is (near-critical damping).
+* Angle: rolling ``theta = theta_0 + (x - x_0)/R``, ``theta' = x'/R``; slip
+  ``theta = theta_0 + theta'_0 sigma + theta'' sigma^2 / 2``.
+
+Event equations
+---------------
+* Rolling, ending in a slip of direction ``s``: ``s P_r(t) - mu_s m g = 0`` with
+  ``P_r = (1 - gamma)(F sin(omega t) - c x' - k (x - L))``.
+* Slip ``s``: ``s vc(t) = 0`` with ``vc = x' - R theta'``.
+
+Both are solved by Newton's method in mpmath (exact derivatives from the ODE),
+started from the float64 event time, to ``10^-(dps - 5)`` relative.  If Newton
+does not converge near the guess, or converges to a crossing in the wrong
+direction, the event is *ill-conditioned* (a near-grazing double root): the
+report then carries the exit function's value at the float64 time and its
+extreme value nearby, so a caller can decide whether the event is a tie.
+
+What :func:`confirm_segment` compares
+------------------------------------
+Given a float64 :class:`~rollslip_analytic.solution.Segment`, the mpmath twin is
+started from the segment's own float64 ``(t_start, y_start)`` (taken as exact),
+so only the segment's own computation is tested, not its inheritance.
+
+* ``event_time_error``: ``|t64 - t_mp| / max(|t_mp|, T_c)``, ``T_c = 2 pi / w``
+  with ``w = max(omega, sqrt(k/m_eff))`` (the time scale; absolute times of a
+  run are at least of that size).
+* ``event_residual``: ``|f_mp(t64)| / S_f``, the exact exit function at the
+  float64 event time, relative to the size of its terms (``S_f = mu_s m g`` plus
+  the magnitudes of the three force terms for rolling; ``|x'| + R|theta'|``, at
+  least the velocity scale ``S_v``, for slips).  This is the backward error of the event: it stays small even where
+  the event time is ill-conditioned.
+* ``end_state_error``: ``max_i (|y64_i(t64) - y_mp_i(t64)| - 16 ulp(y64_i)) / S_i``
+  with the component scales of :func:`state_scales` (motion amplitude; positions
+  measured from ``x = L``), comparing at the *same* time ``t64`` so that the
+  closed-form accuracy is not mixed with the event-time error.  The 16 ulps of the
+  stored number are its float64 representation limit, not an error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import mpmath
+import numpy as np
+
+from .params import DiskParams
+from .regimes import Regime
+
+__all__ = [
+    "DEFAULT_DPS",
+    "MIN_DPS",
+    "HPSegment",
+    "hp_coefficients",
+    "hp_segment",
+    "hp_state",
+    "hp_exit_function",
+    "hp_event_time",
+    "EventRoot",
+    "SegmentReport",
+    "confirm_segment",
+    "state_scales",
+    "time_scale",
+    "gauss_legendre",
+]
+
+#: Default working precision [significant decimal digits].
+DEFAULT_DPS = 40
+#: Smallest precision accepted.
+MIN_DPS = 30
+
+mpf = mpmath.mpf
+_EPS = float(np.finfo(float).eps)
+
+
+def _check_dps(dps) -> int:
+    dps = int(dps)
+    if dps < MIN_DPS:
+        raise ValueError(f"dps must be >= {MIN_DPS}, got {dps}")
+    return dps
+
+
+# ---------------------------------------------------------------------------- scales
+def time_scale(params: DiskParams) -> float:
+    """``2 pi / max(omega, sqrt(k/m_eff))`` [s]: the shortest forcing/natural period
+    of rolling (the time unit of every relative time error in this package)."""
+    return 2.0 * math.pi / max(params.omega, params.w_roll)
+
+
+def state_scales(params: DiskParams, states) -> np.ndarray:
+    """Component scales ``(S_x, S_v, S_theta, S_omega)`` for relative state errors.
+
+    Parameters
+    ----------
+    params : DiskParams
+    states : array_like, shape (4, n) or (4,)
+        States (rows ``x, x_dot, theta, theta_dot``) sampled over the stretch of
+        motion being compared (e.g. a segment's ends and interior points).
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        With the motion amplitude ``Y = max(max|x - L|, |F|/k, mu_k m g/k)``
+        (positions measured from the spring's rest length, so a large ``L`` does
+        not dilute the error) and ``w = max(omega, sqrt(k/m_eff))``:
+        ``S_x = max(Y, 1e-4 max(max|x|, L))`` -- never less than 1e-4 of ``|x|``
+        itself, since no float64 computation of ``x`` (stored as a number near
+        ``L``) is more accurate than its ulps and an ODE integrator controls the
+        error of ``x`` relative to ``|x|``; ``S_v = max(max|x'|, R max|theta'|, w Y)``;
+        ``S_theta = max(max|theta|, Y/R)``; ``S_omega = S_v / R``.
+    """
+    Y = np.asarray(states, dtype=float).reshape(4, -1)
+    p = params
+    w = max(p.omega, p.w_roll)
+    amp = max(float(np.max(np.abs(Y[0] - p.L))), abs(p.F) / p.k, p.kinetic_force / p.k)
+    if amp == 0.0:
+        amp = 1e-9 * p.L
+    sx = max(amp, 1e-4 * max(float(np.max(np.abs(Y[0]))), p.L))
+    sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * amp)
+    sth = max(float(np.max(np.abs(Y[2]))), amp / p.R)
+    return np.array([sx, sv, sth, sv / p.R])
+
+
+def gauss_legendre(n: int):
+    """Gauss-Legendre nodes and weights on ``[-1, 1]`` (float64), ``n`` points."""
+    return np.polynomial.legendre.leggauss(int(n))
+
+
+# ---------------------------------------------------------------------------- coefficients
+@dataclass(frozen=True)
+class _HPCoeffs:
+    p: object
+    q: object
+    A: object
+    C: object
+    w: object
+    theta_acc: object
+
+
+def hp_coefficients(params: DiskParams, regime, dps: int = DEFAULT_DPS) -> _HPCoeffs:
+    """``(p, q, A, C, omega, theta_acc)`` of a regime, in mpmath at ``dps`` digits.
+
+    Formed from the float64 parameter fields taken as exact (MODEL.md section 3):
+    rolling ``(c, k, F, 0)/m_eff`` with ``m_eff = m + I/R^2``, ``theta_acc = 0``;
+    slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I``.
+    """
+    regime = Regime(regime)
+    dps = _check_dps(dps)
+    with mpmath.workdps(dps):
+        m, R, k, c, F = (mpf(v) for v in (params.m, params.R, params.k, params.c, params.F))
+        I, g, mu_k, om = mpf(params.I), mpf(params.g), mpf(params.mu_k), mpf(params.omega)
+        if regime is Regime.ROLL:
+            me = m + I / (R * R)
+            return _HPCoeffs(c / me, k / me, F / me, mpf(0), om, mpf(0))
+        s = regime.sign
+        return _HPCoeffs(c / m, k / m, F / m, -s * mu_k * g, om, s * mu_k * m * g * R / I)
+
+
+# ---------------------------------------------------------------------------- segment
+class HPSegment:
+    """Exact solution of one regime from ``(t_start, y_start)``, evaluated in mpmath.
+
+    Parameters
+    ----------
+    params : DiskParams
+    regime : Regime or str
+    t_start : float
+        Start time [s] (taken as an exact binary number).
+    y_start : sequence of 4 numbers
+        ``(x, x_dot, theta, theta_dot)`` at ``t_start`` (floats or mpf, exact).
+        For rolling, ``theta_dot`` is ignored: ``theta' = x'/R`` throughout.
+    dps : int
+        Requested significant digits (``>= 30``).  Internally the precision is
+        raised near resonance (see the module docstring).
+
+    Notes
+    -----
+    Methods take times as floats or mpf and return mpf values at the working
+    precision.
+    """
+
+    def __init__(self, params: DiskParams, regime, t_start, y_start, dps: int = DEFAULT_DPS):
+        self.params = params
+        self.regime = Regime(regime)
+        self.dps = _check_dps(dps)
+        co0 = hp_coefficients(params, self.regime, self.dps + 10)
+        with mpmath.workdps(self.dps + 10):
+            z2 = (co0.q - co0.w ** 2) ** 2 + (co0.p * co0.w) ** 2
+            big = max(co0.q, co0.w ** 2)
+            if z2 == 0:
+                extra = 0
+            else:
+                extra = max(0, int(mpmath.ceil(mpmath.log10(big / mpmath.sqrt(z2)))))
+        self.work_dps = self.dps + 10 + extra
+        self.co = co = hp_coefficients(params, self.regime, self.work_dps)
+        with mpmath.workdps(self.work_dps):
+            self.t0 = mpf(t_start)
+            x0, v0, th0, thd0 = (mpf(v) for v in y_start)
+            self.L = mpf(params.L)
+            self.R = mpf(params.R)
+            self.x0, self.v0, self.th0 = x0, v0, th0
+            self.thd0 = v0 / self.R if self.regime is Regime.ROLL else thd0
+            p, q, A, w = co.p, co.q, co.A, co.w
+            D = (q - w * w) ** 2 + (p * w) ** 2
+            self.resonant = (D == 0)
+            if self.resonant:
+                self.a_s = self.a_c = mpf(0)
+                self.a_sec = -A / (2 * w)     # y_p = a_sec sigma cos(w t) + C/q
+            else:
+                self.a_s = A * (q - w * w) / D
+                self.a_c = -A * p * w / D
+                self.a_sec = mpf(0)
+            yp0, ypd0 = self._particular(mpf(0))
+            h0 = (x0 - self.L) - yp0
+            h0d = v0 - ypd0
+            self.h0 = h0
+            self.B = h0d + p / 2 * h0
+            self.Om2 = q - p * p / 4
+            if self.Om2 > 0:
+                self.kind = "underdamped"
+                self.W = mpmath.sqrt(self.Om2)
+            elif self.Om2 < 0:
+                self.kind = "overdamped"
+                self.W = mpmath.sqrt(-self.Om2)
+            else:
+                self.kind = "critical"
+                self.W = mpf(0)
+
+    # -- pieces (all at the working precision, sigma an mpf) --
+    def _particular(self, sigma):
+        w = self.co.w
+        wt = w * (self.t0 + sigma)
+        sn, cs = mpmath.sin(wt), mpmath.cos(wt)
+        y = self.a_s * sn + self.a_c * cs + self.co.C / self.co.q
+        yd = w * (self.a_s * cs - self.a_c * sn)
+        if self.resonant:
+            y += self.a_sec * sigma * cs
+            yd += self.a_sec * (cs - sigma * w * sn)
+        return y, yd
+
+    def _CS(self, sigma):
+        if self.kind == "underdamped":
+            return mpmath.cos(self.W * sigma), mpmath.sin(self.W * sigma) / self.W
+        if self.kind == "overdamped":
+            return mpmath.cosh(self.W * sigma), mpmath.sinh(self.W * sigma) / self.W
+        return mpf(1), sigma
+
+    def _y(self, sigma):
+        p = self.co.p
+        e = mpmath.exp(-p * sigma / 2)
+        Cc, S = self._CS(sigma)
+        h = e * (self.h0 * Cc + self.B * S)
+        hd = e * ((self.B - p / 2 * self.h0) * Cc - (p / 2 * self.B + self.Om2 * self.h0) * S)
+        yp, ypd = self._particular(sigma)
+        return h + yp, hd + ypd
+
+    # -- public evaluation --
+    def sigma(self, t):
+        """Local time ``t - t_start`` as an mpf at the working precision."""
+        with mpmath.workdps(self.work_dps):
+            return mpf(t) - self.t0
+
+    def state(self, t):
+        """``(x, x_dot, theta, theta_dot)`` at time ``t`` (mpf tuple)."""
+        with mpmath.workdps(self.work_dps):
+            s = mpf(t) - self.t0
+            y, yd = self._y(s)
+            x = y + self.L
+            if self.regime is Regime.ROLL:
+                return x, yd, self.th0 + (x - self.x0) / self.R, yd / self.R
+            a = self.co.theta_acc
+            return x, yd, self.th0 + self.thd0 * s + a * s * s / 2, self.thd0 + a * s
+
+    def acceleration(self, t, y=None, yd=None):
+        """``x''`` from the regime's ODE at time ``t`` (mpf)."""
+        with mpmath.workdps(self.work_dps):
+            if y is None:
+                y, yd = self._y(mpf(t) - self.t0)
+            co = self.co
+            return -co.p * yd - co.q * y + co.A * mpmath.sin(co.w * mpf(t)) + co.C
+
+    def residual(self, t):
+        """ODE residual ``y'' + p y' + q y - A sin(omega t) - C`` of this twin at
+        ``t``, with ``y''`` from numerical differentiation (mpmath ``diff``) of
+        the closed form: a self-check of the twin, ~``10^-(dps-10)`` of the
+        terms."""
+        with mpmath.workdps(self.work_dps):
+            s0 = mpf(t) - self.t0
+            ydd = mpmath.diff(lambda s: self._y(s)[0], s0, 2)
+            y, yd = self._y(s0)
+            co = self.co
+            r = ydd + co.p * yd + co.q * y - co.A * mpmath.sin(co.w * mpf(t)) - co.C
+            scale = abs(ydd) + abs(co.p * yd) + abs(co.q * y) + abs(co.A) + abs(co.C)
+            return r, scale
+
+    # -- exit functions --
+    def exit_function(self, t, direction: int = 0):
+        """Exit function and its time derivative at ``t``: ``(f, f', S_f)``.
+
+        Rolling: ``f = direction * P_r - mu_s m g`` (``direction = +-1``, the
+        slip direction that would follow; ``0`` means ``sign(P_r)`` at ``t``).
+        Slip ``s``: ``f = -s vc`` (the slip ends when ``f`` rises to 0).  ``S_f``
+        is the size of the terms of ``f`` (for relative residuals).
+        """
+        pa = self.params
+        with mpmath.workdps(self.work_dps):
+            t = mpf(t)
+            y, yd = self._y(t - self.t0)
+            acc = self.acceleration(t, y, yd)
+            if self.regime is Regime.ROLL:
+                m, R, I, g = mpf(pa.m), self.R, mpf(pa.I), mpf(pa.g)
+                omg = I / (I + m * R * R)
+                F, c, k, w = mpf(pa.F), mpf(pa.c), mpf(pa.k), self.co.w
+                lim = mpf(pa.mu_s) * m * g
+                fs = F * mpmath.sin(w * t)
+                Q = fs - c * yd - k * y
+                Pr = omg * Q
+                dPr = omg * (F * w * mpmath.cos(w * t) - c * acc - k * yd)
+                sgn = direction if direction else (1 if Pr >= 0 else -1)
+                scale = lim + omg * (abs(fs) + abs(c * yd) + abs(k * y))
+                return sgn * Pr - lim, sgn * dPr, scale
+            s = self.regime.sign
+            a = self.co.theta_acc
+            thd = self.thd0 + a * (t - self.t0)
+            vc = yd - self.R * thd
+            dvc = acc - self.R * a
+            scale = abs(yd) + abs(self.R * thd)
+            return -s * vc, -s * dvc, scale
+
+
+def hp_segment(params: DiskParams, regime, t_start, y_start, dps: int = DEFAULT_DPS) -> HPSegment:
+    """The mpmath solution of ``regime`` from ``(t_start, y_start)`` (:class:`HPSegment`)."""
+    return HPSegment(params, regime, t_start, y_start, dps)
+
+
+def hp_state(params: DiskParams, regime, t_start, y_start, t, dps: int = DEFAULT_DPS):
+    """State ``(x, x_dot, theta, theta_dot)`` at ``t`` (mpf tuple) of ``regime``
+    started from ``(t_start, y_start)``; ``t`` may also be a sequence (list of tuples)."""
+    seg = HPSegment(params, regime, t_start, y_start, dps)
+    if isinstance(t, (list, tuple, np.ndarray)):
+        return [seg.state(v) for v in t]
+    return seg.state(t)
+
+
+def hp_exit_function(params: DiskParams, regime, t_start, y_start, t, direction: int = 0,
+                     dps: int = DEFAULT_DPS):
+    """Exit function ``(f, f', S_f)`` at ``t`` (see :meth:`HPSegment.exit_function`)."""
+    return HPSegment(params, regime, t_start, y_start, dps).exit_function(t, direction)
+
+
+# ---------------------------------------------------------------------------- events
+@dataclass
+class EventRoot:
+    """Result of :func:`hp_event_time`.
+
+    Attributes
+    ----------
+    t : mpf or None
+        The mpmath event time (``None`` if no upward crossing was found near
+        the guess).
+    converged : bool
+        Newton converged to an upward crossing near the guess.
+    f_at_guess, scale : mpf
+        Exit function at the float64 guess and the size of its terms.
+    f_extremum : mpf or None
+        When not converged: the largest value of the exit function near the
+        guess (its local maximum), i.e. the overshoot (negative: no crossing).
+    iterations : int
+    """
+
+    t: object
+    converged: bool
+    f_at_guess: object
+    scale: object
+    f_extremum: object = None
+    iterations: int = 0
+
+
+def _newton(fun, t, tol, max_iter=60):
+    """Newton on ``fun(t) -> (f, f')``; returns ``(t, ok, iterations)``."""
+    for it in range(1, max_iter + 1):
+        f, df = fun(t)
+        if df == 0:
+            return t, False, it
+        step = f / df
+        t = t - step
+        if abs(step) <= tol * max(abs(t), 1):
+            return t, True, it
+    return t, False, max_iter
+
+
+def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=None,
+                  t_guess=None, direction: int = 0, dps: int = DEFAULT_DPS) -> EventRoot:
+    """Exit time of a regime in mpmath, by Newton from the float64 event time.
+
+    Parameters
+    ----------
+    params : DiskParams
+    segment_or_regime : Segment or Regime or str or HPSegment
+        A float64 segment (its regime, ``t_start``, ``y_start`` and ``t_end``
+        supply the remaining arguments) or a regime.
+    t_start, y_start : float, sequence
+        Start of the regime (ignored for a Segment or HPSegment).
+    t_guess : float
+        Starting point of Newton (default: the segment's ``t_end``).
+    direction : int
+        For rolling: the slip direction that follows (``+1``/``-1``; ``0``:
+        ``sign(P_r)`` at the guess).  Ignored for slips.
+    dps : int
+
+    Returns
+    -------
+    EventRoot
+        ``converged`` is true when Newton found a root within ``1e-6 T_c`` of the
+        guess at which the exit function rises (an upward crossing).
+    """
+    if isinstance(segment_or_regime, HPSegment):
+        hp = segment_or_regime
+    elif hasattr(segment_or_regime, "y_start") and hasattr(segment_or_regime, "t_end"):
+        seg = segment_or_regime
+        if t_guess is None:
+            t_guess = seg.t_end
+        hp = HPSegment(params, seg.regime, seg.t_start, seg.y_start, dps)
+    else:
+        hp = HPSegment(params, segment_or_regime, t_start, y_start, dps)
+    if t_guess is None:
+        raise ValueError("t_guess is required")
+    Tc = time_scale(params)
+    with mpmath.workdps(hp.work_dps):
+        tg = mpf(t_guess)
+        f0, df0, scale = hp.exit_function(tg, direction)
+        if hp.regime is Regime.ROLL and direction == 0:
+            direction = 1 if hp.exit_function(tg, 1)[0] + mpf(params.static_limit) >= 0 else -1
+            f0, df0, scale = hp.exit_function(tg, direction)
+        tol = mpf(10) ** (-(hp.dps - 5))
+        t_root, ok, it = _newton(lambda t: hp.exit_function(t, direction)[:2], tg, tol)
+        if ok:
+            f_r, df_r, _ = hp.exit_function(t_root, direction)
+            near = abs(t_root - tg) <= 1e-6 * Tc
+            rising = df_r >= 0 or abs(df_r) * Tc <= 1e-20 * scale
+            if near and rising and hp.sigma(t_root) > 0:
+                return EventRoot(t_root, True, f0, scale, None, it)
+        # ill-conditioned: locate the local extremum of f near the guess (root of f')
+        def dfun(t):
+            eps = mpf(10) ** (-(hp.dps // 2)) * Tc
+            d1 = hp.exit_function(t, direction)[1]
+            d2 = (hp.exit_function(t + eps, direction)[1] - hp.exit_function(t - eps, direction)[1]) / (2 * eps)
+            return d1, d2
+        t_ext, ok2, it2 = _newton(dfun, tg, tol)
+        f_ext = hp.exit_function(t_ext, direction)[0] if ok2 and abs(t_ext - tg) <= 1e-3 * Tc else None
+        return EventRoot(None, False, f0, scale, f_ext, it + it2)
+
+
+# ---------------------------------------------------------------------------- confirmation
+@dataclass
+class SegmentReport:
+    """Float64 segment versus its mpmath twin (see the module docstring).
+
+    Attributes
+    ----------
+    regime, t_start, t_end : the float64 segment's
+    event : EventRoot or None
+        ``None`` for a segment that ends at the horizon (``T_END``).
+    event_time_error : float
+        ``|t64 - t_mp| / max(|t_mp|, T_c)``; ``nan`` if there is no event or the
+        mpmath root did not converge (ill-conditioned).
+    event_residual : float
+        ``|f_mp(t64)| / S_f`` (backward error of the event); ``nan`` at ``T_END``.
+    end_state_error : float
+        ``max_i |y64_i - y_mp_i| / S_i`` at ``t64``.
+    end_state_errors : ndarray, shape (4,)
+        Per component.
+    scales : ndarray, shape (4,)
+        The :func:`state_scales` used.
+    dps : int
+    """
+
+    regime: Regime
+    t_start: float
+    t_end: float
+    event: EventRoot | None
+    event_time_error: float
+    event_residual: float
+    end_state_error: float
+    end_state_errors: np.ndarray = field(repr=False)
+    scales: np.ndarray = field(repr=False)
+    dps: int = DEFAULT_DPS
+
+    @property
+    def ill_conditioned(self) -> bool:
+        """True when the event exists but mpmath found no nearby upward crossing."""
+        return self.event is not None and not self.event.converged
+
+
+def confirm_segment(params: DiskParams, segment, dps: int = DEFAULT_DPS,
+                    scales: Sequence[float] | None = None) -> SegmentReport:
+    """Confirm a float64 segment's event time and end state in mpmath.
+
+    Parameters
+    ----------
+    params : DiskParams
+    segment : Segment
+        A segment of the exact solver (or any segment with ``regime``,
+        ``t_start``, ``y_start``, ``t_end``, ``y_end``, ``end_reason``).
+    dps : int
+        Working precision (``>= 30``; default 40).
+    scales : sequence of 4 floats, optional
+        Component scales for the state error; default :func:`state_scales` of
+        the segment's two end states.
+
+    Returns
+    -------
+    SegmentReport
+    """
+    hp = HPSegment(params, segment.regime, segment.t_start, segment.y_start, dps)
+    ends = np.array([segment.y_start, segment.y_end], dtype=float).T
+    S = np.asarray(scales, dtype=float) if scales is not None else state_scales(params, ends)
+    y_mp = hp.state(segment.t_end)
+    # discount 16 ulps of the stored float64 values (their representation limit)
+    errs = np.array([max(0.0, abs(float(mpf(a) - b)) - 16 * _EPS * abs(a)) for a, b in
+                     zip(segment.y_end, y_mp)], dtype=float)
+    errs = errs / S
+    event = None
+    t_err = float("nan")
+    resid = float("nan")
+    reason = getattr(segment.end_reason, "value", segment.end_reason)
+    if reason != "t_end":
+        direction = 0
+        if segment.regime is Regime.ROLL:
+            with mpmath.workdps(hp.work_dps):
+                f, _, _ = hp.exit_function(segment.t_end, 1)
+                direction = 1 if f + mpf(params.static_limit) >= 0 else -1
+        event = hp_event_time(params, hp, t_guess=segment.t_end, direction=direction, dps=dps)
+        floor = params.static_limit if segment.regime is Regime.ROLL else float(S[1])
+        resid = float(abs(event.f_at_guess) / max(event.scale, mpf(floor)))
+        if event.converged:
+            with mpmath.workdps(hp.work_dps):
+                den = max(abs(event.t), mpf(time_scale(params)))
+                t_err = float(abs(mpf(segment.t_end) - event.t) / den)
+    return SegmentReport(segment.regime, segment.t_start, segment.t_end, event, t_err, resid,
+                         float(np.max(errs)), errs, S, dps)

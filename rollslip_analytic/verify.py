@@ -1,0 +1,426 @@
+"""``rollslip verify``: the property suite, run through hypothesis outside pytest.
+
+The properties and strategies are those of :mod:`rollslip_analytic.properties` (the
+pytest suite runs the very same functions).  :func:`verify` runs each selected
+property on ``examples`` hypothesis examples (random, reproducible from ``seed``),
+within an optional wall-clock budget, shows progress (tqdm if installed, else a
+plain status line on stderr) and returns a :class:`VerifyReport`: examples tried
+and the worst error seen per property, and for a failure the shrunk
+counterexample as a ready-to-run ``solve(...)`` call.
+
+Command line::
+
+    rollslip verify --examples 10000 --seed 1 --budget 3600 [--property NAME ...] [--jobs 2]
+
+exits 0 when every property held, 1 on a failure, 2 on bad arguments.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+import warnings
+from dataclasses import asdict, dataclass, field
+
+from .properties import PROPERTIES, Case, PropertyFailure
+
+__all__ = ["PropertyStats", "VerifyReport", "verify", "run_property", "add_verify_parser",
+           "cmd_verify"]
+
+#: Extra wall time allowed for shrinking once a failure is found [s].
+SHRINK_ALLOWANCE = 120.0
+
+
+class _BudgetExhausted(BaseException):
+    """Raised inside a hypothesis test to stop it at the time budget (a
+    BaseException, so hypothesis does not treat it as a test failure)."""
+
+
+@dataclass
+class PropertyStats:
+    """What happened to one property.
+
+    Attributes
+    ----------
+    name : str
+    examples : int
+        Examples tried before the run ended (shrinking calls not counted).
+    requested : int
+        Examples asked for.
+    worst_error : float
+        Worst error (the property's relative error) over the passing examples.
+    tol : float
+        The property's tolerance for that error.
+    worst_case : str
+        The label of the example with the worst error.
+    worst_call : str
+        Ready-to-run Python reproducing the example with the worst error.
+    failure : str or None
+        The failure message of the (shrunk) counterexample.
+    counterexample : str or None
+        Ready-to-run Python reproducing the counterexample.
+    shrunk : bool
+        Whether hypothesis finished shrinking the counterexample.
+    budget_exhausted : bool
+        The time budget ended the run before ``requested`` examples.
+    elapsed : float
+        Wall time [s].
+    notes : dict
+        Summed counters of the property (segments compared, ties, ...).
+    maxima : dict
+        Worst secondary errors of the property (e.g. ``end_state`` of
+        ``exact_events``).
+    """
+
+    name: str
+    examples: int = 0
+    requested: int = 0
+    worst_error: float = 0.0
+    tol: float = float("nan")
+    worst_case: str = ""
+    worst_call: str = ""
+    failure: str | None = None
+    counterexample: str | None = None
+    shrunk: bool = False
+    budget_exhausted: bool = False
+    elapsed: float = 0.0
+    notes: dict = field(default_factory=dict)
+    maxima: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.failure is None
+
+
+@dataclass
+class VerifyReport:
+    """Result of :func:`verify`: one :class:`PropertyStats` per property."""
+
+    properties: dict
+    seed: int
+    examples: int
+    time_budget: float | None
+    elapsed: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """True when no property failed."""
+        return all(s.ok for s in self.properties.values())
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self.ok else 1
+
+    def to_dict(self) -> dict:
+        return {"seed": self.seed, "examples": self.examples, "time_budget": self.time_budget,
+                "elapsed": self.elapsed, "ok": self.ok,
+                "properties": {k: asdict(v) for k, v in self.properties.items()}}
+
+    def format(self) -> str:
+        """A plain-text report."""
+        lines = [f"rollslip verify: seed {self.seed}, {self.examples} examples per property"
+                 + (f", budget {self.time_budget:g} s" if self.time_budget else "")
+                 + f", {self.elapsed:.1f} s",
+                 "",
+                 f"{'property':<22} {'examples':>9} {'worst error':>12} {'tolerance':>10} "
+                 f"{'time [s]':>9}  status"]
+        for s in self.properties.values():
+            status = "ok" if s.ok else "FAILED"
+            if s.ok and s.budget_exhausted:
+                status = "ok (budget)"
+            lines.append(f"{s.name:<22} {s.examples:>9d} {s.worst_error:>12.3e} {s.tol:>10.0e} "
+                         f"{s.elapsed:>9.1f}  {status}")
+        notes = [(s.name, s.notes, s.maxima) for s in self.properties.values()
+                 if s.notes or s.maxima]
+        if notes:
+            lines += ["", "counters (summed) and secondary worst errors:"]
+            for name, n, mx in notes:
+                items = [f"{k}={v}" for k, v in sorted(n.items())]
+                items += [f"worst {k}={v:.3e}" for k, v in sorted(mx.items())]
+                lines.append(f"  {name}: " + ", ".join(items))
+        for s in self.properties.values():
+            if s.ok:
+                continue
+            lines += ["", f"FAILED {s.name}" + ("" if s.shrunk else " (shrinking cut short)"),
+                      f"  {s.failure}", "  counterexample:"]
+            lines += ["    " + ln for ln in (s.counterexample or "").splitlines()]
+        lines += ["", "all properties held" if self.ok else "FAILURES: see above"]
+        return "\n".join(lines)
+
+
+def _repro(name: str, case: Case) -> str:
+    call = case.solve_call()
+    return (call + "\n"
+            "# re-check the property:\n"
+            "from rollslip_analytic.properties import PROPERTIES, Case\n"
+            f"PROPERTIES[{name!r}].check(Case(sol.params, sol.t_end, "
+            f"{None if case.y0 is None else tuple(case.y0)!r}, sol.t0))")
+
+
+def run_property(name: str, examples: int, seed: int, time_budget: float | None = None,
+                 on_example=None) -> PropertyStats:
+    """Run one property through hypothesis.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`rollslip_analytic.properties.PROPERTIES`.
+    examples : int
+        ``max_examples`` of the hypothesis run.
+    seed : int
+        Hypothesis seed (the run is reproducible for a given seed and budget).
+    time_budget : float or None
+        Wall-clock budget [s]; when it runs out no new example is started (a
+        shrink already under way gets ``SHRINK_ALLOWANCE`` more seconds).
+    on_example : callable, optional
+        ``on_example(name, stats)`` after every example (progress display).
+
+    Returns
+    -------
+    PropertyStats
+    """
+    from hypothesis import HealthCheck, Phase, given, settings
+    from hypothesis import seed as hseed
+
+    prop = PROPERTIES[name]
+    stats = PropertyStats(name=name, requested=int(examples), tol=prop.tol)
+    start = time.monotonic()
+    deadline = None if time_budget is None else start + float(time_budget)
+    state = {"failing": None, "failed": False, "message": None}
+
+    @hseed(int(seed))
+    @settings(max_examples=int(examples), deadline=None, database=None, derandomize=False,
+              print_blob=False, report_multiple_bugs=False,
+              phases=(Phase.explicit, Phase.generate, Phase.target, Phase.shrink),
+              suppress_health_check=list(HealthCheck))
+    @given(prop.strategy())
+    def test(case):
+        now = time.monotonic()
+        if deadline is not None:
+            if not state["failed"] and now > deadline:
+                raise _BudgetExhausted()
+            if state["failed"] and now > deadline + SHRINK_ALLOWANCE:
+                raise _BudgetExhausted()
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                out = prop.check(case)
+        except Exception as exc:
+            state["failing"] = case
+            state["message"] = str(exc) if isinstance(exc, PropertyFailure) else \
+                f"{type(exc).__name__}: {exc}"
+            state["failed"] = True
+            raise
+        if not state["failed"]:
+            stats.examples += 1
+            if out.error > stats.worst_error or stats.examples == 1:
+                stats.worst_error = float(out.error)
+                stats.worst_case = case.label
+                stats.worst_call = case.solve_call()
+            for k, v in out.notes.items():
+                stats.notes[k] = stats.notes.get(k, 0) + v
+            for k, v in out.maxima.items():
+                stats.maxima[k] = max(stats.maxima.get(k, 0.0), float(v))
+            if on_example is not None:
+                on_example(name, stats)
+
+    try:
+        test()
+    except _BudgetExhausted:
+        stats.budget_exhausted = not state["failed"]
+    except Exception:  # noqa: BLE001 - hypothesis re-raises the shrunk failure
+        stats.shrunk = True
+    if state["failed"]:
+        stats.failure = state["message"]
+        stats.counterexample = _repro(name, state["failing"])
+        stats.examples += 1
+    stats.elapsed = time.monotonic() - start
+    return stats
+
+
+# ---------------------------------------------------------------------------- progress
+class _Progress:
+    def __init__(self, total: int, enabled: bool):
+        self.enabled = enabled
+        self.bar = None
+        self.count = 0
+        self.total = total
+        self._last = 0.0
+        if not enabled:
+            return
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            tqdm = None
+        if tqdm is not None:
+            self.bar = tqdm(total=total, unit="ex", dynamic_ncols=True, file=sys.stderr)
+
+    def update(self, name: str, n: int, worst: float, tol: float) -> None:
+        if not self.enabled:
+            return
+        self.count += n
+        if self.bar is not None:
+            self.bar.set_description(name, refresh=False)
+            self.bar.set_postfix_str(f"worst {worst:.2e}/{tol:.0e}", refresh=False)
+            self.bar.update(n)
+            return
+        now = time.monotonic()
+        if now - self._last >= 0.5:
+            self._last = now
+            print(f"\r{name:<22} {self.count}/{self.total} examples, worst {worst:.2e} "
+                  f"(tol {tol:.0e})   ", end="", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.close()
+        else:
+            print(file=sys.stderr)
+
+
+def _worker(args):
+    name, examples, seed, budget = args
+    return run_property(name, examples, seed, budget)
+
+
+def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
+           properties=None, progress: bool = True, jobs: int = 1) -> VerifyReport:
+    """Run the property suite through hypothesis.
+
+    Parameters
+    ----------
+    examples : int
+        Examples per property.
+    seed : int
+        Hypothesis seed: the same seed (and an unexhausted budget) tries the same
+        examples.
+    time_budget : float or None
+        Total wall-clock budget [s].  Properties run one after the other (or
+        ``jobs`` at a time); each is given the remaining budget divided by the
+        number of properties still to run (times ``jobs``), so time left over by a
+        fast property goes to the later ones.  ``None``: no limit.
+    properties : sequence of str or None
+        Names (keys of :data:`~rollslip_analytic.properties.PROPERTIES`); ``None``
+        means all.
+    progress : bool
+        Show a progress bar (tqdm if installed, else a status line on stderr).
+    jobs : int
+        Properties run in parallel processes (``1``: in this process).
+
+    Returns
+    -------
+    VerifyReport
+
+    Raises
+    ------
+    ValueError
+        For an unknown property name or non-positive ``examples``/``jobs``.
+    """
+    names = list(PROPERTIES) if properties is None else list(properties)
+    unknown = [n for n in names if n not in PROPERTIES]
+    if unknown:
+        raise ValueError(f"unknown properties {unknown}; known: {list(PROPERTIES)}")
+    if int(examples) < 1:
+        raise ValueError(f"examples must be >= 1, got {examples!r}")
+    if int(jobs) < 1:
+        raise ValueError(f"jobs must be >= 1, got {jobs!r}")
+    if time_budget is not None and not (float(time_budget) > 0):
+        raise ValueError(f"time_budget must be positive, got {time_budget!r}")
+    t_start = time.monotonic()
+    deadline = None if time_budget is None else t_start + float(time_budget)
+    bar = _Progress(len(names) * int(examples), progress)
+    results = {}
+
+    def share(remaining_props: int, workers: int) -> float | None:
+        if deadline is None:
+            return None
+        left = max(deadline - time.monotonic(), 0.0)
+        return max(min(left, left * workers / max(remaining_props, 1)), 1e-3)
+
+    if int(jobs) == 1:
+        seen = {}
+
+        def on_example(name, st):
+            n = st.examples - seen.get(name, 0)
+            seen[name] = st.examples
+            bar.update(name, n, st.worst_error, st.tol)
+
+        for i, name in enumerate(names):
+            results[name] = run_property(name, examples, seed, share(len(names) - i, 1), on_example)
+            done = results[name].examples - seen.get(name, 0)
+            if done > 0:
+                bar.update(name, done, results[name].worst_error, results[name].tol)
+    else:
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        pending = list(names)
+        running = {}
+        with ProcessPoolExecutor(max_workers=int(jobs)) as ex:
+            while pending or running:
+                while pending and len(running) < int(jobs):
+                    name = pending.pop(0)
+                    budget = share(len(pending) + len(running) + 1, int(jobs))
+                    running[ex.submit(_worker, (name, examples, seed, budget))] = name
+                done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+                for fut in done:
+                    name = running.pop(fut)
+                    results[name] = fut.result()
+                    bar.update(name, results[name].examples, results[name].worst_error,
+                               results[name].tol)
+        results = {n: results[n] for n in names}
+    bar.close()
+    return VerifyReport(results, int(seed), int(examples), time_budget,
+                        time.monotonic() - t_start)
+
+
+# ---------------------------------------------------------------------------- CLI
+def add_verify_parser(subparsers) -> argparse.ArgumentParser:
+    """Register ``rollslip verify`` on an argparse subparsers object (sets ``func``)."""
+    ap = subparsers.add_parser(
+        "verify", help="run the property-based verification (hypothesis)",
+        description="Run the property suite of rollslip_analytic.properties through "
+                    "hypothesis: agreement with the independent ODE solver, mpmath "
+                    "confirmation, physics and symmetries.  Exits 1 on a failure.")
+    ap.add_argument("--examples", type=int, default=100, help="examples per property (default 100)")
+    ap.add_argument("--seed", type=int, default=0, help="hypothesis seed (default 0)")
+    ap.add_argument("--budget", type=float, default=None, metavar="SECONDS",
+                    help="total wall-clock budget (default: none)")
+    ap.add_argument("--property", dest="properties", action="append", default=None,
+                    metavar="NAME", choices=list(PROPERTIES),
+                    help="run only this property (repeatable); one of: " + ", ".join(PROPERTIES))
+    ap.add_argument("--jobs", type=int, default=1, help="properties run in parallel (default 1)")
+    ap.add_argument("--no-progress", dest="progress", action="store_false",
+                    help="no progress display")
+    ap.add_argument("--json", metavar="PATH", default=None, help="also write the report as JSON")
+    ap.set_defaults(func=cmd_verify)
+    return ap
+
+
+def cmd_verify(args) -> int:
+    """Entry point of ``rollslip verify``: returns the exit code."""
+    try:
+        report = verify(examples=args.examples, seed=args.seed, time_budget=args.budget,
+                        properties=args.properties, progress=args.progress, jobs=args.jobs)
+    except ValueError as exc:
+        print(f"rollslip verify: error: {exc}", file=sys.stderr)
+        return 2
+    print(report.format())
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(report.to_dict(), fh, indent=1, default=str)
+    return report.exit_code
+
+
+def main(argv=None) -> int:
+    """``python -m rollslip_analytic.verify``: the same as ``rollslip verify``."""
+    ap = argparse.ArgumentParser(prog="rollslip")
+    sub = ap.add_subparsers(dest="command")
+    add_verify_parser(sub)
+    args = ap.parse_args(["verify"] + list(sys.argv[1:] if argv is None else argv))
+    return args.func(args)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

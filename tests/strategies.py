@@ -1,0 +1,15 @@
+"""Hypothesis strategies of the property suite.
+
+The one copy lives in :mod:`rollslip_analytic.properties` (so that ``rollslip
+verify`` draws the same examples); this module re-exports it for the tests.
+"""
+
+from rollslip_analytic.properties import (  # noqa: F401
+    Case,
+    cases,
+    disk_params,
+    initial_states,
+    numeric_cases,
+)
+
+__all__ = ["Case", "cases", "disk_params", "initial_states", "numeric_cases"]

@@ -1,0 +1,148 @@
+"""Property-based verification of the exact solver (hypothesis).
+
+Every property body lives in :mod:`rollslip_analytic.properties` (one copy, shared
+with ``rollslip verify``); each test here draws examples from the same strategies
+(re-exported by ``tests/strategies.py``) and calls it.  Each check raises
+``PropertyFailure`` with the error, its tolerance and what was compared; the
+tolerances and what they are relative to are documented next to their constants in
+``rollslip_analytic/properties.py``.  The number of examples comes from the
+hypothesis profile (``tests/conftest.py``: ``ci`` 40 derandomized, ``thorough``
+10,000), selected with ``HYPOTHESIS_PROFILE``.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import pytest
+from hypothesis import given
+
+from rollslip_analytic import properties as P
+from strategies import cases, numeric_cases
+
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+
+
+# ---------------------------------------------------------------------------- agreement
+@given(numeric_cases())
+def test_segment_agreement(case):
+    """Each exact segment = integrate_segment from the same state (1e-8 relative)."""
+    P.check_segment_agreement(case)
+
+
+@given(numeric_cases())
+def test_trajectory_agreement(case):
+    """Whole runs = solve_ode over the reproducible prefix (1e-8 relative; ties only)."""
+    P.check_trajectory_agreement(case)
+
+
+# ---------------------------------------------------------------------------- exactness
+@given(cases())
+def test_exact_events(case):
+    """Float64 event times = mpmath roots to 1e-12 relative; end states to 1e-11."""
+    P.check_exact_events(case)
+
+
+@given(cases())
+def test_exact_ode(case):
+    """Dense output satisfies each segment's ODE (integral residual in mpmath)."""
+    P.check_exact_ode(case)
+
+
+# ---------------------------------------------------------------------------- physics
+@given(cases())
+def test_continuity(case):
+    """No jumps of (x, x', theta, theta') at switches; runs cover [t0, t_end]."""
+    P.check_continuity(case)
+
+
+@given(cases())
+def test_rolling_constraint(case):
+    """vc = 0 and theta - theta_s = (x - x_s)/R on rolling segments."""
+    P.check_rolling_constraint(case)
+
+
+@given(cases())
+def test_friction_bound(case):
+    """|P_r| <= mu_s m g while rolling, including at every local maximum."""
+    P.check_friction_bound(case)
+
+
+@given(cases())
+def test_slip_sign(case):
+    """sign(vc) = s while slipping, including at every local minimum of s vc."""
+    P.check_slip_sign(case)
+
+
+@given(cases())
+def test_energy_segment(case):
+    """Energy ledger per segment to 1e-9 of its largest term."""
+    P.check_energy_segment(case)
+
+
+@given(cases())
+def test_energy_run(case):
+    """Energy ledger over the whole run to 1e-9 of its largest term."""
+    P.check_energy_run(case)
+
+
+# ---------------------------------------------------------------------------- symmetries
+@given(cases())
+def test_mirror(case):
+    """x - L -> -(x - L), theta -> -theta, F -> -F swaps slip+ and slip-."""
+    P.check_mirror(case)
+
+
+@given(cases())
+def test_time_shift(case):
+    """Starting one forcing period later gives the same motion, shifted."""
+    P.check_time_shift(case)
+
+
+@given(cases())
+def test_scaling(case):
+    """Equal nondimensional groups give the same nondimensional trajectory."""
+    P.check_scaling(case)
+
+
+# ---------------------------------------------------------------------------- the suite itself
+def test_every_registered_property_has_a_test():
+    """One test per property of the registry (so verify and pytest check the same)."""
+    names = {n[len("test_"):] for n in globals() if n.startswith("test_")}
+    assert set(P.PROPERTIES) <= names
+
+
+def test_failure_message_carries_a_runnable_counterexample():
+    """Case.solve_call() is valid Python that reproduces the case."""
+    from rollslip_analytic import DiskParams
+    case = P.Case(DiskParams.thesis(omega=0.815, mu_s=0.004), 30.0, (1.0, 0.0, 0.0, 0.0), 0.0)
+    ns = {}
+    exec(case.solve_call(), ns)
+    sol = ns["sol"]
+    ref = case.solve()
+    assert sol.regimes == ref.regimes and sol.t_end == 30.0
+
+
+def test_highprec_twin_satisfies_its_ode():
+    """The mpmath twin itself: ODE residual ~1e-30 in every damping case, including
+    exact critical damping and exact undamped resonance (secular growth)."""
+    from rollslip_analytic import DiskParams, Regime
+    from rollslip_analytic.highprec import HPSegment
+    cases_ = [
+        (DiskParams.thesis(), Regime.ROLL),                                   # underdamped
+        (DiskParams(m=1, R=1, k=1, c=2, L=1, F=0.3, omega=0.7, mu_s=0.5, mu_k=0.1), Regime.SLIP_POS),
+        (DiskParams(m=1, R=1, k=1.5, c=3, L=1, F=0.3, omega=0.7, mu_s=0.5, mu_k=0.1), Regime.ROLL),
+        (DiskParams(m=1, R=1, k=1, c=5, L=1, F=0.3, omega=0.7, mu_s=0.5, mu_k=0.1), Regime.SLIP_NEG),
+        (DiskParams(m=1, R=1, k=1, c=0, L=1, F=0.3, omega=1.0, mu_s=0.5, mu_k=0.1), Regime.SLIP_NEG),
+        (DiskParams(m=1, R=1, k=1.5, c=0, L=1, F=0.3, omega=1.0, mu_s=0.5, mu_k=0.1), Regime.ROLL),
+    ]
+    kinds = set()
+    for p, r in cases_:
+        hp = HPSegment(p, r, 2.0, (1.1, 0.2, 0.3, 0.1))
+        kinds.add(hp.kind + ("/resonant" if hp.resonant else ""))
+        for t in (2.0, 3.7, 11.0):
+            res, scale = hp.residual(t)
+            assert abs(res) <= 1e-28 * scale
+        y = hp.state(2.0)
+        assert abs(y[0] - 1.1) < 1e-35 and abs(y[1] - 0.2) < 1e-35
+    assert {"underdamped", "critical", "overdamped", "underdamped/resonant"} <= kinds
