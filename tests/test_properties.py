@@ -12,7 +12,6 @@ hypothesis profile (``tests/conftest.py``: ``ci`` 40 derandomized, ``thorough``
 
 from __future__ import annotations
 
-import warnings
 
 import pytest
 from hypothesis import given
