@@ -45,7 +45,8 @@ A disagreement between two solutions (a different regime, or a switch time outsi
 the tolerance) fails the property unless it is explained:
 
 * a stick/reversal decision that both solutions put within the tie band
-  (:func:`switch_is_tie`, :func:`_slip_end_is_tie`);
+  (:func:`switch_is_tie`, :func:`_slip_end_is_tie`), or that follows a slip whose
+  whole contact velocity is within the band (:func:`_slip_is_negligible`);
 * an exit event the mpmath twin of the regime (:mod:`rollslip_analytic.highprec`)
   declares a tie (overshoot within the band), ill-conditioned (a near-tangent
   crossing, both times roots to the band), or, for the numerical solver only, a
@@ -652,7 +653,7 @@ def _adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start, t_
     """
     from .highprec import HPSegment
     terr = _time_err(p, t_a, t_b)
-    if terr <= tol_t:
+    if terr <= tol_t and a_is_event == b_is_event:
         return _EventVerdict(True, "match", time_error=terr)
     band = TIE_BAND * _band_scale(p, regime, S)
     hp = HPSegment(p, regime, t_start, y_start)
@@ -692,6 +693,25 @@ def switch_is_tie(p: DiskParams, t: float, y) -> bool:
     apr = abs(float(rolling_force(p, t, y[0], y[1])))
     lim = p.static_limit
     return abs(apr - lim) <= TIE_BAND * lim * (1.0 + 1e-6)
+
+
+def _slip_is_negligible(p: DiskParams, seg, S) -> bool:
+    """Whether a whole slip segment stays within the tie band of rolling: the exact
+    contact velocity (mpmath twin from the segment's start) never exceeds
+    ``TIE_BAND S_v`` over it.  Such a slip (e.g. one started a hair above the
+    threshold with ``mu_s == mu_k``, whose ``vc`` is ~1e-17 of the velocities) is
+    below float64 resolution: how it ends, by a stick or by a reversal, is a tie
+    whichever way it is decided (MODEL.md section 7; module docstring of
+    :mod:`rollslip_analytic.events`)."""
+    band = TIE_BAND * float(S[1])
+    t = seg.t_start + (seg.t_end - seg.t_start) * (np.arange(9) / 8.0)
+    Y = seg.dense(t)
+    if np.max(np.abs(Y[1] - p.R * Y[3])) > band:
+        return False
+    from .highprec import HPSegment
+    hp = HPSegment(p, seg.regime, seg.t_start, seg.y_start)
+    lo = _mp_sup(hp, seg.t_start, seg.t_end)[1]
+    return abs(lo) <= band and all(abs(float(hp.exit_function(float(v))[0])) <= band for v in t)
 
 
 def _slip_end_is_tie(p: DiskParams, seg) -> bool:
@@ -763,8 +783,11 @@ def compare_runs(prop: str, ref: Solution, other: Solution, n_prefix: int, frame
                     switch_is_tie(frame.params, b.t_start, yb0)
             else:
                 prev_a, prev_b = ref.segments[i - 1], osegs[i - 1]
+                S_b = _sol_scales(other)
                 tie = prev_a.regime.is_slip and prev_b.regime.is_slip and \
-                    _slip_end_is_tie(p, prev_a) and _slip_end_is_tie(frame.params, prev_b)
+                    (_slip_end_is_tie(p, prev_a) or _slip_is_negligible(p, prev_a, S)) and \
+                    (_slip_end_is_tie(frame.params, prev_b) or
+                     _slip_is_negligible(frame.params, prev_b, S_b))
             if tie:
                 out["stop"] = f"tie at switch {i}"
                 break
