@@ -423,7 +423,8 @@ class ClosedForm:
     def _bound_constants(self):
         """Per-segment constants of the bounds in :meth:`probe` (computed once).
 
-        Underdamped, particular+homogeneous form: the analytic-signal bound
+        Underdamped with ``W >= p/2`` (damping ratio up to ``1/sqrt 2``),
+        particular+homogeneous form: the analytic-signal bound
         ``|y^(k)| <= |F_k + B_k e^{-a1 s}|`` with its Lipschitz constant (tight:
         it keeps the cancellation between transient and forced response).
         Otherwise: ``|y^(k)| <= |h^(k)(0)| max|Phi0| + |h^(k+1)(0)| max|Phi1| + forced_k``,
@@ -433,7 +434,11 @@ class ClosedForm:
         rc = self._rc
         ka = 4 if rc.s == 0 else 3
         kb = ka + 1
-        if rc.kind == _UNDER and not rc.dd:
+        if rc.kind == _UNDER and not rc.dd and rc.Om >= rc.hp:
+            # (only at damping ratios up to 1/sqrt(2): the representation carries
+            # 1/W, and next to critical damping its transient coefficient B ~ 1/W
+            # makes the Lipschitz term useless; the generic bounds, built on
+            # |sin(W s)/W| <= s, stay tight there)
             # y - yc = Re(Fc e^{i w s} + beta e^{r1 s})
             A = rc.A
             Fc = complex(A * self.Wi, -A * self.Wr)       # -i A W
