@@ -40,6 +40,18 @@ overshoot exceeds that error is found, and an overshoot smaller than it is a
 tie whichever way it is decided.  Bounds carry a relative safety factor
 ``1 + 1e-9``.  Tests check overshoots down to ``1e-10`` of the threshold.
 
+Starting on the boundary
+------------------------
+A slip starts with ``vc = 0`` (and, for ``mu_s == mu_k``, ``vc' = 0``: ``vc``
+grows quadratically).  Its first interval is proven by the Taylor bound at the
+start (:func:`_start_step`); a slope of rounding size pointing outward is passed
+over only if the excursion it allows is below the exit function's evaluation
+error, and a real outward slope ends the segment at once.  Next to such a start
+``vc`` is itself at rounding level, and its sign can flip on noise; the solver
+therefore checks every located slip end with the exact derivative (the event is
+directional: ``s vc`` must be decreasing) and resumes the scan from a point
+where it is rising (``sigma_from``).
+
 Refinement
 ----------
 The bracket is refined by a safeguarded Newton iteration (bisection whenever
@@ -139,16 +151,19 @@ def _step_cap(cf: ClosedForm) -> float:
     return cf._rc.step_cap
 
 
-def _start_step(d1: float, d2: float, M2: float, M3: float, H: float) -> float:
+def _start_step(d1: float, d2: float, M2: float, M3: float, H: float, noise: float) -> float:
     """Length of a first interval ``(0, h]`` on which an exit function that is 0
     at the start (a segment starting on the boundary) is proven negative; 0 if
     none is proven.
 
     Two bounds, the better one is used: ``f(h) <= d1 h + M2 h^2/2`` (needs
-    ``d1 < 0``) and ``f(h) <= h (d1 + d2 h/2 + M3 h^2/6)`` (needs ``d2 < 0``
-    when ``d1`` is zero to rounding, as at a slip onset with ``mu_s == mu_k``).
-    A ``d1`` of rounding size and either sign is treated as 0 in the second,
-    i.e. a roundoff-long stretch next to the start is not examined.
+    ``d1 < 0``) and ``f(h) <= h (d1 + d2 h/2 + M3 h^2/6)`` (needs ``d2 < 0``).
+    The second also admits a slope ``d1 > 0`` of rounding size, as at a slip
+    onset with ``mu_s == mu_k`` (where ``f'`` vanishes): it then leaves a first
+    stretch ``(0, r]`` unproven, which is accepted only if the bound's largest
+    value on it, at most ``d1 r``, does not exceed ``noise`` (the evaluation
+    error of the exit function: a crossing that small is a tie).  A larger
+    positive slope means the regime exits at once (returns 0).
     """
     h1 = 0.0
     if d1 < 0.0:
@@ -157,11 +172,16 @@ def _start_step(d1: float, d2: float, M2: float, M3: float, H: float) -> float:
     if d2 < 0.0:
         c2, c1, c0 = M3 / 6.0, 0.5 * d2, max(d1, 0.0)
         if c2 <= 0.0:
-            h2 = H
+            # the bound is c0 + c1 h: negative beyond -c0/c1
+            if c0 * (c0 / -c1) <= noise:
+                h2 = H
         else:
             disc = c1 * c1 - 4.0 * c2 * c0
             if disc > 0.0:
-                h2 = min(H, (-c1 + math.sqrt(disc)) / (2.0 * c2) * _SAFE)
+                root = math.sqrt(disc)
+                small = 2.0 * c0 / (-c1 + root)      # first root: the unproven stretch
+                if c0 * small <= noise:
+                    h2 = min(H, (-c1 + root) / (2.0 * c2) * _SAFE)
     return max(h1, h2)
 
 
@@ -222,7 +242,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
 
 
 def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str = "newton",
-              stats: ScanStats | None = None):
+              stats: ScanStats | None = None, sigma_from: float = 0.0):
     """First exit time of the segment ``cf`` in local time ``(0, sigma_max]``.
 
     Parameters
@@ -235,6 +255,11 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
         ``mu_s m g`` [N] (used by rolling segments).
     refine : {"newton", "brentq"}
         Bracket refinement (see the module docstring).
+    sigma_from : float
+        Local time to scan from (default the start).  A slip scan resumed at an
+        earlier event (a zero of ``vc`` at rounding level that the switching rule
+        declared a tie pointing back into the slip) treats that point as its
+        start on the boundary.
 
     Returns
     -------
@@ -246,14 +271,23 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
         stats = ScanStats()
     if cf._rc.s == 0:
         return _scan(cf, sigma_max, threshold, ((1.0, threshold), (-1.0, threshold)), refine,
-                     stats, on_boundary=False)
+                     stats, False, sigma_from)
     # slip: g = -(s vc) must reach 0 from below; a slip started at a switch has vc = 0
     return _scan(cf, sigma_max, threshold, ((-1.0, 0.0),), refine, stats,
-                 on_boundary=cf.vc_start == 0.0)
+                 cf.vc_start == 0.0 or sigma_from > 0.0, sigma_from)
+
+
+def _start_noise(cf: ClosedForm, H: float) -> float:
+    """Evaluation error of the exit function next to the segment start (a few ulps
+    of the largest term in it), the size below which a crossing is a tie."""
+    A, p, q, w, C, k, s, taR, vc0, v0, y0, sphi, cphi = cf._pk
+    if s == 0:
+        return 16.0 * _EPS * abs(k) * (abs(A) + abs(p * v0) + abs(q * y0) + abs(C))
+    return 16.0 * _EPS * (abs(v0) + abs(vc0) + (abs(A) + abs(taR)) * H)
 
 
 def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: ScanStats,
-          on_boundary: bool):
+          on_boundary: bool, sig0: float = 0.0):
     """The proven scan (see the module docstring) for one or two exit functions
     ``side * v - level`` of the exit quantity ``v``: ``sides`` is
     ``((+1, thr), (-1, thr))`` for rolling (``|P_r|`` reaching ``thr``) and
@@ -270,7 +304,7 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
         if abs(ea) + abs_b > 1e6 * thr:      # bounds too loose to help (rounding)
             env = None
     global_check = rolling and env is None
-    sig = 0.0
+    sig = sig0
     next_global = 0
     next_env = 0.0
     n_eval = 0
@@ -312,23 +346,23 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
                 level = thr
             else:
                 side, level, f, d1, d2 = -1.0, 0.0, -v, -v1, -v2
-            if f >= 0.0 or (on_boundary and sig == 0.0):
-                if sig != 0.0:
+            if f >= 0.0 or (on_boundary and sig == sig0):
+                if sig != sig0:
                     return sig
                 # start on the boundary: prove a first interval, or exit at once
-                h0 = _start_step(d1, d2, M2, M3, H)
+                h0 = _start_step(d1, d2, M2, M3, H, _start_noise(cf, H))
                 if h0 <= 0.0:
-                    return 0.0
+                    return sig
                 if rolling:
                     h0 = min(h0, _first_root(-side * v - thr, -d1, 0.5 * M2) * _SAFE)
                 if h0 >= rem:
                     return None
-                sig = h0
+                sig += h0
                 continue
             safe, sure = _steps(f, d1, d2, M2, M3, H)
             if rolling and _first_root(-side * v - thr, -d1, 0.5 * M2) < safe:
                 # the far side is not cleared for this step by its quadratic bound
-                out = _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats)
+                out = _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0)
                 if out[0]:
                     return out[1]
                 sig = out[1]
@@ -360,7 +394,7 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
         f"t={cf.t_start + sig!r} (segment start {cf.t_start!r}, state {cf.y_start!r})")
 
 
-def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats):
+def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
     """One rolling scan step analysing both exit functions ``+-P_r - thr`` (when
     ``|P_r|`` can swing across its whole range within the window).  Returns
     ``(True, event_or_None)`` when the scan is over, else ``(False, next_sig)``."""
@@ -369,11 +403,11 @@ def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats):
     for side in (1.0, -1.0):
         f, d1, d2 = side * v - thr, side * v1, side * v2
         if f >= 0.0:
-            if sig != 0.0:
+            if sig != sig0:
                 return True, sig
-            h0 = _start_step(d1, d2, M2, M3, H)
+            h0 = _start_step(d1, d2, M2, M3, H, _start_noise(cf, H))
             if h0 <= 0.0:
-                return True, 0.0
+                return True, sig
             best_safe = min(best_safe, h0)
             continue
         safe, sure = _steps(f, d1, d2, M2, M3, H)

@@ -10,7 +10,11 @@ Switching rules (MODEL.md section 6)
   ``|P_r| >= mu_s m g + band``: reversal, slip ``-s`` starting from ``vc = 0``
   (``theta' = x'/R``; the change is the located root's residue, a few ulps);
   otherwise the **tie rule**: slip in direction ``sign(P_r)`` if ``|P_r|`` is
-  moving outward under the rolling dynamics, roll if not.
+  moving outward under the rolling dynamics, roll if not.  A tie that points
+  back into slip ``s`` (possible only for ``mu_s ~ mu_k``, where ``vc`` starts
+  quadratically and can touch 0 at rounding level) is no event: the slip goes on
+  and its scan resumes from that point.  So does a located zero of ``vc`` where
+  ``s vc`` is rising (by more than rounding): the event is directional.
 * **Initial state**: ``vc0 != 0`` (beyond ``4 eps max(|x'|, R|theta'|)``)
   starts a slip in direction ``sign(vc0)``; ``vc0 = 0`` rolls below the band,
   slips in direction ``sign(P_r)`` above it and uses the tie rule inside it.
@@ -107,8 +111,14 @@ def initial_regime(params: DiskParams, t: float, y) -> Regime:
     return _tie_decision(P, dP)
 
 
-def next_regime(params: DiskParams, regime: Regime, t: float, y) -> tuple[Regime, EndReason]:
-    """Regime after an exit event of ``regime`` at time ``t`` and state ``y``."""
+def next_regime(params: DiskParams, regime: Regime, t: float, y
+                ) -> tuple[Regime, EndReason | None]:
+    """Regime after an exit event of ``regime`` at time ``t`` and state ``y``.
+
+    Returns ``(regime, None)`` when the event was not a real end: a slip whose
+    ``vc`` touched 0 at rounding level (``mu_s ~ mu_k``) while ``|P_r|`` sits in
+    the tie band moving outward.  Rolling is then inconsistent (``|P_r|`` would
+    leave the friction cone at once) and the tie rule continues the same slip."""
     x, xd = y[0], y[1]
     P, dP = _rolling_force_and_rate(params, t, x, xd)
     if regime is Regime.ROLL:
@@ -121,10 +131,10 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y) -> tuple[Regime
     if aP >= thr + band:
         return Regime.slip(-regime.sign), EndReason.REVERSAL
     new = _tie_decision(P, dP)
-    if new is Regime.ROLL or new is regime:
-        # slip s cannot continue through vc = 0 (its s vc' <= 0 there); a tie that
-        # points back into the same direction (possible only for mu_s ~ mu_k) rolls
+    if new is Regime.ROLL:
         return Regime.ROLL, EndReason.STICK
+    if new is regime:
+        return regime, None
     return new, EndReason.REVERSAL
 
 
@@ -139,25 +149,59 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
                     vc_start, refine, stats)[0]
 
 
+_MAX_RESUME = 64   # rounding-level zeros of vc that one slip segment may pass through
+
+
+def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
+    """Whether a located slip end is a rounding-level zero of ``vc`` rather than the
+    end of the slip: ``s vc`` must be decreasing there (the event is directional),
+    but its exact derivative says it is increasing by more than the derivative's
+    own rounding error.  This happens only where ``vc`` itself is at rounding
+    level, next to a slip start with ``mu_s ~ mu_k`` (``vc`` grows quadratically)."""
+    rc = cf._rc
+    dv = cf.exit3(sig)[1]
+    if dv <= 0.0:
+        return False
+    y, yd = y_end[0] - cf.params.L, y_end[1]
+    noise = 16.0 * _EPS * (abs(rc.A) + abs(rc.p * yd) + abs(rc.q * y) + abs(rc.C) + abs(rc.taR))
+    return dv > noise
+
+
 def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
-    sig = find_exit(cf, t_max - t_start, params.static_limit, refine=refine, stats=stats)
-    if sig is None:
-        t_end = t_max
-        y_end = cf.state_scalar(t_max - t_start)
-        reason = EndReason.T_END
+    span = t_max - t_start
+    sig_from = 0.0
+    for _ in range(_MAX_RESUME):
+        sig = find_exit(cf, span, params.static_limit, refine=refine, stats=stats,
+                        sigma_from=sig_from)
+        if sig is None:
+            t_end, y_end, reason, new = t_max, cf.state_scalar(span), EndReason.T_END, None
+        else:
+            t_end = t_start + sig
+            y_end = cf.state_scalar(sig)
+        for v in y_end:
+            if not math.isfinite(v):
+                raise FloatingPointError(
+                    f"non-finite state {y_end!r} at t={t_end!r} at the end of a "
+                    f"{regime.value} segment that started at t={t_start!r} from "
+                    f"{tuple(y_start)!r}")
+        if sig is None:
+            break
+        if regime.is_slip and _rising_through_zero(cf, sig, y_end):
+            new, reason = regime, None
+        else:
+            new, reason = next_regime(params, regime, t_end, y_end)
+            if reason is not None:
+                break
+        if not sig > sig_from:
+            raise EventSearchError(
+                f"a {regime.value} segment that started at t={t_start!r} from "
+                f"{tuple(y_start)!r} cannot leave the tie point t={t_end!r} (state {y_end!r})")
+        sig_from = sig        # a rounding-level zero of vc inside the slip: scan on from it
     else:
-        t_end = t_start + sig
-        y_end = cf.state_scalar(sig)
-        reason = None
-    for v in y_end:
-        if not math.isfinite(v):
-            raise FloatingPointError(
-                f"non-finite state {y_end!r} at t={t_end!r} at the end of a {regime.value} "
-                f"segment that started at t={t_start!r} from {tuple(y_start)!r}")
-    new = None
-    if reason is None:
-        new, reason = next_regime(params, regime, t_end, y_end)
+        raise EventSearchError(
+            f"a {regime.value} segment that started at t={t_start!r} from {tuple(y_start)!r} "
+            f"met more than {_MAX_RESUME} rounding-level zeros of vc; last at t={t_end!r}")
     return Segment._trusted(regime, t_start, t_end, y_start, y_end, reason, cf), new
 
 

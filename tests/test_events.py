@@ -150,3 +150,68 @@ def test_slip_never_ends_at_its_own_start():
     slips = [s for s in sol.segments if s.regime.is_slip]
     assert slips
     assert min(s.duration for s in slips) > 1e-3 * p.period
+
+
+# A case found by the property suite (seed 11, `scaling`): mu_s == mu_k with the slip
+# regime damped to within 1e-8 of critical.  Before the fix the slip- that starts at
+# t = 2.9757 "ended" after 8e-9 s on a rounding-level zero of vc (the near-critical
+# analytic-signal bounds were ~1e8 times too loose, so the start step was 8e-9 s), the
+# tie rule was overridden into a roll with |P_r| above mu_s m g and rising, and the
+# rolling start step (which then accepted a positive slope) let |P_r| exceed the limit
+# by 0.5 % for 2.5 s.
+EQUAL_FRICTION_NEAR_CRITICAL = dict(
+    m=1.0, R=1.0, k=1.6487212707001282, c=2.568050833375483, L=12.268249239138502,
+    F=20.22692347481831, omega=1.0484023625498398, mu_s=0.36787944117144233,
+    mu_k=0.36787944117144233, I=0.5, g=9.81)
+
+
+def _check_equal_friction_case(sol):
+    p = sol.params
+    assert [s.regime for s in sol.segments] == [Regime.ROLL, Regime.SLIP_NEG, Regime.ROLL,
+                                                Regime.SLIP_POS]
+    # the slip is a real one (the scan located vc = 0 after 0.27 s, not at roundoff)
+    assert sol.segments[1].duration > 0.2
+    for seg in sol.segments:
+        t = seg.t_start + seg.duration * np.linspace(0.0, 1.0, 2001)[1:-1]
+        y = seg.dense(t)
+        if seg.regime is Regime.ROLL:
+            P = np.abs(p.one_minus_gamma * (p.F * np.sin(p.omega * t) - p.c * y[1]
+                                           - p.k * (y[0] - p.L)))
+            # 1e-12: rounding of P_r, whose terms are ~5x the threshold here
+            assert P.max() <= p.static_limit * (1 + 1e-12)
+        else:
+            assert np.all(np.sign(y[1] - p.R * y[3]) == seg.regime.sign)
+
+
+@pytest.mark.parametrize("refine", ["newton", "brentq"])
+def test_equal_friction_slip_near_critical_damping(refine):
+    p = DiskParams(**EQUAL_FRICTION_NEAR_CRITICAL)
+    _check_equal_friction_case(solve(p, 5.993104872348941, refine=refine))
+
+
+def test_rounding_level_zeros_of_vc_do_not_end_a_slip(monkeypatch):
+    # fault injection: cripple the proven start step to 1e-9 s, so that the scan of a
+    # slip with mu_s == mu_k walks into the stretch where vc (~ s^2) is below its own
+    # rounding and meets sign changes of noise; the directional check of the solver
+    # must pass over them and give the same motion as the normal run
+    from rollslip_analytic import events
+    p = DiskParams(**EQUAL_FRICTION_NEAR_CRITICAL)
+    ref = solve(p, 5.993104872348941)
+    real = events._start_step
+    monkeypatch.setattr(events, "_start_step", lambda *a: min(real(*a), 1e-9))
+    sol = solve(p, 5.993104872348941)
+    _check_equal_friction_case(sol)
+    for a, b in zip(ref.segments, sol.segments):
+        # the same events to the refinement tolerance (4 eps |t|, a few 1e-15 s)
+        assert abs(a.t_end - b.t_end) <= 1e-12 * max(1.0, abs(a.t_end))
+
+
+def test_start_step_rejects_a_real_outward_slope():
+    from rollslip_analytic.events import _start_step
+    # a rolling start within the tie band with |P_r| moving outward at 0.41 N/s: no
+    # interval can be proven free (the regime must be left at once)
+    assert _start_step(0.41, -4.5, 5.1, 5.8, 0.73, 1e-15) == 0.0
+    # a slope of rounding size (slip onset with mu_s == mu_k) is passed over
+    assert _start_step(1e-16, -1.23, 18.1, 27.9, 0.73, 1e-15) > 0.1
+    # and a negative slope proves an interval of its own
+    assert _start_step(-0.5, 1.0, 2.0, 3.0, 0.73, 0.0) > 0.0
