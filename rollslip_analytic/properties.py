@@ -45,8 +45,7 @@ A disagreement between two solutions (a different regime, or a switch time outsi
 the tolerance) fails the property unless it is explained:
 
 * a stick/reversal decision that both solutions put within the tie band
-  (:func:`switch_is_tie`, :func:`_slip_end_is_tie`), or that follows a slip whose
-  whole contact velocity is within the band (:func:`_slip_is_negligible`);
+  (:func:`switch_is_tie`, :func:`_slip_end_is_tie`);
 * an exit event the mpmath twin of the regime (:mod:`rollslip_analytic.highprec`)
   declares a tie (overshoot within the band), ill-conditioned (a near-tangent
   crossing, both times roots to the band), or, for the numerical solver only, a
@@ -695,25 +694,6 @@ def switch_is_tie(p: DiskParams, t: float, y) -> bool:
     return abs(apr - lim) <= TIE_BAND * lim * (1.0 + 1e-6)
 
 
-def _slip_is_negligible(p: DiskParams, seg, S) -> bool:
-    """Whether a whole slip segment stays within the tie band of rolling: the exact
-    contact velocity (mpmath twin from the segment's start) never exceeds
-    ``TIE_BAND S_v`` over it.  Such a slip (e.g. one started a hair above the
-    threshold with ``mu_s == mu_k``, whose ``vc`` is ~1e-17 of the velocities) is
-    below float64 resolution: how it ends, by a stick or by a reversal, is a tie
-    whichever way it is decided (MODEL.md section 7; module docstring of
-    :mod:`rollslip_analytic.events`)."""
-    band = TIE_BAND * float(S[1])
-    t = seg.t_start + (seg.t_end - seg.t_start) * (np.arange(9) / 8.0)
-    Y = seg.dense(t)
-    if np.max(np.abs(Y[1] - p.R * Y[3])) > band:
-        return False
-    from .highprec import HPSegment
-    hp = HPSegment(p, seg.regime, seg.t_start, seg.y_start)
-    lo = _mp_sup(hp, seg.t_start, seg.t_end)[1]
-    return abs(lo) <= band and all(abs(float(hp.exit_function(float(v))[0])) <= band for v in t)
-
-
 def _slip_end_is_tie(p: DiskParams, seg) -> bool:
     """Whether a solver's slip segment ends in a tie of the stick/reversal decision, by
     that solver's own state (:func:`switch_is_tie`) or, failing that, by the exact
@@ -783,11 +763,8 @@ def compare_runs(prop: str, ref: Solution, other: Solution, n_prefix: int, frame
                     switch_is_tie(frame.params, b.t_start, yb0)
             else:
                 prev_a, prev_b = ref.segments[i - 1], osegs[i - 1]
-                S_b = _sol_scales(other)
                 tie = prev_a.regime.is_slip and prev_b.regime.is_slip and \
-                    (_slip_end_is_tie(p, prev_a) or _slip_is_negligible(p, prev_a, S)) and \
-                    (_slip_end_is_tie(frame.params, prev_b) or
-                     _slip_is_negligible(frame.params, prev_b, S_b))
+                    _slip_end_is_tie(p, prev_a) and _slip_end_is_tie(frame.params, prev_b)
             if tie:
                 out["stop"] = f"tie at switch {i}"
                 break
