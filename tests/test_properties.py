@@ -145,3 +145,29 @@ def test_highprec_twin_satisfies_its_ode():
         y = hp.state(2.0)
         assert abs(y[0] - 1.1) < 1e-35 and abs(y[1] - 0.2) < 1e-35
     assert {"underdamped", "critical", "overdamped", "underdamped/resonant"} <= kinds
+
+
+# ---------------------------------------------------------------------------- found bugs
+#: Counterexamples the suite has found, kept as fixed examples of every property
+#: (hypothesis' own database is not kept between CI runs).
+KNOWN_COUNTEREXAMPLES = {
+    # seed 11, `scaling` (and `friction_bound` on replay): mu_s == mu_k with a slip
+    # regime damped to within 1e-8 of critical; the exact solver ended a slip on a
+    # rounding-level zero of vc and then rolled with |P_r| 0.5 % above mu_s m g
+    "equal_friction_near_critical": dict(
+        params=dict(m=1.0, R=1.0, k=1.6487212707001282, c=2.568050833375483,
+                    L=12.268249239138502, F=20.22692347481831, omega=1.0484023625498398,
+                    mu_s=0.36787944117144233, mu_k=0.36787944117144233, I=0.5, g=9.81),
+        t_end=5.993104872348941),
+}
+
+
+@pytest.mark.parametrize("name", P.property_names())
+@pytest.mark.parametrize("key", sorted(KNOWN_COUNTEREXAMPLES))
+def test_known_counterexamples(key, name):
+    from rollslip_analytic import DiskParams
+    spec = KNOWN_COUNTEREXAMPLES[key]
+    case = P.Case(DiskParams(**spec["params"]), t_end=spec["t_end"], label=key)
+    out = P.PROPERTIES[name].check(case)
+    # nothing excused: every segment compared (no tie, no ill-conditioned stop)
+    assert not any(k.startswith("stop") or k == "ill-conditioned" for k in out.notes), out.notes
