@@ -187,16 +187,19 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
                     f"{tuple(y_start)!r}")
         if sig is None:
             break
-        if regime.is_slip and _rising_through_zero(cf, sig, y_end):
-            new, reason = regime, None
-        else:
+        # the scan moved on from where it started (or resumed): a zero of vc that is
+        # no slip end may be passed over; one it cannot leave at once is a stick
+        moved = sig > sig_from
+        if not (regime.is_slip and moved and _rising_through_zero(cf, sig, y_end)):
             new, reason = next_regime(params, regime, t_end, y_end)
             if reason is not None:
                 break
-        if not sig > sig_from:
-            raise EventSearchError(
-                f"a {regime.value} segment that started at t={t_start!r} from "
-                f"{tuple(y_start)!r} cannot leave the tie point t={t_end!r} (state {y_end!r})")
+            if not moved:
+                # a tie pointing back into slip s, but slip s leaves at once (s vc
+                # falls by more than rounding): roll; its own scan leaves at once in
+                # turn if |P_r| is outside the friction cone
+                new, reason = Regime.ROLL, EndReason.STICK
+                break
         sig_from = sig        # a rounding-level zero of vc inside the slip: scan on from it
     else:
         raise EventSearchError(
