@@ -63,6 +63,49 @@ _UNDER, _CRITICAL, _OVER = "underdamped", "critical", "overdamped"
 # of the bound's own arithmetic (a few ulps) with a wide margin.
 _BOUND_SAFETY = 1.0 + 1e-9
 
+# ---------------------------------------------------------------- exact phases
+# A phase omega*sigma rounded to float64 is off by up to half an ulp of the
+# product, i.e. eps/2 of the phase: at t = 1e4 s of forcing that is ~1e-12 rad,
+# which would be the largest error of a long segment.  The rounding error of the
+# product is recovered exactly (Dekker's two-product with Veltkamp splitting; no
+# fma in Python 3.11) and applied to first order: sin(hi + lo) = sin hi + lo cos hi
+# with |lo| <= ulp(hi)/2, whose neglected term lo^2/2 is below 1e-24.
+_SPLIT = 134217729.0                     # 2^27 + 1
+_TWO_PI = 2.0 * math.pi
+_TWO_PI_LO = 2.4492935982947064e-16     # 2 pi - fl(2 pi)
+#: below this phase [rad] the product's rounding (<= 9e-16 rad) is left alone
+PHASE_EXACT_ABOVE = 8.0
+
+
+def _split(a):
+    """Veltkamp split ``a = hi + lo``, each with at most 26 significant bits."""
+    c = _SPLIT * a
+    hi = c - (c - a)
+    return hi, a - hi
+
+
+def _product_error(a, ah, al, b):
+    """``a*b - fl(a*b)`` exactly (``ah + al = a`` split); floats or numpy arrays."""
+    c = _SPLIT * b
+    bh = c - (c - b)
+    bl = b - bh
+    p = a * b
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def reduced_phase(w: float, t: float, w_split=None) -> float:
+    """``w t`` reduced modulo ``2 pi`` with the product's rounding and the error
+    of ``fl(2 pi)`` taken into account (absolute error ~1e-16 for ``w t`` up to
+    ``1e15``); ``w_split`` is ``_split(w)`` if known."""
+    x = w * t
+    if not abs(x) > PHASE_EXACT_ABOVE:
+        return math.fmod(x, _TWO_PI)
+    wh, wl = _split(w) if w_split is None else w_split
+    lo = _product_error(w, wh, wl, t)
+    r = math.fmod(x, _TWO_PI)              # exact: x - k fl(2 pi)
+    k = round((x - r) / _TWO_PI)
+    return r + (lo - k * _TWO_PI_LO)
+
 
 class _RegimeConstants:
     """Everything about a regime that does not depend on the start state."""
@@ -115,6 +158,8 @@ class _RegimeConstants:
             self.invZr, self.invZi = iz.real, iz.imag
         self._powers = None
         self.beat = w - self.Om
+        self.w_split = _split(w)
+        self.Om_split = _split(self.Om)
         #: the event scan's largest step: 0.15 of the shortest period in the problem (tuned:
         #: longer windows loosen the bounds, shorter ones cost more probes)
         self.step_cap = 0.15 * 2.0 * math.pi / max(math.sqrt(q), w)
@@ -195,7 +240,7 @@ class ClosedForm:
             vc0 = (v0 - params.R * thd0) if vc_start is None else float(vc_start)
         self.vc_start = vc0
         A, w = rc.A, rc.omega
-        phi = math.fmod(w * t_start, 2.0 * math.pi)
+        phi = reduced_phase(w, t_start, rc.w_split)
         self.sphi, self.cphi = sphi, cphi = math.sin(phi), math.cos(phi)
         yc = rc.yc
         y0 = x0 - params.L
@@ -239,6 +284,9 @@ class ClosedForm:
             Om = rc.Om
             x = Om * sig
             cO, sO = M.cos(x), M.sin(x)
+            if M is not math or abs(x) > PHASE_EXACT_ABOVE:
+                lo = _product_error(Om, *rc.Om_split, sig)
+                cO, sO = cO - lo * sO, sO + lo * cO
             phi1 = E * (sO / Om)
             phi0 = E * cO + hp * phi1
         elif kind == _CRITICAL:
@@ -253,6 +301,9 @@ class ClosedForm:
             E = e1
         xw = w * sig
         cw, sw = M.cos(xw), M.sin(xw)
+        if M is not math or abs(xw) > PHASE_EXACT_ABOVE:
+            lo = _product_error(w, *rc.w_split, sig)
+            cw, sw = cw - lo * sw, sw + lo * cw
         sphi, cphi = self.sphi, self.cphi
         s_abs = sphi * cw + cphi * sw          # sin(omega t)
         c_abs = cphi * cw - sphi * sw          # cos(omega t)
@@ -287,10 +338,16 @@ class ClosedForm:
         E = exp(-hp * sig)
         x = Om * sig
         cO, sO = cos(x), sin(x)
+        if x > PHASE_EXACT_ABOVE:
+            lo = _product_error(Om, *self._rc.Om_split, sig)
+            cO, sO = cO - lo * sO, sO + lo * cO
         phi1 = E * (sO / Om)
         phi0 = E * cO + hp * phi1
         xw = w * sig
         cw, sw = cos(xw), sin(xw)
+        if xw > PHASE_EXACT_ABOVE:
+            lo = _product_error(w, *self._rc.w_split, sig)
+            cw, sw = cw - lo * sw, sw + lo * cw
         y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
         yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
         return y, yd, sphi * cw + cphi * sw, cphi * cw - sphi * sw, E

@@ -200,3 +200,46 @@ def test_derivative_bounds_hold(name, params, regime):
         assert np.max(np.abs(d2)) <= M2
         d3 = np.diff(d2) / np.diff(ss)       # mean-value points: each is a value of f'''
         assert np.max(np.abs(d3)) <= M3
+
+
+def test_reduced_phase_is_exact_to_an_ulp():
+    from rollslip_analytic.closed_form import reduced_phase
+    rng = np.random.default_rng(7)
+    with mp.workdps(60):
+        for _ in range(400):
+            w = float(10.0 ** rng.uniform(-3, 3))
+            t = float(10.0 ** rng.uniform(-3, 9)) * (1 if rng.random() < 0.8 else -1)
+            r = reduced_phase(w, t)
+            # compare on the circle: the difference must be a multiple of 2 pi plus error
+            d = (mp.mpf(r) - mp.mpf(w) * mp.mpf(t)) / (2 * mp.pi)
+            err = abs(d - mp.nint(d)) * 2 * mp.pi
+            # 4 ulps of the reduced phase (|r| < 2 pi + 1e-15): the first-order
+            # correction of the product's rounding leaves only the final additions
+            assert err <= 4 * 2.0 ** -52 * max(1.0, abs(r)), (w, t, r, float(err))
+
+
+@pytest.mark.parametrize("periods", [1400, 14000])
+def test_long_rolling_segment_is_exact_to_rounding(periods):
+    # one rolling segment of 1.06e4 s (and 1.06e5 s) from rest, the thesis case that
+    # never slips: without the compensated phase w*sigma the error was 6.9e-14 m
+    # (4e-13 at 14000 periods), the rounding of the product; now it must be a few ulps
+    # of x (~1.0067 m: ulp 2.2e-16) at the end and at interior times
+    from rollslip_analytic import solve
+    from rollslip_analytic.highprec import HPSegment
+    p = DiskParams.thesis(omega=0.83, mu_s=0.01)
+    T = periods * p.period
+    sol = solve(p, T)
+    assert sol.n_segments == 1
+    hp = HPSegment(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
+    ts = np.concatenate([np.linspace(0.0, T, 9)[1:], [T / math.e]])
+    Y = sol(ts)
+    vs = np.max(np.abs(Y[1]))
+    for i, t in enumerate(ts):
+        ref = hp.state(float(t))
+        assert abs(Y[0, i] - float(ref[0])) <= 8 * 2.2e-16            # 4 ulps of x ~ 1
+        # x' is a sum of terms of ~0.075 m/s (transient and forced part beat); a few ulps
+        # of each, with numpy's sin/cos (a few ulps), give ~5e-16; 1e-14 of |x'| still
+        # fails the uncompensated phase (4.5e-15 at 1400 periods, 2.6e-14 at 14000)
+        assert abs(Y[1, i] - float(ref[1])) <= 1e-14 * vs
+    y = sol.segments[0].y_end
+    assert abs(y[0] - float(hp.state(T)[0])) <= 8 * 2.2e-16
