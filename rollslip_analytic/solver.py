@@ -177,7 +177,13 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
         if sig is None:
             t_end, y_end, reason, new = t_max, cf.state_scalar(span), EndReason.T_END, None
         else:
+            # the end state is taken at the local time the absolute end time stands for
+            # (t_end - t_start, as the dense output computes it), not at the unrounded
+            # root: otherwise segment end state and dense output differ by up to half
+            # an ulp of t in time (1e-9 of a 7e-4 s segment at t = 9e3 s).  Rounded to
+            # nearest (rounding up would bias every switch the same way)
             t_end = t_start + sig
+            sig = t_end - t_start
             y_end = cf.state_scalar(sig)
         for v in y_end:
             if not math.isfinite(v):

@@ -74,7 +74,10 @@ def test_frictionless_slip_known_answers(omega):
     # periods carries the rounding of (1400 - 1000) T.
     assert m.slips_per_period == pytest.approx(2.0, rel=1e-12)
     assert m.rms_power == 0.0 and m.mean_power == 0.0
-    assert abs(m.theta_drift) < 1e-14    # theta' = 0 up to rounding of the slip updates
+    # theta' = 0 up to the slip updates: each reversal sets theta' = x'/R at the located
+    # root, where x' = x'' * (root error <= 4 eps t) ~ omega^2 X 4 eps t; the mean over the
+    # window is at most that (observed 1e-14, about a twentieth of it)
+    assert abs(m.theta_drift) < omega ** 2 * X * 4 * 2.2e-16 * m.t_end / p.R
 
 
 def _energy_balance(sol, a, b, per_period=4000):

@@ -241,3 +241,21 @@ def test_t0_shifts_the_forcing_phase_and_is_respected():
 def test_chatter_guard_message_type():
     # EventSearchError is a RuntimeError with a message naming the time (API contract)
     assert issubclass(EventSearchError, RuntimeError)
+
+
+def test_segment_end_state_is_the_dense_output_at_its_end_time():
+    # the recorded end of every segment is a float64 absolute time; its end state must be
+    # the state at exactly that time (t_end - t_start in local time, as the dense output
+    # computes it), not at the unrounded root half an ulp of t away.  Late in a run (t ~ 1e4
+    # s, ulp 1.8e-12 s) the difference was up to 7.8e-13 of the velocity scale.  What is
+    # left is the rounding of the vectorised path against the scalar one (numpy's sin/cos,
+    # sums of terms larger than x'): observed 4.3e-15 of the scale, bound 2e-14.
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    sol = solve(p, 1400 * p.period, t0=0.0)
+    late = [s for s in sol.segments if s.t_start > 5000.0]
+    assert late
+    S = np.max(np.abs(np.array([s.y_end for s in late])), axis=0)
+    S[0] = max(S[0], 1.0)
+    for s in late:
+        y = s.dense(np.array([s.t_end]))[:, 0]
+        assert np.all(np.abs(y - np.array(s.y_end)) <= 2e-14 * S), (s.t_end, y - np.array(s.y_end))
