@@ -1259,27 +1259,44 @@ def check_slip_sign(case: Case) -> Outcome:
 def _ledger(p: DiskParams, seg):
     """Energy ledger of one segment by Gauss-Legendre quadrature of its dense output.
 
-    Returns ``(dE, work, visc, fric, gross)``: the change of kinetic plus spring
+    Returns ``(dE, work, visc, fric, gross, tres)``: the change of kinetic plus spring
     energy between the recorded end states, the forcing work ``int F sin(omega t) x'``,
-    the viscous dissipation ``int c x'^2``, the contact dissipation ``int P vc`` and the
-    gross size ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)``."""
+    the viscous dissipation ``int c x'^2``, the contact dissipation ``int P vc``, the
+    gross size ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)`` and the
+    time-resolution allowance ``tres``.
+
+    The quadrature nodes are absolute times, each rounded to float64 (half an ulp of
+    ``t``), so every integrand is sampled up to that far from its node: ``tres`` is
+    the quadrature of the integrands' rates times one ulp of the node times.  It
+    matters for short segments late in a run (a 7e-4 s slip at t = 9e3 s: 2.7e-9 of
+    its friction work, with ``vc'`` ~ 11 m/s^2); no dense output evaluated at float64
+    absolute times can resolve the integrals better."""
     nodes, w, _ = _panels(p, seg.t_start, seg.t_end)
     E0 = float(_energy(p, np.array(seg.y_start)))
     E1 = float(_energy(p, np.array(seg.y_end)))
     if nodes.size == 0:
-        return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1)
+        return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1), 0.0
     Y = seg.dense(nodes)
-    fw = p.F * np.sin(p.omega * nodes) * Y[1]
+    wt = p.omega * nodes
+    sn = np.sin(wt)
+    fw = p.F * sn * Y[1]
     cv = p.c * Y[1] ** 2
     vc = Y[1] - p.R * Y[3]
+    xdd = _acc(p, seg.regime, nodes, Y[0], Y[1])
+    vcd = xdd - p.R * _theta_acc(p, seg.regime, xdd)
     if seg.regime is Regime.ROLL:
         P = rolling_force(p, nodes, Y[0], Y[1])
+        Pd = _rolling_force_rate(p, nodes, Y[0], Y[1])
     else:
         P = np.full(nodes.shape, seg.regime.sign * p.kinetic_force)
+        Pd = 0.0
     pv = P * vc
+    rates = (np.abs(p.F * (p.omega * np.cos(wt) * Y[1] + sn * xdd))
+             + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
+    tres = float(w @ (rates * np.spacing(np.abs(nodes))))
     work, visc, fric = float(w @ fw), float(w @ cv), float(w @ pv)
     gross = max(E0, E1, float(w @ np.abs(fw)), visc, float(w @ np.abs(pv)))
-    return E1 - E0, work, visc, fric, gross
+    return E1 - E0, work, visc, fric, gross, tres
 
 
 def check_energy_segment(case: Case) -> Outcome:
@@ -1292,15 +1309,16 @@ def check_energy_segment(case: Case) -> Outcome:
     sol = case.solve()
     worst = 0.0
     for i, seg in enumerate(sol.segments):
-        dE, W, Dc, Df, gross = _ledger(p, seg)
+        dE, W, Dc, Df, gross, tres = _ledger(p, seg)
         if gross == 0.0:
             continue
-        e = abs(dE - (W - Dc - Df)) / gross
+        e = max(abs(dE - (W - Dc - Df)) - tres, 0.0) / gross
         worst = max(worst, e)
         if e > TOL_ENERGY:
             _fail(prop, f"segment {i} ({seg.regime.value}, t={seg.t_start!r}..{seg.t_end!r}): "
                         f"dE={dE:.12g} but W_F - D_c - D_f = {W:.12g} - {Dc:.12g} - {Df:.12g} = "
-                        f"{W - Dc - Df:.12g} (relative {e:.3e})", e, TOL_ENERGY)
+                        f"{W - Dc - Df:.12g} (relative {e:.3e}, beyond the time-resolution "
+                        f"allowance {tres:.3e})", e, TOL_ENERGY)
     return Outcome(worst, TOL_ENERGY, {"segments": len(sol.segments)})
 
 
@@ -1315,8 +1333,10 @@ def check_energy_run(case: Case) -> Outcome:
     W = Dc = Df = 0.0
     gross = 0.0
     gw = gf = 0.0
+    tres = 0.0
     for seg in sol.segments:
-        _dE, w, dc, df, g = _ledger(p, seg)
+        _dE, w, dc, df, g, tr = _ledger(p, seg)
+        tres += tr
         W += w
         Dc += dc
         Df += df
@@ -1330,10 +1350,11 @@ def check_energy_run(case: Case) -> Outcome:
     E1 = float(_energy(p, np.array(sol.segments[-1].y_end)))
     if gross == 0.0:
         return Outcome(0.0, TOL_ENERGY, {})
-    e = abs((E1 - E0) - (W - Dc - Df)) / gross
+    e = max(abs((E1 - E0) - (W - Dc - Df)) - tres, 0.0) / gross
     if e > TOL_ENERGY:
         _fail(prop, f"E(t_end) - E(t0) = {E1 - E0:.12g} but W_F - D_c - D_f = {W - Dc - Df:.12g} "
-                    f"(relative {e:.3e}) over {len(sol.segments)} segments", e, TOL_ENERGY)
+                    f"(relative {e:.3e}, beyond the time-resolution allowance {tres:.3e}) over "
+                    f"{len(sol.segments)} segments", e, TOL_ENERGY)
     return Outcome(e, TOL_ENERGY, {"segments": len(sol.segments)})
 
 

@@ -168,6 +168,15 @@ KNOWN_COUNTEREXAMPLES = {
                     omega=0.0, mu_s=0.1353352832366127, mu_k=0.1353352832366127, I=0.5,
                     g=9.81),
         t_end=5.993104872348941, y0=(-1.6105076730008947, 0.0, 0.0, 0.0), strict=False),
+    # thorough pytest profile, `energy_segment` (1.8e-9): a 6.7e-4 s slip at t = 9182 s. The
+    # end state was taken at the unrounded root, half an ulp of t away from the recorded end
+    # time, and the ledger's quadrature nodes (absolute times) carry the same rounding; both
+    # are accounted for now (solver: end state at t_end - t_start; ledger: allowance)
+    "short_slip_late": dict(
+        params=dict(m=1.0, R=1.0, k=1.0, c=0.0, L=3.6088973178918495, F=0.0, omega=0.0,
+                    mu_s=0.36787944117144233, mu_k=0.36787944117144233, I=0.5, g=9.81),
+        t_end=9189.69231658368, y0=(3.6088973178918495, 0.0, 0.0, -0.007304020854503036),
+        t0=9181.99701760271, strict=True),
 }
 
 
@@ -177,7 +186,7 @@ def test_known_counterexamples(key, name):
     from rollslip_analytic import DiskParams
     spec = KNOWN_COUNTEREXAMPLES[key]
     case = P.Case(DiskParams(**spec["params"]), t_end=spec["t_end"], y0=spec.get("y0"),
-                  label=key)
+                  t0=spec.get("t0", 0.0), label=key)
     out = P.PROPERTIES[name].check(case)
     if spec["strict"]:
         # nothing excused: every segment compared (no tie, no ill-conditioned stop)
