@@ -98,11 +98,11 @@ def reduced_phase(w: float, t: float, w_split=None) -> float:
     of ``fl(2 pi)`` taken into account (absolute error ~1e-16 for ``w t`` up to
     ``1e15``); ``w_split`` is ``_split(w)`` if known."""
     x = w * t
+    r = math.fmod(x, _TWO_PI)              # exact: x - k fl(2 pi)
     if not abs(x) > PHASE_EXACT_ABOVE:
-        return math.fmod(x, _TWO_PI)
+        return r
     wh, wl = _split(w) if w_split is None else w_split
     lo = _product_error(w, wh, wl, t)
-    r = math.fmod(x, _TWO_PI)              # exact: x - k fl(2 pi)
     k = round((x - r) / _TWO_PI)
     return r + (lo - k * _TWO_PI_LO)
 

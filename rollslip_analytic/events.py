@@ -257,9 +257,9 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
         Bracket refinement (see the module docstring).
     sigma_from : float
         Local time to scan from (default the start).  A slip scan resumed at an
-        earlier event (a zero of ``vc`` at rounding level that the switching rule
-        declared a tie pointing back into the slip) treats that point as its
-        start on the boundary.
+        earlier event that was no slip end (a rounding-level zero of ``vc`` where
+        ``s vc`` is rising, or a tie pointing back into the slip) treats that point
+        as its start on the boundary.
 
     Returns
     -------

@@ -87,16 +87,12 @@ __all__ = [
     "MIN_DPS",
     "HPSegment",
     "hp_coefficients",
-    "hp_segment",
-    "hp_state",
-    "hp_exit_function",
     "hp_event_time",
     "EventRoot",
     "SegmentReport",
     "confirm_segment",
     "state_scales",
     "time_scale",
-    "gauss_legendre",
 ]
 
 #: Default working precision [significant decimal digits].
@@ -154,11 +150,6 @@ def state_scales(params: DiskParams, states) -> np.ndarray:
     sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * amp)
     sth = max(float(np.max(np.abs(Y[2]))), amp / p.R)
     return np.array([sx, sv, sth, sv / p.R])
-
-
-def gauss_legendre(n: int):
-    """Gauss-Legendre nodes and weights on ``[-1, 1]`` (float64), ``n`` points."""
-    return np.polynomial.legendre.leggauss(int(n))
 
 
 # ---------------------------------------------------------------------------- coefficients
@@ -363,26 +354,6 @@ class HPSegment:
             return -s * vc, -s * dvc, scale
 
 
-def hp_segment(params: DiskParams, regime, t_start, y_start, dps: int = DEFAULT_DPS) -> HPSegment:
-    """The mpmath solution of ``regime`` from ``(t_start, y_start)`` (:class:`HPSegment`)."""
-    return HPSegment(params, regime, t_start, y_start, dps)
-
-
-def hp_state(params: DiskParams, regime, t_start, y_start, t, dps: int = DEFAULT_DPS):
-    """State ``(x, x_dot, theta, theta_dot)`` at ``t`` (mpf tuple) of ``regime``
-    started from ``(t_start, y_start)``; ``t`` may also be a sequence (list of tuples)."""
-    seg = HPSegment(params, regime, t_start, y_start, dps)
-    if isinstance(t, (list, tuple, np.ndarray)):
-        return [seg.state(v) for v in t]
-    return seg.state(t)
-
-
-def hp_exit_function(params: DiskParams, regime, t_start, y_start, t, direction: int = 0,
-                     dps: int = DEFAULT_DPS):
-    """Exit function ``(f, f', S_f)`` at ``t`` (see :meth:`HPSegment.exit_function`)."""
-    return HPSegment(params, regime, t_start, y_start, dps).exit_function(t, direction)
-
-
 # ---------------------------------------------------------------------------- events
 @dataclass
 class EventRoot:
@@ -463,10 +434,9 @@ def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=N
     Tc = time_scale(params)
     with mpmath.workdps(hp.work_dps):
         tg = mpf(t_guess)
-        f0, df0, scale = hp.exit_function(tg, direction)
         if hp.regime is Regime.ROLL and direction == 0:
             direction = 1 if hp.exit_function(tg, 1)[0] + mpf(params.static_limit) >= 0 else -1
-            f0, df0, scale = hp.exit_function(tg, direction)
+        f0, df0, scale = hp.exit_function(tg, direction)
         tol = mpf(10) ** (-(hp.dps - 5))
         t_root, ok, it = _newton(lambda t: hp.exit_function(t, direction)[:2], tg, tol)
         if ok:
@@ -560,12 +530,8 @@ def confirm_segment(params: DiskParams, segment, dps: int = DEFAULT_DPS,
     resid = float("nan")
     reason = getattr(segment.end_reason, "value", segment.end_reason)
     if reason != "t_end":
-        direction = 0
-        if segment.regime is Regime.ROLL:
-            with mpmath.workdps(hp.work_dps):
-                f, _, _ = hp.exit_function(segment.t_end, 1)
-                direction = 1 if f + mpf(params.static_limit) >= 0 else -1
-        event = hp_event_time(params, hp, t_guess=segment.t_end, direction=direction, dps=dps)
+        # direction 0: hp_event_time picks the rolling side from P_r at the guess
+        event = hp_event_time(params, hp, t_guess=segment.t_end, direction=0, dps=dps)
         floor = params.static_limit if segment.regime is Regime.ROLL else float(S[1])
         resid = float(abs(event.f_at_guess) / max(event.scale, mpf(floor)))
         if event.converged:

@@ -66,6 +66,7 @@ from typing import Callable
 
 import numpy as np
 
+from .highprec import time_scale
 from .params import DiskParams
 from .regimes import TIE_BAND, Regime, rolling_force
 from .solution import EndReason, Solution
@@ -401,9 +402,8 @@ def _fail(prop: str, message: str, error: float = float("nan"), tol: float = flo
 
 
 # ============================================================================ helpers
-def _tc(p: DiskParams) -> float:
-    """Time scale ``T_c = 2 pi / max(omega, sqrt(k/m_eff))``."""
-    return 2.0 * math.pi / max(p.omega, p.w_roll)
+#: Time scale ``T_c = 2 pi / max(omega, sqrt(k/m_eff))``.
+_tc = time_scale
 
 
 def _rate_max(p: DiskParams) -> float:
@@ -1259,11 +1259,12 @@ def check_slip_sign(case: Case) -> Outcome:
 def _ledger(p: DiskParams, seg):
     """Energy ledger of one segment by Gauss-Legendre quadrature of its dense output.
 
-    Returns ``(dE, work, visc, fric, gross, tres)``: the change of kinetic plus spring
-    energy between the recorded end states, the forcing work ``int F sin(omega t) x'``,
-    the viscous dissipation ``int c x'^2``, the contact dissipation ``int P vc``, the
-    gross size ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)`` and the
-    time-resolution allowance ``tres``.
+    Returns ``(dE, work, visc, fric, gross, tres, abs_work)``: the change of kinetic
+    plus spring energy between the recorded end states, the forcing work
+    ``int F sin(omega t) x'``, the viscous dissipation ``int c x'^2``, the contact
+    dissipation ``int P vc``, the gross size
+    ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)``, the time-resolution
+    allowance ``tres`` and ``int|F sin x'|``.
 
     The quadrature nodes are absolute times, each rounded to float64 (half an ulp of
     ``t``), so every integrand is sampled up to that far from its node: ``tres`` is
@@ -1275,7 +1276,7 @@ def _ledger(p: DiskParams, seg):
     E0 = float(_energy(p, np.array(seg.y_start)))
     E1 = float(_energy(p, np.array(seg.y_end)))
     if nodes.size == 0:
-        return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1), 0.0
+        return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1), 0.0, 0.0
     Y = seg.dense(nodes)
     wt = p.omega * nodes
     sn = np.sin(wt)
@@ -1295,8 +1296,9 @@ def _ledger(p: DiskParams, seg):
              + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
     tres = float(w @ (rates * np.spacing(np.abs(nodes))))
     work, visc, fric = float(w @ fw), float(w @ cv), float(w @ pv)
-    gross = max(E0, E1, float(w @ np.abs(fw)), visc, float(w @ np.abs(pv)))
-    return E1 - E0, work, visc, fric, gross, tres
+    abs_work = float(w @ np.abs(fw))
+    gross = max(E0, E1, abs_work, visc, float(w @ np.abs(pv)))
+    return E1 - E0, work, visc, fric, gross, tres, abs_work
 
 
 def check_energy_segment(case: Case) -> Outcome:
@@ -1309,7 +1311,7 @@ def check_energy_segment(case: Case) -> Outcome:
     sol = case.solve()
     worst = 0.0
     for i, seg in enumerate(sol.segments):
-        dE, W, Dc, Df, gross, tres = _ledger(p, seg)
+        dE, W, Dc, Df, gross, tres, _ = _ledger(p, seg)
         if gross == 0.0:
             continue
         e = max(abs(dE - (W - Dc - Df)) - tres, 0.0) / gross
@@ -1332,19 +1334,16 @@ def check_energy_run(case: Case) -> Outcome:
     sol = case.solve()
     W = Dc = Df = 0.0
     gross = 0.0
-    gw = gf = 0.0
+    gw = 0.0
     tres = 0.0
     for seg in sol.segments:
-        _dE, w, dc, df, g, tr = _ledger(p, seg)
+        _dE, w, dc, df, g, tr, aw = _ledger(p, seg)
         tres += tr
         W += w
         Dc += dc
         Df += df
         gross = max(gross, g)
-        nodes, wt, _ = _panels(p, seg.t_start, seg.t_end)
-        if nodes.size:
-            Y = seg.dense(nodes)
-            gw += float(wt @ np.abs(p.F * np.sin(p.omega * nodes) * Y[1]))
+        gw += aw
     gross = max(gross, gw, Dc, abs(Df))
     E0 = float(_energy(p, np.array(sol.segments[0].y_start)))
     E1 = float(_energy(p, np.array(sol.segments[-1].y_end)))

@@ -15,7 +15,7 @@ from scipy.optimize import minimize_scalar
 
 from rollslip_analytic import ClosedForm, DiskParams, EndReason, Regime, solve
 from rollslip_analytic.events import ScanStats, find_exit
-from rollslip_analytic.regimes import linear_coefficients
+from rollslip_analytic.regimes import linear_coefficients, rolling_force
 
 DELTAS = [1e-3, 1e-6, 1e-8, 1e-10]
 PHASES = [0.0, 0.13, 0.29, 0.41, 0.58, 0.77, 0.93]
@@ -175,8 +175,7 @@ def _check_equal_friction_case(sol):
         t = seg.t_start + seg.duration * np.linspace(0.0, 1.0, 2001)[1:-1]
         y = seg.dense(t)
         if seg.regime is Regime.ROLL:
-            P = np.abs(p.one_minus_gamma * (p.F * np.sin(p.omega * t) - p.c * y[1]
-                                           - p.k * (y[0] - p.L)))
+            P = np.abs(rolling_force(p, t, y[0], y[1]))
             # 1e-12: rounding of P_r, whose terms are ~5x the threshold here
             assert P.max() <= p.static_limit * (1 + 1e-12)
         else:
