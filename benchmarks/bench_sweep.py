@@ -28,7 +28,7 @@ import time
 import numpy as np
 
 from rollslip_analytic import DiskParams
-from rollslip_analytic.analysis import METRIC_NAMES, THESIS_MU_S, sweep
+from rollslip_analytic.studies.analysis import METRIC_NAMES, THESIS_MU_S, sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 

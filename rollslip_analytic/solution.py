@@ -19,7 +19,7 @@ left limit exist; they are used whatever ``side`` says.  Times outside
 
 from __future__ import annotations
 
-import enum
+
 import json
 import math
 from dataclasses import dataclass, field
@@ -27,22 +27,11 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .params import DiskParams
-from .regimes import Regime, contact_velocity as _vc, rolling_force as _rolling_force
+from .model.params import DiskParams
+from .model.switching import EndReason
+from .model.regimes import Regime, contact_velocity as _vc, rolling_force as _rolling_force
 
 __all__ = ["EndReason", "Segment", "Solution"]
-
-
-class EndReason(str, enum.Enum):
-    """Why a segment ended."""
-
-    SLIP_ONSET = "slip_onset"  #: rolling force reached mu_s m g: rolling -> slip
-    STICK = "stick"            #: vc returned to 0 with |P_r| <= mu_s m g: slip -> rolling
-    REVERSAL = "reversal"      #: vc returned to 0 with |P_r| > mu_s m g: slip s -> slip -s
-    T_END = "t_end"            #: the end of the requested time span
-
-    def __str__(self) -> str:
-        return self.value
 
 
 def _state_tuple(name: str, value) -> tuple[float, float, float, float]:

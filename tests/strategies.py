@@ -1,10 +1,10 @@
 """Hypothesis strategies of the property suite.
 
-The one copy lives in :mod:`rollslip_analytic.properties` (so that ``rollslip
+The one copy lives in :mod:`rollslip_analytic.check.properties` (so that ``rollslip
 verify`` draws the same examples); this module re-exports it for the tests.
 """
 
-from rollslip_analytic.properties import (  # noqa: F401
+from rollslip_analytic.check.properties import (  # noqa: F401
     Case,
     cases,
     disk_params,

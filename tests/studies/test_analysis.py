@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from rollslip_analytic import DiskParams, Regime, solve
-from rollslip_analytic.analysis import (METRIC_NAMES, THESIS_MU_S, SteadyStateMetrics, SweepResult,
+from rollslip_analytic.studies.analysis import (METRIC_NAMES, THESIS_MU_S, SteadyStateMetrics, SweepResult,
                                         steady_state_metrics, sweep, sweep_point)
-from rollslip_analytic.figures import slip_cap
+from rollslip_analytic.studies.figures import slip_cap
 
 SQRT2 = math.sqrt(2.0)
 

@@ -4,7 +4,7 @@ import json
 import subprocess
 import sys
 
-from rollslip_analytic.cli import main
+from rollslip_analytic.cli.main import main
 
 
 def test_simulate_summary(capsys):

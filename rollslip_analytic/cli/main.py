@@ -14,8 +14,8 @@ import json
 import sys
 import time
 
-from .params import DiskParams
-from .solver import solve
+from ..model.params import DiskParams
+from ..exact.solver import solve
 
 _THESIS = dict(m=1.0, R=0.5, k=1.0, c=0.003, L=1.0, F=0.003, omega=0.815, mu_s=0.01,
                mu_k=0.003, g=9.81)
@@ -148,20 +148,20 @@ def build_parser() -> argparse.ArgumentParser:
 def _optional_commands(sub) -> None:
     """Register subcommands that live in other modules."""
     try:
-        from .cli_sweep import add_figures_parser, add_sweep_parser
+        from .sweep import add_figures_parser, add_sweep_parser
     except ImportError:
         pass
     else:
         add_sweep_parser(sub)
         add_figures_parser(sub)
     try:
-        from .verify import add_verify_parser
+        from ..check.verify import add_verify_parser
     except ImportError:
         pass
     else:
         add_verify_parser(sub)
     try:
-        from .bench import add_bench_parser
+        from ..bench.core import add_bench_parser
     except ImportError:
         pass
     else:

@@ -1,6 +1,6 @@
 """Property-based verification of the exact solver (hypothesis).
 
-Every property body lives in :mod:`rollslip_analytic.properties` (one copy, shared
+Every property body lives in :mod:`rollslip_analytic.check.properties` (one copy, shared
 with ``rollslip verify``); each test here draws examples from the same strategies
 (re-exported by ``tests/strategies.py``) and calls it.  Each check raises
 ``PropertyFailure`` with the error, its tolerance and what was compared; the
@@ -16,7 +16,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import given
 
-from rollslip_analytic import properties as P
+from rollslip_analytic.check import properties as P
 from strategies import cases, numeric_cases
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
@@ -126,7 +126,7 @@ def test_highprec_twin_satisfies_its_ode():
     """The mpmath twin itself: ODE residual ~1e-30 in every damping case, including
     exact critical damping and exact undamped resonance (secular growth)."""
     from rollslip_analytic import DiskParams, Regime
-    from rollslip_analytic.highprec import HPSegment
+    from rollslip_analytic.check.highprec import HPSegment
     cases_ = [
         (DiskParams.thesis(), Regime.ROLL),                                   # underdamped
         (DiskParams(m=1, R=1, k=1, c=2, L=1, F=0.3, omega=0.7, mu_s=0.5, mu_k=0.1), Regime.SLIP_POS),

@@ -1,4 +1,4 @@
-"""Smoke test of the benchmark (rollslip_analytic.bench) on a miniature configuration.
+"""Smoke test of the benchmark (rollslip_analytic.bench.core) on a miniature configuration.
 
 No timing assertions: only the structure of the result and of the JSON file, and
 that the exact solver misses no switch against the ODE check run.
@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from rollslip_analytic.bench import add_bench_parser, match_switches, run_benchmark
+from rollslip_analytic.bench.core import add_bench_parser, match_switches, run_benchmark
 
 
 @pytest.fixture(scope="module")

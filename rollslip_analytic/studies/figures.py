@@ -35,8 +35,8 @@ import os
 import numpy as np
 
 from .analysis import THESIS_MU_S, SweepResult, sweep
-from .params import DiskParams
-from .solution import Solution
+from ..model.params import DiskParams
+from ..solution import Solution
 
 __all__ = ["make_figures", "time_series_data", "plot_time_series", "plot_response",
            "slip_cap", "TIME_SERIES_CASES"]
@@ -254,7 +254,7 @@ def make_figures(out_dir, n_omega: int = 201, executor=None, store=None, progres
         When matplotlib is not installed (before any computation).
     """
     _require_matplotlib()
-    from .solver import solve
+    from ..exact.solver import solve
 
     if int(n_omega) < 2:
         raise ValueError(f"n_omega must be >= 2, got {n_omega!r}")

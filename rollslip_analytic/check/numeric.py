@@ -79,9 +79,10 @@ import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 from scipy.optimize import brentq
 
-from .params import DiskParams, finite_real
-from .regimes import TIE_BAND, Regime, contact_velocity, rolling_force
-from .solution import EndReason, Segment, Solution
+from ..model.params import DiskParams, finite_real
+from ..model.switching import TIE_BAND
+from ..model.regimes import Regime, contact_velocity, rolling_force
+from ..solution import EndReason, Segment, Solution
 
 __all__ = [
     "METHODS",

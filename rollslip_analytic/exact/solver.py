@@ -32,9 +32,10 @@ import numpy as np
 
 from .closed_form import ClosedForm
 from .events import EventSearchError, ScanStats, find_exit
-from .params import DiskParams, finite_real
-from .regimes import TIE_BAND, Regime
-from .solution import EndReason, Segment, Solution
+from ..model.params import DiskParams, finite_real
+from ..model.switching import TIE_BAND
+from ..model.regimes import Regime
+from ..solution import EndReason, Segment, Solution
 
 __all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError",
            "check_time_span", "check_state"]

@@ -24,9 +24,9 @@ import time
 
 import numpy as np
 
-from .analysis import THESIS_MU_S, sweep
-from .params import DiskParams
-from .store import SweepStore, point_key
+from ..studies.analysis import THESIS_MU_S, sweep
+from ..model.params import DiskParams
+from ..studies.store import SweepStore, point_key
 
 __all__ = ["add_sweep_parser", "add_figures_parser", "cmd_sweep", "cmd_figures", "summary_table",
            "main"]
@@ -50,7 +50,7 @@ def _executor_for(workers: int | None):
         return "serial"
     import concurrent.futures as cf
 
-    from .analysis import _ignore_sigint
+    from ..studies.analysis import _ignore_sigint
     return cf.ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
 
 
@@ -191,7 +191,7 @@ def cmd_sweep(args) -> int:
 def cmd_figures(args) -> int:
     """Run ``rollslip figures``; returns the exit code."""
     try:
-        from .figures import _require_matplotlib, make_figures
+        from ..studies.figures import _require_matplotlib, make_figures
         _require_matplotlib()
     except ImportError as exc:
         return _err("figures", str(exc))

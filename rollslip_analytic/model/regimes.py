@@ -10,7 +10,7 @@ rolling:  ``(p, q, A, C) = (c, k, F, 0) / m_eff``
 slip s:   ``(p, q, A, C) = (c/m, k/m, F/m, -s mu_k g)``
 
 This module only holds these coefficients and the force formulas that follow
-from MODEL.md section 3; it knows nothing about how a solution is computed.
+from the model (``docs/model.md``); it knows nothing about how a solution is computed.
 """
 
 from __future__ import annotations
@@ -20,19 +20,13 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .forces import contact_velocity_array, rolling_force_array
 from .params import DiskParams
 
-__all__ = ["TIE_BAND", "Regime", "LinearCoefficients", "linear_coefficients", "rolling_force",
+__all__ = ["Regime", "LinearCoefficients", "linear_coefficients", "rolling_force",
            "contact_velocity", "contact_force"]
 
 
-#: Relative width of the boundary tie band of the switching rule (MODEL.md section 6):
-#: at ``vc = 0`` a rolling force with ``| |P_r| - mu_s m g | <= TIE_BAND * mu_s m g``
-#: is "on the boundary", and the direction in which ``|P_r|`` is moving decides:
-#: outward -> slip in direction ``sign(P_r)``, inward (or stationary) -> roll.
-#: Both solvers of the package use this value; it is far wider than the float64
-#: error of an analytic event (~1e-15 relative) and narrower than any physical margin.
-TIE_BAND = 1e-9
 
 
 class Regime(str, enum.Enum):
@@ -92,18 +86,10 @@ def linear_coefficients(params: DiskParams, regime: Regime) -> LinearCoefficient
                               s * params.mu_k * m * params.g * params.R / params.I)
 
 
-def rolling_force(params: DiskParams, t, x, x_dot):
-    """Contact force rolling would need at this state, ``P_r = (1-gamma) Q``, with
-    ``Q = F sin(omega t) - c x' - k (x - L)``; positive when it points in -x.
-    Works elementwise on arrays."""
-    q_applied = params.F * np.sin(params.omega * np.asarray(t, dtype=float)) \
-        - params.c * np.asarray(x_dot, dtype=float) - params.k * (np.asarray(x, dtype=float) - params.L)
-    return params.one_minus_gamma * q_applied
-
-
-def contact_velocity(params: DiskParams, x_dot, theta_dot):
-    """``vc = x' - R theta'``."""
-    return np.asarray(x_dot, dtype=float) - params.R * np.asarray(theta_dot, dtype=float)
+#: Elementwise aliases kept for the modules that still import them from here
+#: (the definitions live in :mod:`.forces`).
+rolling_force = rolling_force_array
+contact_velocity = contact_velocity_array
 
 
 def contact_force(params: DiskParams, regime: Regime, t, x, x_dot):

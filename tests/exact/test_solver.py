@@ -7,8 +7,9 @@ import pytest
 
 from rollslip_analytic import (DiskParams, EndReason, EventSearchError, Regime,
                                SegmentLimitError, solve)
-from rollslip_analytic.regimes import TIE_BAND, linear_coefficients, rolling_force
-from rollslip_analytic.solver import initial_regime
+from rollslip_analytic.model.switching import TIE_BAND
+from rollslip_analytic.model.regimes import linear_coefficients, rolling_force
+from rollslip_analytic.exact.solver import initial_regime
 
 
 def dense_times(seg, n=200):

@@ -66,9 +66,9 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .params import DiskParams
-from .regimes import Regime
-from .solution import Solution
+from ..model.params import DiskParams
+from ..model.regimes import Regime
+from ..solution import Solution
 from .store import METRIC_NAMES, SweepStore, point_key, read_points_csv, write_points_csv
 
 __all__ = ["SteadyStateMetrics", "steady_state_metrics", "SweepResult", "sweep", "sweep_point",
@@ -282,7 +282,7 @@ def sweep_point(params: dict, omega: float, mu_s: float, periods: int, discard: 
     dict
         ``{metric name: float}`` for every name in :data:`METRIC_NAMES`.
     """
-    from .solver import solve
+    from ..exact.solver import solve
 
     p = DiskParams.from_dict(params).replace(omega=omega, mu_s=mu_s)
     sol = solve(p, periods * p.period)

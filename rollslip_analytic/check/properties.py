@@ -67,9 +67,10 @@ from typing import Callable
 import numpy as np
 
 from .highprec import time_scale
-from .params import DiskParams
-from .regimes import TIE_BAND, Regime, rolling_force
-from .solution import EndReason, Solution
+from ..model.params import DiskParams
+from ..model.switching import TIE_BAND
+from ..model.regimes import Regime, rolling_force
+from ..solution import EndReason, Solution
 
 try:  # the strategies need hypothesis; the checks themselves do not
     from hypothesis import strategies as st
@@ -120,7 +121,7 @@ class Case:
 
     def solve(self, **kwargs) -> Solution:
         """``solve(params, t_end, y0, t0)`` with the exact solver."""
-        from .solver import solve
+        from ..exact.solver import solve
         return solve(self.params, self.t_end, y0=self.y0, t0=self.t0, **kwargs)
 
     def y0_or_default(self) -> tuple:
@@ -554,7 +555,7 @@ def reproducible_prefix(case: Case, sol: Solution | None = None,
         Largest amplification of the perturbations at the end of each segment of
         the prefix.
     """
-    from .solver import solve
+    from ..exact.solver import solve
     if sol is None:
         sol = case.solve()
     p = case.params
@@ -861,7 +862,7 @@ def check_segment_agreement(case: Case) -> Outcome:
     compared through the mpmath state at the numerical end time."""
     from .numeric import integrate_segment
     from .highprec import HPSegment
-    from .solver import next_regime
+    from ..exact.solver import next_regime
     prop = "segment_agreement"
     p = case.params
     sol = case.solve()

@@ -21,8 +21,8 @@ import pytest
 
 import rollslip_analytic
 from rollslip_analytic import DiskParams
-from rollslip_analytic.analysis import METRIC_NAMES, SweepResult, sweep, sweep_point
-from rollslip_analytic.store import (PARAM_NAMES, SweepStore, point_key, read_points_csv,
+from rollslip_analytic.studies.analysis import METRIC_NAMES, SweepResult, sweep, sweep_point
+from rollslip_analytic.studies.store import (PARAM_NAMES, SweepStore, point_key, read_points_csv,
                                      write_points_csv)
 
 BASE = DiskParams.thesis()
@@ -89,7 +89,7 @@ def test_point_key_covers_every_parameter_and_the_run_length():
 
 
 def test_point_key_is_the_same_in_another_process():
-    code = ("from rollslip_analytic import DiskParams; from rollslip_analytic.store import point_key;"
+    code = ("from rollslip_analytic import DiskParams; from rollslip_analytic.studies.store import point_key;"
             "print(point_key(DiskParams.thesis(omega=0.8165, mu_s=0.004).to_dict(), 1400, 1000))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=_env(), check=True).stdout.strip()
@@ -217,7 +217,7 @@ _KILL_SCRIPT = textwrap.dedent("""
     import sys
     import numpy as np
     from rollslip_analytic import DiskParams
-    from rollslip_analytic.analysis import sweep
+    from rollslip_analytic.studies.analysis import sweep
     sweep(DiskParams.thesis(), np.linspace(0.805, 0.83, 24), [0.001, 0.004, 0.006],
           periods=600, discard=300, executor="serial", store=sys.argv[1], progress=False)
     print("finished")
@@ -256,7 +256,7 @@ def test_sigkilled_sweep_resumes_to_identical_results(tmp_path):
 
 def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     store = str(tmp_path / "cli.sqlite")
-    args = [sys.executable, "-m", "rollslip_analytic.cli_sweep", "sweep", "--omega-min", "0.805",
+    args = [sys.executable, "-m", "rollslip_analytic.cli.sweep", "sweep", "--omega-min", "0.805",
             "--omega-max", "0.83", "--n-omega", "24", "--mu-s", "0.004", "0.006",
             "--periods", "600", "--discard", "300", "--workers", "2", "--store", store,
             "--no-progress"]

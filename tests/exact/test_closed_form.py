@@ -8,8 +8,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from rollslip_analytic import ClosedForm, DiskParams, Regime
-from rollslip_analytic.closed_form import RESONANCE_SWITCH
-from rollslip_analytic.regimes import linear_coefficients
+from rollslip_analytic.exact.closed_form import RESONANCE_SWITCH
+from rollslip_analytic.model.regimes import linear_coefficients
 
 THESIS = DiskParams.thesis(omega=0.815, mu_s=0.01)
 Y0 = (1.013, 0.021, 0.3, 0.017)
@@ -203,7 +203,7 @@ def test_derivative_bounds_hold(name, params, regime):
 
 
 def test_reduced_phase_is_exact_to_an_ulp():
-    from rollslip_analytic.closed_form import reduced_phase
+    from rollslip_analytic.exact.closed_form import reduced_phase
     rng = np.random.default_rng(7)
     with mp.workdps(60):
         for _ in range(400):
@@ -225,7 +225,7 @@ def test_long_rolling_segment_is_exact_to_rounding(periods):
     # (4e-13 at 14000 periods), the rounding of the product; now it must be a few ulps
     # of x (~1.0067 m: ulp 2.2e-16) at the end and at interior times
     from rollslip_analytic import solve
-    from rollslip_analytic.highprec import HPSegment
+    from rollslip_analytic.check.highprec import HPSegment
     p = DiskParams.thesis(omega=0.83, mu_s=0.01)
     T = periods * p.period
     sol = solve(p, T)

@@ -104,9 +104,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from .params import DiskParams
-from .solution import EndReason, Solution
-from .solver import advance_segment, solve
+from ..model.params import DiskParams
+from ..solution import EndReason, Solution
+from ..exact.solver import advance_segment, solve
 
 __all__ = ["Scenario", "Config", "SCENARIOS", "full_configs", "small_configs",
            "run_benchmark", "match_switches", "switch_list", "add_bench_parser", "main"]
@@ -429,14 +429,14 @@ def compare_switches(ref: Solution, run: Solution, tol: float, agree_tol: float)
 
 
 def _rms(sol: Solution, periods: float, window: float):
-    from .analysis import steady_state_metrics
+    from ..studies.analysis import steady_state_metrics
     m = steady_state_metrics(sol, periods=(periods - window, periods))
     return m.rms_displacement
 
 
 def _segmentwise_ode(ref: Solution, cfg: Config, tol: float) -> dict:
     """Start the ODE solver from every reference segment's start state and compare exits."""
-    from .numeric import integrate_segment
+    from ..check.numeric import integrate_segment
     p = ref.params
     T = p.period
     segs = ref.segments
@@ -515,7 +515,7 @@ def _highprec_check(params: DiskParams, sol: Solution, max_segments: int = 5000)
         of the segment with the largest end-state error) and ``n_failed``.
     """
     try:
-        from .highprec import confirm_segment, time_scale
+        from ..check.highprec import confirm_segment, time_scale
     except Exception:   # missing, or broken while being written
         return None
     segs = sol.segments
@@ -583,10 +583,10 @@ def _highprec_chain(params: DiskParams, sol: Solution, dps: int = 40):
     """
     try:
         import mpmath
-        from .highprec import HPSegment, hp_event_time
+        from ..check.highprec import HPSegment, hp_event_time
     except Exception:
         return None
-    from .regimes import Regime
+    from ..model.regimes import Regime
     mpf = mpmath.mpf
     p = params
     segs = sol.segments
@@ -711,7 +711,7 @@ def _run_scenario(sc: Scenario, periods: float, configs: Sequence[Config], repea
     runs = []
     for cfg in configs:
         def job(cfg=cfg):
-            from .numeric import solve_ode
+            from ..check.numeric import solve_ode
             return solve_ode(p, t_end, method=cfg.method, rtol=cfg.rtol, atol=cfg.atol,
                              detect_grazing=cfg.detect_grazing)
         row = cfg.to_dict()
@@ -804,7 +804,7 @@ def _run_scenario(sc: Scenario, periods: float, configs: Sequence[Config], repea
 
 def _run_scaling(sc: Scenario, horizons: Sequence[float], cfg: Config, repeats: int,
                  budget: float, log) -> dict:
-    from .numeric import solve_ode
+    from ..check.numeric import solve_ode
     p = sc.params()
     rows = []
     log(f"\n== scaling on {sc.name} ({cfg.name} vs analytic)")
@@ -905,13 +905,13 @@ def run_benchmark(full: bool = False, repeats: int = 3, out_dir: str = "benchmar
             "machine": platform.machine(), "cpu_count": os.cpu_count(),
             "load_start": _loadavg(), "source": _source_info()}
     try:
-        from . import __version__
+        from .._version import __version__
         meta["rollslip_analytic"] = __version__
     except ImportError:
         pass
     wall0 = time.perf_counter()
     # warm-up (imports, caches) so that the first timed configuration is not penalised
-    from .numeric import solve_ode
+    from ..check.numeric import solve_ode
     pw = SCENARIOS[2].params()
     solve(pw, 20 * pw.period)
     solve_ode(pw, 2 * pw.period, method="DOP853", rtol=1e-8)

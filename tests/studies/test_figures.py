@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from rollslip_analytic import DiskParams, solve
-from rollslip_analytic.cli_sweep import add_figures_parser, add_sweep_parser
-from rollslip_analytic.figures import slip_cap, time_series_data
+from rollslip_analytic.cli.sweep import add_figures_parser, add_sweep_parser
+from rollslip_analytic.studies.figures import slip_cap, time_series_data
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -55,7 +55,7 @@ def test_time_series_data_resolves_slips_and_both_sides_of_switches():
 
 def test_make_figures_quick_grid(tmp_path):
     pytest.importorskip("matplotlib")
-    from rollslip_analytic.figures import make_figures
+    from rollslip_analytic.studies.figures import make_figures
 
     paths = make_figures(tmp_path / "figs", n_omega=5, executor="serial")
     names = [os.path.basename(p) for p in paths]

@@ -1,6 +1,6 @@
 """Event location: adversarial near-grazing cases and the accuracy of located events.
 
-The guarantee (rollslip_analytic.events): every scan step is proven free of
+The guarantee (rollslip_analytic.exact.events): every scan step is proven free of
 crossings by Taylor bounds, so an overshoot of the threshold is found however
 thin it is, as long as it exceeds the float64 evaluation error (~1e-16 of the
 threshold).  These tests build exit functions whose extremum lies a chosen
@@ -14,8 +14,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from rollslip_analytic import ClosedForm, DiskParams, EndReason, Regime, solve
-from rollslip_analytic.events import ScanStats, find_exit
-from rollslip_analytic.regimes import linear_coefficients, rolling_force
+from rollslip_analytic.exact.events import ScanStats, find_exit
+from rollslip_analytic.model.regimes import linear_coefficients, rolling_force
 
 DELTAS = [1e-3, 1e-6, 1e-8, 1e-10]
 PHASES = [0.0, 0.13, 0.29, 0.41, 0.58, 0.77, 0.93]
@@ -193,7 +193,7 @@ def test_rounding_level_zeros_of_vc_do_not_end_a_slip(monkeypatch):
     # slip with mu_s == mu_k walks into the stretch where vc (~ s^2) is below its own
     # rounding and meets sign changes of noise; the directional check of the solver
     # must pass over them and give the same motion as the normal run
-    from rollslip_analytic import events
+    from rollslip_analytic.exact import events
     p = DiskParams(**EQUAL_FRICTION_NEAR_CRITICAL)
     ref = solve(p, 5.993104872348941)
     real = events._start_step
@@ -206,7 +206,7 @@ def test_rounding_level_zeros_of_vc_do_not_end_a_slip(monkeypatch):
 
 
 def test_start_step_rejects_a_real_outward_slope():
-    from rollslip_analytic.events import _start_step
+    from rollslip_analytic.exact.events import _start_step
     # a rolling start within the tie band with |P_r| moving outward at 0.41 N/s: no
     # interval can be proven free (the regime must be left at once)
     assert _start_step(0.41, -4.5, 5.1, 5.8, 0.73, 1e-15) == 0.0

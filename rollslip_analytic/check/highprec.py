@@ -79,8 +79,8 @@ from typing import Sequence
 import mpmath
 import numpy as np
 
-from .params import DiskParams
-from .regimes import Regime
+from ..model.params import DiskParams
+from ..model.regimes import Regime
 
 __all__ = [
     "DEFAULT_DPS",

@@ -48,8 +48,8 @@ import math
 
 import numpy as np
 
-from .params import DiskParams
-from .regimes import Regime, linear_coefficients
+from ..model.params import DiskParams
+from ..model.regimes import Regime, linear_coefficients
 
 __all__ = ["ClosedForm", "RESONANCE_SWITCH"]
 

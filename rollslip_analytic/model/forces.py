@@ -1,0 +1,129 @@
+"""The forces and rates of the model, written once.
+
+Every solver, check and study of the package computes the applied force, the
+rolling force, its rate, the contact velocity, the contact force and the
+contact power through these functions (scalar ``math`` versions for the hot
+paths, elementwise NumPy versions for arrays), so the physics is stated in one
+place.  Conventions (see ``docs/model.md``): ``x`` is the centre's position,
+``L`` the unstretched spring length, ``theta`` the rotation (rolling means
+``x' = R theta'``), forcing ``F sin(omega t)`` in absolute time, and the contact
+force ``P`` is positive when it points toward ``-x``.
+
+* applied force ``Q = F sin(omega t) - c x' - k (x - L)``;
+* rolling force ``P_r = (1 - gamma) Q``, the contact force that rolling needs,
+  with ``1 - gamma = I / (I + m R^2)`` (``params.one_minus_gamma``);
+* its rate under the rolling dynamics, ``dP_r/dt = (1 - gamma) (F omega
+  cos(omega t) - c x''_roll - k x')`` with ``x''_roll = Q / m_eff``;
+* contact velocity ``vc = x' - R theta'``;
+* contact force ``P``: ``P_r`` while rolling, ``s mu_k m g`` while slipping in
+  direction ``s = sign(vc)``; contact power ``P vc``;
+* mechanical energy ``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .params import DiskParams
+
+__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rate",
+           "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
+           "applied_force_array", "rolling_force_array", "rolling_force_rate_array",
+           "contact_velocity_array", "slip_velocity_rate_array", "mechanical_energy_array"]
+
+
+# ------------------------------------------------------------------ scalars (float in, float out)
+def applied_force(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+    """``Q = F sin(omega t) - c x' - k (x - L)`` [N] at one instant."""
+    return params.F * math.sin(params.omega * t) - params.c * x_dot - params.k * (x - params.L)
+
+
+def rolling_force(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+    """``P_r = (1 - gamma) Q`` [N]: the contact force rolling would need."""
+    return params.one_minus_gamma * applied_force(params, t, x, x_dot)
+
+
+def rolling_force_and_rate(params: DiskParams, t: float, x: float, x_dot: float
+                           ) -> tuple[float, float]:
+    """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics."""
+    w = params.omega
+    wt = w * t
+    Q = params.F * math.sin(wt) - params.c * x_dot - params.k * (x - params.L)
+    xdd = Q / params.m_eff
+    Qd = params.F * w * math.cos(wt) - params.c * xdd - params.k * x_dot
+    omg = params.one_minus_gamma
+    return omg * Q, omg * Qd
+
+
+def rolling_force_rate(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+    """``dP_r/dt`` [N/s] under the rolling dynamics at one instant."""
+    return rolling_force_and_rate(params, t, x, x_dot)[1]
+
+
+def contact_velocity(params: DiskParams, x_dot: float, theta_dot: float) -> float:
+    """``vc = x' - R theta'`` [m/s]."""
+    return x_dot - params.R * theta_dot
+
+
+def contact_force(params: DiskParams, slip_sign: int, t: float, x: float, x_dot: float) -> float:
+    """Contact force ``P`` [N]: ``P_r`` for ``slip_sign == 0`` (rolling), else
+    ``slip_sign * mu_k m g``."""
+    if slip_sign == 0:
+        return rolling_force(params, t, x, x_dot)
+    return slip_sign * params.kinetic_force
+
+
+def slip_velocity_rate(params: DiskParams, s: int, t: float, x: float, x_dot: float) -> float:
+    """``vc' = x'' - R theta''`` [m/s^2] while slipping in direction ``s``, with
+    ``m x'' = Q - s mu_k m g`` and ``I theta'' = s mu_k m g R``."""
+    fk = params.kinetic_force
+    return (applied_force(params, t, x, x_dot) - s * fk) / params.m - s * fk * params.R ** 2 / params.I
+
+
+def mechanical_energy(params: DiskParams, x: float, x_dot: float, theta_dot: float) -> float:
+    """``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2`` [J]."""
+    return 0.5 * (params.m * x_dot ** 2 + params.I * theta_dot ** 2 + params.k * (x - params.L) ** 2)
+
+
+# ------------------------------------------------------------------ arrays (elementwise)
+def _arr(v):
+    return np.asarray(v, dtype=float)
+
+
+def applied_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+    """Elementwise :func:`applied_force`."""
+    return params.F * np.sin(params.omega * _arr(t)) - params.c * _arr(x_dot) \
+        - params.k * (_arr(x) - params.L)
+
+
+def rolling_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+    """Elementwise :func:`rolling_force`."""
+    return params.one_minus_gamma * applied_force_array(params, t, x, x_dot)
+
+
+def rolling_force_rate_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+    """Elementwise :func:`rolling_force_rate`."""
+    t, x_dot = _arr(t), _arr(x_dot)
+    acc = applied_force_array(params, t, x, x_dot) / params.m_eff
+    return params.one_minus_gamma * (params.F * params.omega * np.cos(params.omega * t)
+                                     - params.c * acc - params.k * x_dot)
+
+
+def contact_velocity_array(params: DiskParams, x_dot, theta_dot) -> np.ndarray:
+    """Elementwise :func:`contact_velocity`."""
+    return _arr(x_dot) - params.R * _arr(theta_dot)
+
+
+def slip_velocity_rate_array(params: DiskParams, s: int, t, x, x_dot) -> np.ndarray:
+    """Elementwise :func:`slip_velocity_rate`."""
+    fk = params.kinetic_force
+    return (applied_force_array(params, t, x, x_dot) - s * fk) / params.m \
+        - s * fk * params.R ** 2 / params.I
+
+
+def mechanical_energy_array(params: DiskParams, x, x_dot, theta_dot) -> np.ndarray:
+    """Elementwise :func:`mechanical_energy`."""
+    return 0.5 * (params.m * _arr(x_dot) ** 2 + params.I * _arr(theta_dot) ** 2
+                  + params.k * (_arr(x) - params.L) ** 2)
