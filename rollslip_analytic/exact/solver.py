@@ -32,43 +32,19 @@ import numpy as np
 
 from .closed_form import ClosedForm
 from .events import EventSearchError, ScanStats, find_exit
-from ..model.params import DiskParams, finite_real
+from ..model.inputs import check_max_segments, check_params, check_state, check_time_span
+from ..model.params import DiskParams
 from ..model.switching import TIE_BAND
 from ..model.regimes import Regime
 from ..solution import EndReason, Segment, Solution
 
-__all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError",
-           "check_time_span", "check_state"]
+__all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError"]
 
 _EPS = 2.220446049250313e-16
 
 
 class SegmentLimitError(RuntimeError):
     """More segments than ``max_segments``: a runaway switching loop."""
-
-
-# ---------------------------------------------------------------------- validation
-def check_time_span(t0, t_end) -> tuple[float, float]:
-    """Validate ``t0`` and ``t_end``; ``ValueError`` naming the argument."""
-    t0f = finite_real("t0", t0)
-    tef = finite_real("t_end", t_end)
-    if not tef > t0f:
-        raise ValueError(f"t_end must be greater than t0, got t_end={t_end!r} <= t0={t0!r}")
-    return t0f, tef
-
-
-def check_state(params: DiskParams, y0) -> tuple[float, float, float, float]:
-    """Validate ``y0 = (x, x_dot, theta, theta_dot)``; ``None`` is rest at ``x = L``."""
-    if y0 is None:
-        return (params.L, 0.0, 0.0, 0.0)
-    try:
-        arr = np.asarray(y0, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"y0 must be four finite numbers (x, x_dot, theta, theta_dot), "
-                         f"got {y0!r}") from None
-    if arr.shape != (4,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"y0 must be four finite numbers (x, x_dot, theta, theta_dot), got {y0!r}")
-    return tuple(float(v) for v in arr)
 
 
 # ---------------------------------------------------------------------- switching
@@ -258,16 +234,15 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     SegmentLimitError, EventSearchError, FloatingPointError
         When the run cannot continue, with the time and state.
     """
-    if not isinstance(params, DiskParams):
-        raise ValueError(f"params must be a DiskParams, got {type(params).__name__}")
+    check_params(params)
     t0f, tef = check_time_span(t0, t_end)
     y = check_state(params, y0)
     if refine not in ("newton", "brentq"):
         raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
     if max_segments is None:
         max_segments = _default_max_segments(params, tef - t0f)
-    elif not (isinstance(max_segments, (int, np.integer)) and max_segments >= 1):
-        raise ValueError(f"max_segments must be a positive integer, got {max_segments!r}")
+    else:
+        max_segments = check_max_segments(max_segments)
 
     wall = time.perf_counter()
     stats = ScanStats()

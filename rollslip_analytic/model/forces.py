@@ -18,6 +18,11 @@ force ``P`` is positive when it points toward ``-x``.
 * contact force ``P``: ``P_r`` while rolling, ``s mu_k m g`` while slipping in
   direction ``s = sign(vc)``; contact power ``P vc``;
 * mechanical energy ``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2``.
+
+The scalar functions take the number system as ``lib`` (any module with
+``sin`` and ``cos``: :mod:`math` by default, :mod:`numpy` for arrays, or
+:mod:`mpmath` for the high-precision twin, whose arguments are then ``mpf``),
+so the same formula serves float64, arrays and arbitrary precision.
 """
 
 from __future__ import annotations
@@ -35,34 +40,32 @@ __all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_
 
 
 # ------------------------------------------------------------------ scalars (float in, float out)
-def applied_force(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+def applied_force(params: DiskParams, t, x, x_dot, lib=math):
     """``Q = F sin(omega t) - c x' - k (x - L)`` [N] at one instant."""
-    return params.F * math.sin(params.omega * t) - params.c * x_dot - params.k * (x - params.L)
+    return params.F * lib.sin(params.omega * t) - params.c * x_dot - params.k * (x - params.L)
 
 
-def rolling_force(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+def rolling_force(params: DiskParams, t, x, x_dot, lib=math):
     """``P_r = (1 - gamma) Q`` [N]: the contact force rolling would need."""
-    return params.one_minus_gamma * applied_force(params, t, x, x_dot)
+    return params.one_minus_gamma * applied_force(params, t, x, x_dot, lib)
 
 
-def rolling_force_and_rate(params: DiskParams, t: float, x: float, x_dot: float
-                           ) -> tuple[float, float]:
-    """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics."""
-    w = params.omega
-    wt = w * t
-    Q = params.F * math.sin(wt) - params.c * x_dot - params.k * (x - params.L)
-    xdd = Q / params.m_eff
-    Qd = params.F * w * math.cos(wt) - params.c * xdd - params.k * x_dot
+def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
+    """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics,
+    ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
+    Q = applied_force(params, t, x, x_dot, lib)
+    Qd = params.F * params.omega * lib.cos(params.omega * t) - params.c * (Q / params.m_eff) \
+        - params.k * x_dot
     omg = params.one_minus_gamma
     return omg * Q, omg * Qd
 
 
-def rolling_force_rate(params: DiskParams, t: float, x: float, x_dot: float) -> float:
+def rolling_force_rate(params: DiskParams, t, x, x_dot, lib=math):
     """``dP_r/dt`` [N/s] under the rolling dynamics at one instant."""
-    return rolling_force_and_rate(params, t, x, x_dot)[1]
+    return rolling_force_and_rate(params, t, x, x_dot, lib)[1]
 
 
-def contact_velocity(params: DiskParams, x_dot: float, theta_dot: float) -> float:
+def contact_velocity(params: DiskParams, x_dot, theta_dot):
     """``vc = x' - R theta'`` [m/s]."""
     return x_dot - params.R * theta_dot
 
@@ -75,14 +78,15 @@ def contact_force(params: DiskParams, slip_sign: int, t: float, x: float, x_dot:
     return slip_sign * params.kinetic_force
 
 
-def slip_velocity_rate(params: DiskParams, s: int, t: float, x: float, x_dot: float) -> float:
+def slip_velocity_rate(params: DiskParams, s: int, t, x, x_dot, lib=math):
     """``vc' = x'' - R theta''`` [m/s^2] while slipping in direction ``s``, with
     ``m x'' = Q - s mu_k m g`` and ``I theta'' = s mu_k m g R``."""
     fk = params.kinetic_force
-    return (applied_force(params, t, x, x_dot) - s * fk) / params.m - s * fk * params.R ** 2 / params.I
+    return (applied_force(params, t, x, x_dot, lib) - s * fk) / params.m \
+        - s * fk * params.R ** 2 / params.I
 
 
-def mechanical_energy(params: DiskParams, x: float, x_dot: float, theta_dot: float) -> float:
+def mechanical_energy(params: DiskParams, x, x_dot, theta_dot):
     """``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2`` [J]."""
     return 0.5 * (params.m * x_dot ** 2 + params.I * theta_dot ** 2 + params.k * (x - params.L) ** 2)
 
@@ -94,36 +98,29 @@ def _arr(v):
 
 def applied_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
     """Elementwise :func:`applied_force`."""
-    return params.F * np.sin(params.omega * _arr(t)) - params.c * _arr(x_dot) \
-        - params.k * (_arr(x) - params.L)
+    return applied_force(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
 def rolling_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
     """Elementwise :func:`rolling_force`."""
-    return params.one_minus_gamma * applied_force_array(params, t, x, x_dot)
+    return rolling_force(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
 def rolling_force_rate_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
     """Elementwise :func:`rolling_force_rate`."""
-    t, x_dot = _arr(t), _arr(x_dot)
-    acc = applied_force_array(params, t, x, x_dot) / params.m_eff
-    return params.one_minus_gamma * (params.F * params.omega * np.cos(params.omega * t)
-                                     - params.c * acc - params.k * x_dot)
+    return rolling_force_rate(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
 def contact_velocity_array(params: DiskParams, x_dot, theta_dot) -> np.ndarray:
     """Elementwise :func:`contact_velocity`."""
-    return _arr(x_dot) - params.R * _arr(theta_dot)
+    return contact_velocity(params, _arr(x_dot), _arr(theta_dot))
 
 
 def slip_velocity_rate_array(params: DiskParams, s: int, t, x, x_dot) -> np.ndarray:
     """Elementwise :func:`slip_velocity_rate`."""
-    fk = params.kinetic_force
-    return (applied_force_array(params, t, x, x_dot) - s * fk) / params.m \
-        - s * fk * params.R ** 2 / params.I
+    return slip_velocity_rate(params, s, _arr(t), _arr(x), _arr(x_dot), np)
 
 
 def mechanical_energy_array(params: DiskParams, x, x_dot, theta_dot) -> np.ndarray:
     """Elementwise :func:`mechanical_energy`."""
-    return 0.5 * (params.m * _arr(x_dot) ** 2 + params.I * _arr(theta_dot) ** 2
-                  + params.k * (_arr(x) - params.L) ** 2)
+    return mechanical_energy(params, _arr(x), _arr(x_dot), _arr(theta_dot))
