@@ -5,8 +5,8 @@ from .model.params import DiskParams
 from .model.regimes import Regime
 from .solution import EndReason, Segment, Solution
 from .exact.closed_form import ClosedForm
-from .exact.events import EventSearchError
-from .exact.solver import SegmentLimitError, solve
+from .model.errors import EventSearchError, SegmentLimitError
+from .exact.solver import solve
 from .check.numeric import solve_ode
 from .studies.analysis import SteadyStateMetrics, SweepResult, steady_state_metrics, sweep
 from .studies.store import SweepStore

@@ -69,6 +69,7 @@ import math
 from scipy.optimize import brentq
 
 from .closed_form import ClosedForm
+from ..model.errors import EventSearchError
 
 __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 
@@ -76,10 +77,6 @@ _EPS = 2.220446049250313e-16
 _SAFE = 1.0 - 1e-9        # shrink proven steps by this factor (rounding of d* itself)
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
-
-
-class EventSearchError(RuntimeError):
-    """The event scan could not make progress (reported with time and state)."""
 
 
 class ScanStats:

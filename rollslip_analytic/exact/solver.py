@@ -31,8 +31,9 @@ import time
 import numpy as np
 
 from .closed_form import ClosedForm
-from .events import EventSearchError, ScanStats, find_exit
-from ..model.inputs import check_max_segments, check_params, check_state, check_time_span
+from .events import ScanStats, find_exit
+from ..model.errors import EventSearchError, SegmentLimitError
+from ..model.inputs import check_max_segments, default_max_segments, check_params, check_state, check_time_span
 from ..model.params import DiskParams
 from ..model.switching import TIE_BAND
 from ..model.regimes import Regime
@@ -41,10 +42,6 @@ from ..solution import EndReason, Segment, Solution
 __all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError"]
 
 _EPS = 2.220446049250313e-16
-
-
-class SegmentLimitError(RuntimeError):
-    """More segments than ``max_segments``: a runaway switching loop."""
 
 
 # ---------------------------------------------------------------------- switching
@@ -192,14 +189,6 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
 
 
 # ---------------------------------------------------------------------- the run
-def _default_max_segments(params: DiskParams, span: float) -> int:
-    freqs = [params.w_roll, math.sqrt(params.k / params.m)]
-    if params.omega > 0.0:
-        freqs.append(params.omega)
-    periods = span * max(freqs) / (2.0 * math.pi)
-    return int(10_000 + 100 * periods)
-
-
 def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
           max_segments: int | None = None, refine: str = "newton") -> Solution:
     """Exact motion of the roll-slip disk on ``[t0, t_end]``.
@@ -240,7 +229,7 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     if refine not in ("newton", "brentq"):
         raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
     if max_segments is None:
-        max_segments = _default_max_segments(params, tef - t0f)
+        max_segments = default_max_segments(params, tef - t0f)
     else:
         max_segments = check_max_segments(max_segments)
 

@@ -7,11 +7,14 @@ so the same bad input gives the same error whichever method is asked.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .params import DiskParams, finite_real
 
-__all__ = ["check_params", "check_time_span", "check_state", "check_max_segments"]
+__all__ = ["check_params", "check_time_span", "check_state", "check_max_segments",
+           "default_max_segments"]
 
 
 def check_params(params) -> DiskParams:
@@ -51,3 +54,13 @@ def check_max_segments(max_segments) -> int:
             not (isinstance(max_segments, (int, np.integer)) and max_segments >= 1):
         raise ValueError(f"max_segments must be a positive integer, got {max_segments!r}")
     return int(max_segments)
+
+
+def default_max_segments(params: DiskParams, span: float) -> int:
+    """The default segment guard: ``10000`` plus 100 per period of the fastest
+    time scale (rolling, slip or forcing) in a span of ``span`` seconds."""
+    freqs = [params.w_roll, math.sqrt(params.k / params.m)]
+    if params.omega > 0.0:
+        freqs.append(params.omega)
+    periods = span * max(freqs) / (2.0 * math.pi)
+    return int(10_000 + 100 * periods)
