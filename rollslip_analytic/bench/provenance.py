@@ -1,0 +1,196 @@
+"""Where a benchmark result comes from: machine, load, commit, command; and its output folder.
+
+Every file the benchmark writes states the commit of the package's checkout
+(``git rev-parse HEAD``, or ``"unknown"`` outside a git checkout), the files
+of the package modified against it, and the command that produced it, so a
+committed result can be traced and regenerated.
+
+Output folder rule (the same for the whole ``rollslip`` command line): the one
+output folder named by the user is created if it is missing, but its parent
+must exist; a path that exists and is not a directory is an error.  Nothing
+else is created.
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+import platform
+import subprocess
+import time
+from typing import Any, Callable
+
+import numpy as np
+
+__all__ = ["loadavg", "timed", "git_commit", "modified_files", "machine_info",
+           "check_out_dir", "make_out_dir", "json_default"]
+
+#: The checkout the package sits in (its parent folder).
+_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def loadavg() -> list[float] | None:
+    """The 1, 5 and 15-minute load averages, or ``None`` where the OS has none.
+
+    Returns
+    -------
+    list of 3 floats or None
+    """
+    try:
+        return list(os.getloadavg())
+    except (OSError, AttributeError):
+        return None
+
+
+def timed(fn: Callable[[], Any], repeats: int, budget: float,
+          force: bool = False) -> tuple[Any, list[float], list[float]]:
+    """Run ``fn`` up to ``repeats`` times and time every run.
+
+    Parameters
+    ----------
+    fn : callable
+        Called without arguments.
+    repeats : int
+        Largest number of runs (at least one run is made).
+    budget : float
+        Stop once the cumulative wall time exceeds this [s] ...
+    force : bool
+        ... unless ``force``: then all ``repeats`` runs are made.
+
+    Returns
+    -------
+    result
+        What the last run returned.
+    walls, cpus : list of float
+        Wall time (``time.perf_counter``) and CPU time (``time.process_time``)
+        of every run [s].
+    """
+    walls, cpus = [], []
+    out = None
+    for _ in range(max(1, repeats)):
+        c0 = time.process_time()
+        w0 = time.perf_counter()
+        out = fn()
+        walls.append(time.perf_counter() - w0)
+        cpus.append(time.process_time() - c0)
+        if not force and sum(walls) > budget:
+            break
+    return out, walls, cpus
+
+
+def _git(*args: str) -> str | None:
+    try:
+        return subprocess.run(["git", "-C", _ROOT, *args], capture_output=True, text=True,
+                              timeout=10, check=True).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def git_commit() -> str:
+    """The commit of the package's checkout.
+
+    Returns
+    -------
+    str
+        ``git rev-parse HEAD`` in the folder above the package, or
+        ``"unknown"`` when that is no git checkout or git is not installed.
+    """
+    out = _git("rev-parse", "HEAD")
+    return out.strip() if out and out.strip() else "unknown"
+
+
+def modified_files() -> list[str] | None:
+    """Files of the package and of ``benchmarks/`` that differ from the commit.
+
+    Returns
+    -------
+    list of str or None
+        ``git status --porcelain`` lines (empty: a clean checkout), ``None``
+        when git cannot tell.
+    """
+    out = _git("status", "--porcelain", "--", "rollslip_analytic", "benchmarks/*.py")
+    return None if out is None else [ln.strip() for ln in out.splitlines() if ln.strip()]
+
+
+def machine_info() -> dict:
+    """Date, versions, platform, core count and load average at the call.
+
+    Returns
+    -------
+    dict
+        ``date`` (ISO, local time), ``python``, ``numpy``, ``scipy``,
+        ``rollslip_analytic``, ``platform``, ``machine``, ``cpu_count``,
+        ``load_start``.
+    """
+    import scipy
+
+    from .._version import __version__
+    return {"date": datetime.datetime.now().isoformat(timespec="seconds"),
+            "python": platform.python_version(), "numpy": np.__version__,
+            "scipy": scipy.__version__, "rollslip_analytic": __version__,
+            "platform": platform.platform(), "machine": platform.machine(),
+            "cpu_count": os.cpu_count(), "load_start": loadavg()}
+
+
+def check_out_dir(path: str) -> None:
+    """Check an output folder before any work (see the module docstring's rule).
+
+    Parameters
+    ----------
+    path : str
+        The output folder.
+
+    Raises
+    ------
+    ValueError
+        If ``path`` exists and is not a directory, or its parent folder does not
+        exist; the message names the path.
+    """
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise ValueError(f"output directory {path!r} exists and is not a directory")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise ValueError(f"output directory {path!r}: its parent folder {parent!r} does not "
+                         f"exist (only the named folder itself is created)")
+
+
+def make_out_dir(path: str) -> None:
+    """Create the output folder if it is missing (its parent must exist).
+
+    Parameters
+    ----------
+    path : str
+
+    Raises
+    ------
+    ValueError
+        As :func:`check_out_dir`.
+    OSError
+        If the folder cannot be created.
+    """
+    check_out_dir(path)
+    if not os.path.isdir(path):
+        os.mkdir(path)
+
+
+def json_default(o: Any) -> Any:
+    """``json.dump`` hook for NumPy scalars and arrays.
+
+    Parameters
+    ----------
+    o : object
+
+    Returns
+    -------
+    int, float, bool or list
+
+    Raises
+    ------
+    TypeError
+        For anything else.
+    """
+    if isinstance(o, (np.floating, np.integer, np.bool_)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
