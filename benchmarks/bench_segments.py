@@ -8,7 +8,9 @@ For each case the whole run (1400 forcing periods from rest) is repeated
 ``N`` times; the table reports the segment count, the median and best wall
 time of a run, and the median time per segment (run time / segments), with
 the number of closed-form evaluations per segment.  The issue's target is a
-median of at most 25 us per segment.
+median of at most 25 us per segment.  ``--json PATH`` writes ``{"meta": ...,
+"rows": [...]}``, the meta stating the commit and the command; the folder of
+``PATH`` must exist (checked before any work; exit 2 otherwise).
 """
 
 from __future__ import annotations
@@ -17,16 +19,36 @@ import argparse
 import json
 import os
 import platform
+import shlex
 import statistics
 import sys
 import time
 
+try:
+    import rollslip_analytic  # noqa: F401
+except ImportError:   # run from a source checkout without installing
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
 from rollslip_analytic import DiskParams, solve
+from rollslip_analytic.bench.provenance import check_out_file, git_commit, machine_info
 
 CASES = [(0.815, 0.004), (0.815, 0.01), (0.83, 0.004), (0.83, 0.01)]
 
 
+def _positive(kind):
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text}")
+        return value
+    return parse
+
+
 def run(repeats: int, periods: float) -> list[dict]:
+    """Time the exact solver on every thesis case; one dict per case (see the module docstring)."""
     rows = []
     for omega, mu_s in CASES:
         p = DiskParams.thesis(omega=omega, mu_s=mu_s)
@@ -51,11 +73,24 @@ def run(repeats: int, periods: float) -> list[dict]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=15)
-    ap.add_argument("--periods", type=float, default=1400)
-    ap.add_argument("--json", default=None, help="write the rows as JSON to this path")
+    """Command line: parse, check the output path, run, print, write; returns the exit code."""
+    ap = argparse.ArgumentParser(prog="bench_segments.py", description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=_positive(int), default=15, help="runs per case (15)")
+    ap.add_argument("--periods", type=_positive(float), default=1400,
+                    help="horizon in forcing periods (1400)")
+    ap.add_argument("--json", default=None, metavar="PATH",
+                    help="write the rows as JSON to this path (its folder must exist)")
     args = ap.parse_args(argv)
+    if args.json:
+        try:
+            check_out_file(args.json)
+        except ValueError as exc:
+            print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+            return 2
+    argv = sys.argv[1:] if argv is None else list(argv)
+    meta = {"commit": git_commit(),
+            "command": "python benchmarks/bench_segments.py " + shlex.join(argv),
+            **machine_info(), "repeats": args.repeats, "periods": args.periods}
     rows = run(args.repeats, args.periods)
     print(f"python {platform.python_version()} on {platform.machine()}, {os.cpu_count()} cores, "
           f"{args.repeats} repeats, {args.periods:g} forcing periods from rest")
@@ -66,9 +101,8 @@ def main(argv=None) -> int:
               f"{1e3 * r['run_best_s']:13.2f} {r['us_per_segment_median']:10.1f} "
               f"{r['us_per_segment_best']:11.1f} {r['evals_per_segment']:9.1f}")
     if args.json:
-        os.makedirs(os.path.dirname(os.path.abspath(args.json)), exist_ok=True)
         with open(args.json, "w") as fh:
-            json.dump(rows, fh, indent=2)
+            json.dump({"meta": meta, "rows": rows}, fh, indent=2)
     return 0
 
 

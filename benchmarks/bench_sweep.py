@@ -11,8 +11,11 @@ uses 21 frequencies instead (105 points).  Each worker count runs the whole
 sweep once through a ``ProcessPoolExecutor(max_workers=N)`` (pool start-up
 included, no store), and the results of every run are checked to be identical.
 The table reports points, wall time, points per second and the speedup over
-the first worker count; the JSON goes to ``benchmarks/out/bench_sweep.json``
-by default.  The issue's target is under 60 s on 2 cores.
+the first worker count; the JSON (stating the commit and the command) goes to
+``benchmarks/out/bench_sweep.json`` by default: ``benchmarks/out`` is this
+script's output folder and is created if missing, while the folder of an
+explicit ``--json PATH`` must exist (checked before any work; exit 2
+otherwise).  The issue's target is under 60 s on 2 cores.
 """
 
 from __future__ import annotations
@@ -22,18 +25,37 @@ import concurrent.futures as cf
 import json
 import os
 import platform
+import shlex
 import sys
 import time
 
 import numpy as np
 
+try:
+    import rollslip_analytic  # noqa: F401
+except ImportError:   # run from a source checkout without installing
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
 from rollslip_analytic import DiskParams
+from rollslip_analytic.bench.provenance import check_out_file, git_commit, make_out_dir
 from rollslip_analytic.studies.analysis import METRIC_NAMES, THESIS_MU_S, sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT_JSON = os.path.join(HERE, "out", "bench_sweep.json")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
 
 
 def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -> dict:
+    """Time the sweep once per worker count; the document written as JSON."""
     base = DiskParams.thesis()
     omegas = np.linspace(0.78, 0.86, n_omega)
     rows, reference = [], None
@@ -61,6 +83,7 @@ def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -
 
 
 def table(doc: dict) -> str:
+    """The plain-text table of a :func:`run` document."""
     head = (f"{'workers':>7} {'points':>7} {'wall [s]':>9} {'points/s':>9} {'speedup':>8} "
             f"{'same':>5} {'load before':>12}")
     lines = [f"thesis sweep: {len(doc['mu_s'])} mu_s x {doc['n_omega']} omegas, "
@@ -74,16 +97,29 @@ def table(doc: dict) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    """Command line: parse, check the output path, run, print, write; returns the exit code."""
+    ap = argparse.ArgumentParser(prog="bench_sweep.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="21 frequencies instead of 201")
-    ap.add_argument("--workers", type=int, nargs="+", default=[1, 2],
+    ap.add_argument("--workers", type=_positive_int, nargs="+", default=[1, 2],
                     help="worker counts to time (default 1 2)")
-    ap.add_argument("--json", metavar="PATH", default=os.path.join(HERE, "out", "bench_sweep.json"),
-                    help="where to write the JSON (default benchmarks/out/bench_sweep.json)")
+    ap.add_argument("--json", metavar="PATH", default=None,
+                    help="where to write the JSON; its folder must exist (default "
+                         "benchmarks/out/bench_sweep.json, the folder created if missing)")
     args = ap.parse_args(argv)
+    try:
+        if args.json is None:
+            make_out_dir(os.path.dirname(DEFAULT_JSON))
+            args.json = DEFAULT_JSON
+        else:
+            check_out_file(args.json)
+    except (ValueError, OSError) as exc:
+        print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+        return 2
+    argv = sys.argv[1:] if argv is None else list(argv)
     doc = run(21 if args.quick else 201, args.workers)
+    doc = {"commit": git_commit(), "command": "python benchmarks/bench_sweep.py " + shlex.join(argv),
+           **doc}
     print(table(doc))
-    os.makedirs(os.path.dirname(os.path.abspath(args.json)), exist_ok=True)
     with open(args.json, "w") as fh:
         json.dump(doc, fh, indent=1)
     print(f"wrote {args.json}")

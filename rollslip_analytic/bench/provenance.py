@@ -6,9 +6,10 @@ of the package modified against it, and the command that produced it, so a
 committed result can be traced and regenerated.
 
 Output folder rule (the same for the whole ``rollslip`` command line): the one
-output folder named by the user is created if it is missing, but its parent
-must exist; a path that exists and is not a directory is an error.  Nothing
-else is created.
+output folder of a command (named by the user, or the command's documented
+default) is created if it is missing, but its parent must exist; a path that
+exists and is not a directory is an error.  An output *file* needs an existing
+parent folder.  Nothing else is created.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from typing import Any, Callable
 import numpy as np
 
 __all__ = ["loadavg", "timed", "git_commit", "modified_files", "machine_info",
-           "check_out_dir", "make_out_dir", "json_default"]
+           "check_out_dir", "make_out_dir", "check_out_file", "json_default"]
 
 #: The checkout the package sits in (its parent folder).
 _ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -152,6 +153,28 @@ def check_out_dir(path: str) -> None:
     if not os.path.isdir(parent):
         raise ValueError(f"output directory {path!r}: its parent folder {parent!r} does not "
                          f"exist (only the named folder itself is created)")
+
+
+def check_out_file(path: str) -> None:
+    """Check an output file path before any work: its folder must exist.
+
+    Parameters
+    ----------
+    path : str
+        The file to be written.
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is an existing directory or its parent folder does not
+        exist; the message names the path.
+    """
+    if os.path.isdir(path):
+        raise ValueError(f"output file {path!r} is a directory")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise ValueError(f"output file {path!r}: its folder {parent!r} does not exist "
+                         f"(no folder is created)")
 
 
 def make_out_dir(path: str) -> None:
