@@ -288,14 +288,16 @@ def format_markdown(out: dict) -> str:
     Returns
     -------
     str
-        Begins with the provenance line; the next line names the files the
-        same command wrote (the JSON and, when written, the PNG).
+        Begins with the provenance line; when the result was written to disk,
+        the next line names the files the same command wrote (the JSON and,
+        when written, the PNG).
     """
     files = out.get("files") or {}
-    made = ["`bench_vs_ode.json`"] + (["`work_precision.png` (the plot)"] if files.get("png")
-                                      else [])
-    parts = [provenance_line(out), "",
-             "The same command wrote " + " and ".join(made) + ".", ""]
+    parts = [provenance_line(out), ""]
+    if files.get("json"):
+        made = ["`bench_vs_ode.json`"] + (["`work_precision.png` (the plot)"]
+                                          if files.get("png") else [])
+        parts += ["The same command wrote " + " and ".join(made) + ".", ""]
     head, rows = _summary_lines(out)
     if rows:
         parts += ["Analytic solver vs DOP853 at rtol 1e-10 (with grazing detection):", "",
