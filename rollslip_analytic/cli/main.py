@@ -161,7 +161,7 @@ def _optional_commands(sub) -> None:
     else:
         add_verify_parser(sub)
     try:
-        from ..bench.core import add_bench_parser
+        from .bench import add_bench_parser
     except ImportError:
         pass
     else:
