@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 from rollslip_analytic import DiskParams, solve, solve_ode
-from rollslip_analytic.check.highprec import state_scales
+from rollslip_analytic.check.highprec import HPSegment, state_scales
 from rollslip_analytic.model.regimes import Regime, linear_coefficients
 
 GOLDEN = Path(__file__).parent / "golden"
@@ -163,6 +163,32 @@ def test_golden_file_provenance_and_parameters(stem):
         assert [s["regime"] for s in segs[1::2]] == ["slip-"] * (len(segs) // 2)
     if stem.startswith("thesis_rolling"):
         assert len(segs) == 1 and len(doc["samples"]) >= 20
+
+
+@pytest.mark.parametrize("stem", ["thesis_periodic_mu0.004", "thesis_irregular_mu0.01"])
+def test_golden_events_are_roots_in_the_mpmath_twin(stem):
+    """Integrity of the data: from each segment's golden start (in mpmath), the
+    twin's exit function vanishes at the golden end time and its state there is
+    the golden end state.  The chain refined roots to 1e-35 relative and kept 40
+    digits; 1e-28 of the terms' size leaves room for the twin's own ~1e-30."""
+    doc = golden(stem)
+    p = params_of(doc)
+    segs = doc["segments"]
+    with mpmath.workdps(40):
+        for i, gs in enumerate(segs):
+            if gs["end_reason"] == "t_end":
+                continue
+            if i == 0:
+                y0 = mp_state(doc["y0"])
+            else:
+                y0 = mp_state(segs[i - 1]["y_end"])
+                y0[3] = y0[1] / mpmath.mpf(p.R)
+            hp = HPSegment(p, gs["regime"], mpmath.mpf(gs["t_start"]), y0, 40)
+            t_e = mpmath.mpf(gs["t_end"])
+            f, _, scale = hp.exit_function(t_e, 0)
+            assert abs(f) <= 1e-28 * scale, f"segment {i}: exit function {f} at its golden end"
+            for a, b in zip(hp.state(t_e), mp_state(gs["y_end"])):
+                assert abs(a - b) <= mpmath.mpf(10) ** -28 * max(abs(b), 1), f"segment {i}"
 
 
 def test_golden_files_are_small():
