@@ -39,7 +39,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import json
-import math
 import os
 import platform
 import subprocess
@@ -267,7 +266,8 @@ def _fmt_segment(rec, dps):
     return out
 
 
-def _rolling_samples(params, t_end, dps, segs):
+def _rolling_samples(params, t_end, dps):
+    """The state at N_SAMPLES evenly spaced float64 times of the rolling run (mpmath)."""
     hp = HPSegment(params, Regime.ROLL, 0.0, (params.L, 0.0, 0.0, 0.0), dps)
     out = []
     for i in range(N_SAMPLES):
@@ -353,7 +353,9 @@ def main(argv=None) -> int:
             "segments": [_fmt_segment(r, args.dps) for r in segs],
         }
         if kind == "samples":
-            doc["samples"] = _rolling_samples(params, t_end, args.dps, segs)
+            if len(segs) != 1:
+                raise GoldenError(f"{stem}: the sampled case must roll throughout, got {len(segs)} segments")
+            doc["samples"] = _rolling_samples(params, t_end, args.dps)
         wall = time.perf_counter() - wall
         doc["provenance"]["generation_seconds"] = round(wall, 1)
         path = os.path.join(args.out, stem + ".json")
