@@ -1,6 +1,6 @@
 """Event location with a proof: no crossing of the exit threshold is ever skipped.
 
-Exit functions (MODEL.md section 6)
+Exit functions (``docs/model.md``, section 6)
 -----------------------------------
 * Rolling ends when ``|P_r|`` reaches ``mu_s m g``.  Two smooth functions are
   watched, ``f+ = P_r - mu_s m g`` and ``f- = -P_r - mu_s m g``; the event is
@@ -21,7 +21,7 @@ coefficients), Taylor's theorem gives::
 
 The scan advances by ``min(d*, H)``, so every step is *proven* free of
 crossings, however thin the overshoot that follows it (the near-grazing slip
-onsets of MODEL.md section 7).  Steps shrink only next to the threshold and
+onsets of ``docs/model.md``, section 7).  Steps shrink only next to the threshold and
 grow again after an extremum is passed.  The lower Taylor bound
 ``f + f' d - M2 d^2/2`` proves a crossing once it reaches 0 at some
 ``d_lo <= H``; ``[sigma_i + d*, sigma_i + d_lo]`` is then a bracket whose left
@@ -70,10 +70,10 @@ from scipy.optimize import brentq
 
 from .closed_form import ClosedForm
 from ..model.errors import EventSearchError
+from ..model.switching import EPS
 
 __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 
-_EPS = 2.220446049250313e-16
 _SAFE = 1.0 - 1e-9        # shrink proven steps by this factor (rounding of d* itself)
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
@@ -194,7 +194,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     ``K = (M2/f')^2 + M3/f'`` (from the bounds of the scan window), and the
     iteration stops when that predicts an error below ``tol = 4 eps |t|``.
     """
-    tol = 4.0 * _EPS * max(abs(t_start + hi), abs(hi), 1e-300)
+    tol = 4.0 * EPS * max(abs(t_start + hi), abs(hi), 1e-300)
     if method == "brentq":
         flo = fun(lo)[0]
         fhi = fun(hi)[0]
@@ -206,7 +206,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
             def g(z):
                 stats.n_refine += 1
                 return fun(z)[0]
-            return brentq(g, lo, hi, xtol=tol, rtol=4 * _EPS)
+            return brentq(g, lo, hi, xtol=tol, rtol=4 * EPS)
         # rounding made the bracket ambiguous: the iteration below copes with it
     a, b = lo, hi
     h = _first_root(f, d1, 0.5 * d2)
@@ -277,10 +277,11 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
 def _start_noise(cf: ClosedForm, H: float) -> float:
     """Evaluation error of the exit function next to the segment start (a few ulps
     of the largest term in it), the size below which a crossing is a tie."""
-    A, p, q, w, C, k, s, taR, vc0, v0, y0, sphi, cphi = cf._pk
-    if s == 0:
-        return 16.0 * _EPS * abs(k) * (abs(A) + abs(p * v0) + abs(q * y0) + abs(C))
-    return 16.0 * _EPS * (abs(v0) + abs(vc0) + (abs(A) + abs(taR)) * H)
+    rc = cf._rc
+    if rc.s == 0:
+        return 16.0 * EPS * abs(rc.k_exit) * (abs(rc.A) + abs(rc.p * cf.v0) + abs(rc.q * cf.y0)
+                                             + abs(rc.C))
+    return 16.0 * EPS * (abs(cf.v0) + abs(cf.vc_start) + (abs(rc.A) + abs(rc.taR)) * H)
 
 
 def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: ScanStats,

@@ -1,0 +1,90 @@
+"""Compensated phases: ``omega t`` and ``W sigma`` to about an ulp of the reduced angle.
+
+A phase ``omega * sigma`` rounded to float64 is off by up to half an ulp of the
+product, i.e. ``EPS/2`` of the phase: at ``t = 1e4`` s of forcing that is
+``~1e-12`` rad, which would be the largest error of a long segment
+(``docs/model.md``, section 5).  The rounding error of the product is recovered
+exactly (Dekker's two-product with Veltkamp splitting; no fma in Python 3.11)
+and applied to first order, ``sin(hi + lo) = sin hi + lo cos hi`` with
+``|lo| <= ulp(hi)/2``, whose neglected term ``lo^2/2`` is below ``1e-24``.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["PHASE_EXACT_ABOVE", "reduced_phase", "split", "product_error"]
+
+_SPLIT = 134217729.0                     # 2^27 + 1
+_TWO_PI = 2.0 * math.pi
+_TWO_PI_LO = 2.4492935982947064e-16     # 2 pi - fl(2 pi)
+#: Below this phase [rad] the product's rounding (<= 9e-16 rad) is left alone.
+PHASE_EXACT_ABOVE = 8.0
+
+
+def split(a: float) -> tuple[float, float]:
+    """Veltkamp split ``a = hi + lo``, each part with at most 26 significant bits.
+
+    Parameters
+    ----------
+    a : float
+
+    Returns
+    -------
+    (float, float)
+        ``(hi, lo)`` with ``hi + lo == a`` exactly.
+    """
+    c = _SPLIT * a
+    hi = c - (c - a)
+    return hi, a - hi
+
+
+def product_error(a, ah, al, b):
+    """The rounding error ``a*b - fl(a*b)``, exactly.
+
+    Parameters
+    ----------
+    a : float
+    ah, al : float
+        ``split(a)``.
+    b : float or numpy.ndarray
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``a*b - fl(a*b)`` (elementwise for an array ``b``).
+    """
+    c = _SPLIT * b
+    bh = c - (c - b)
+    bl = b - bh
+    p = a * b
+    return ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def reduced_phase(w: float, t: float, w_split: tuple[float, float] | None = None) -> float:
+    """``w t`` reduced modulo ``2 pi``, with the product's rounding and the error
+    of ``fl(2 pi)`` taken into account (``docs/model.md``, section 5).
+
+    Parameters
+    ----------
+    w : float
+        Angular frequency [rad/s].
+    t : float
+        Time [s].
+    w_split : (float, float), optional
+        ``split(w)`` if already known.
+
+    Returns
+    -------
+    float
+        The phase in ``(-2 pi, 2 pi)`` up to rounding, with an absolute error of
+        about ``1e-16`` rad for ``|w t|`` up to ``1e15``.
+    """
+    x = w * t
+    r = math.fmod(x, _TWO_PI)              # exact: x - k fl(2 pi)
+    if not abs(x) > PHASE_EXACT_ABOVE:
+        return r
+    wh, wl = split(w) if w_split is None else w_split
+    lo = product_error(w, wh, wl, t)
+    k = round((x - r) / _TWO_PI)
+    return r + (lo - k * _TWO_PI_LO)
