@@ -303,7 +303,7 @@ class ClosedForm(BoundsMixin):
 _FORWARDED = ("s", "inv_R", "I_R2", "coeffs", "p", "q", "A", "C", "omega", "theta_acc", "R",
               "taR", "k_exit", "hp", "Om", "kappa", "kind", "lam_slow", "lam_fast", "yc", "dd",
               "a1", "a2", "invd", "om_minus", "om_plus", "invZr", "invZi", "beat", "w_split",
-              "Om_split", "step_cap", "sig_powers")
+              "Om_split", "step_cap", "force_terms", "scan_factor", "sig_powers")
 
 
 def _forward(name: str) -> property:

@@ -45,7 +45,8 @@ class RegimeConstants:
     ``lam_fast`` (decay rates), ``yc = C/q``, ``dd`` (divided-difference form
     used), ``a1, a2, invd, om_minus, om_plus`` (its constants), ``invZr, invZi``
     (``1/Z``), ``beat = omega - Om``, ``w_split, Om_split`` (Veltkamp splits)
-    and ``step_cap`` (the event scan's largest step [s]).
+    ``step_cap`` (the event scan's largest step [s]) and ``force_terms``,
+    ``scan_factor`` (its scale check).
     """
 
     def __init__(self, params: DiskParams, regime: Regime) -> None:
@@ -101,6 +102,9 @@ class RegimeConstants:
         #: the event scan's largest step: 0.15 of the shortest period in the problem (tuned:
         #: longer windows loosen the bounds, shorter ones cost more probes)
         self.step_cap = 0.15 * 2.0 * math.pi / max(math.sqrt(q), w)
+        #: the regime's parts of the event scan's scale check (rollslip_analytic.exact.events)
+        self.force_terms = abs(A) + abs(C) + abs(self.taR)
+        self.scan_factor = max(1.0, self.k_exit) * max(1.0, w, math.sqrt(q), p) ** 3
 
     def sig_powers(self, ka: int, kb: int):
         """Regime constants of the analytic-signal bounds for derivative orders

@@ -44,7 +44,7 @@ Starting on the boundary
 ------------------------
 A slip starts with ``vc = 0`` (and, for ``mu_s == mu_k``, ``vc' = 0``: ``vc``
 grows quadratically).  Its first interval is proven by the Taylor bound at the
-start (:func:`_start_step`); a slope of rounding size pointing outward is passed
+start (:func:`~rollslip_analytic.exact.taylor.start_step`); a slope of rounding size pointing outward is passed
 over only if the excursion it allows is below the exit function's evaluation
 error, and a real outward slope ends the segment at once.  Next to such a start
 ``vc`` is itself at rounding level, and its sign can flip on noise; the solver
@@ -60,6 +60,14 @@ to a width of ``4 eps |t|`` (``t`` the absolute time), or with
 ``scipy.optimize.brentq`` at the same ``xtol`` when ``refine="brentq"``.
 The returned time is the bracket's right end, where the exit function is
 ``>= 0``: the new regime starts on the correct side of the threshold.
+
+Faults
+------
+A segment whose state/force scale would overflow float64 in the scan's
+arithmetic (:data:`SCALE_LIMIT`), a scan that cannot advance, and a refinement
+that does not converge raise :class:`EventSearchError`; a NaN exit function
+raises :class:`FloatingPointError`.  Each message names the segment's regime,
+start time and start state, and why.
 """
 
 from __future__ import annotations
@@ -71,12 +79,18 @@ from scipy.optimize import brentq
 from .closed_form import ClosedForm
 from ..model.errors import EventSearchError
 from ..model.switching import EPS
+from .taylor import SAFE as _SAFE, first_root as _first_root, start_step as _start_step, \
+    steps as _steps
 
 __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 
-_SAFE = 1.0 - 1e-9        # shrink proven steps by this factor (rounding of d* itself)
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
+_MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
+#: Largest scale of a segment's exit function (see :func:`_scale`): the scan squares
+#: slopes and multiplies bounds by values (``d1^2 + 2 M2 |f|``), so products of two
+#: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``.
+SCALE_LIMIT = 1e150
 
 
 class ScanStats:
@@ -90,100 +104,31 @@ class ScanStats:
         self.n_refine = 0
 
 
-def _first_root(f: float, d1: float, c2: float) -> float:
-    """First ``h > 0`` where ``f + d1 h + c2 h^2`` reaches 0 (``f < 0``), or inf."""
-    af = -f
-    if c2 == 0.0:
-        return af / d1 if d1 > 0.0 else math.inf
-    disc = d1 * d1 + 4.0 * c2 * af
-    if disc < 0.0:
-        return math.inf            # c2 < 0 and the parabola stays below 0
-    root = math.sqrt(disc)
-    if d1 > 0.0:
-        return 2.0 * af / (d1 + root)
-    if c2 < 0.0:
-        return math.inf            # decreasing at 0 and concave: never reaches 0
-    return (root - d1) / (2.0 * c2)
-
-
-def _steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float):
-    """Proven step and proven-crossing distance for ``f < 0`` on a window ``H``.
-
-    Returns ``(h_safe, h_sure)``: ``f < 0`` on ``[0, h_safe)``, and ``f`` has
-    reached 0 somewhere in ``(0, h_sure]`` (``h_sure = inf`` if not proven).
-    The Taylor bounds used are rigorous for ``h <= w <= H``:
-    ``f + d1 h +/- M2 h^2/2`` and ``f + d1 h + (d2/2 +/- M3 w/6) h^2``; the
-    first root of an upper bound below ``w`` is a proven step.
-    """
-    # first root of f + d1 h + (M2/2) h^2 (inlined _first_root: this is the hot path)
-    af = -f
-    if M2 > 0.0:
-        root = math.sqrt(d1 * d1 + 2.0 * M2 * af)
-        safe = 2.0 * af / (d1 + root) if d1 > 0.0 else (root - d1) / M2
-    else:
-        safe = af / d1 if d1 > 0.0 else math.inf
-    if safe >= H:
-        return H, math.inf            # proven free on the whole window: no crossing in it
-    c3 = M3 * H / 6.0
-    r = _first_root(f, d1, 0.5 * d2 + c3)
-    if r >= H:
-        return H, math.inf
-    if r > safe:
-        safe = r
-    w = 2.0 * safe
-    if w < H and _first_root(f, d1, 0.5 * d2 + M3 * w / 6.0) >= w:
-        safe = w
-    if d1 <= 0.0:
-        return safe, math.inf         # not rising: the lower bounds cannot reach 0 first
-    sure = _first_root(f, d1, -0.5 * M2)
-    rl = _first_root(f, d1, 0.5 * d2 - c3)
-    if rl < sure:
-        sure = rl
-    return safe, (sure if sure <= H else math.inf)
-
-
 def _step_cap(cf: ClosedForm) -> float:
     """Largest scan step: 0.15 of the shortest period in the problem (the
     bounds are taken over windows of this length)."""
     return cf._rc.step_cap
 
 
-def _start_step(d1: float, d2: float, M2: float, M3: float, H: float, noise: float) -> float:
-    """Length of a first interval ``(0, h]`` on which an exit function that is 0
-    at the start (a segment starting on the boundary) is proven negative; 0 if
-    none is proven.
+def _where(cf: ClosedForm) -> str:
+    """Where a failure happened: the segment's regime, start time and start state."""
+    return (f"in a {cf.regime.value} segment that started at t={cf.t_start!r} from state "
+            f"{cf.y_start!r}")
 
-    Two bounds, the better one is used: ``f(h) <= d1 h + M2 h^2/2`` (needs
-    ``d1 < 0``) and ``f(h) <= h (d1 + d2 h/2 + M3 h^2/6)`` (needs ``d2 < 0``).
-    The second also admits a slope ``d1 > 0`` of rounding size, as at a slip
-    onset with ``mu_s == mu_k`` (where ``f'`` vanishes): it then leaves a first
-    stretch ``(0, r]`` unproven, which is accepted only if the bound's largest
-    value on it, at most ``d1 r``, does not exceed ``noise`` (the evaluation
-    error of the exit function: a crossing that small is a tie).  A larger
-    positive slope means the regime exits at once (returns 0).
-    """
-    h1 = 0.0
-    if d1 < 0.0:
-        h1 = H if M2 <= 0.0 else min(H, 2.0 * (-d1) / M2 * _SAFE)
-    h2 = 0.0
-    if d2 < 0.0:
-        c2, c1, c0 = M3 / 6.0, 0.5 * d2, max(d1, 0.0)
-        if c2 <= 0.0:
-            # the bound is c0 + c1 h: negative beyond -c0/c1
-            if c0 * (c0 / -c1) <= noise:
-                h2 = H
-        else:
-            disc = c1 * c1 - 4.0 * c2 * c0
-            if disc > 0.0:
-                root = math.sqrt(disc)
-                small = 2.0 * c0 / (-c1 + root)      # first root: the unproven stretch
-                if c0 * small <= noise:
-                    h2 = min(H, (-c1 + root) / (2.0 * c2) * _SAFE)
-    return max(h1, h2)
+
+def _scale(cf: ClosedForm) -> float:
+    """Size of the numbers the scan of segment ``cf`` computes with: the force terms
+    of its ODE per unit mass (``|A| + |C| + |p x'| + |q (x - L)| + R |theta''|``
+    [m/s^2]) and its start velocities [m/s], times ``max(1, I/R^2)`` and the cube of
+    ``max(1, omega, sqrt q, p)`` [1/s] (the bounds hold up to the third derivative)."""
+    rc = cf._rc
+    v0 = cf.v0
+    return ((rc.force_terms + abs(rc.p * v0) + abs(rc.q * cf.y0) + abs(v0) + abs(cf.vc_start))
+            * rc.scan_factor)
 
 
 def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
-            M2: float, M3: float, t_start: float, method: str, stats: ScanStats) -> float:
+            M2: float, M3: float, cf: ClosedForm, method: str, stats: ScanStats) -> float:
     """Root of ``fun`` in the proven bracket ``[lo, hi]`` (the first crossing).
 
     ``fun(z)`` returns the exit function with its first two derivatives.  The
@@ -193,7 +138,16 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     evaluation.  Halley's error obeys ``e_next <= K e^3`` with
     ``K = (M2/f')^2 + M3/f'`` (from the bounds of the scan window), and the
     iteration stops when that predicts an error below ``tol = 4 eps |t|``.
+
+    Raises
+    ------
+    FloatingPointError
+        If the exit function is NaN in the bracket.
+    EventSearchError
+        If the bracket has not shrunk to ``tol`` after ``_MAX_REFINE`` iterations
+        (or brentq does not converge).
     """
+    t_start = cf.t_start
     tol = 4.0 * EPS * max(abs(t_start + hi), abs(hi), 1e-300)
     if method == "brentq":
         flo = fun(lo)[0]
@@ -206,14 +160,19 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
             def g(z):
                 stats.n_refine += 1
                 return fun(z)[0]
-            return brentq(g, lo, hi, xtol=tol, rtol=4 * EPS)
+            try:
+                return brentq(g, lo, hi, xtol=tol, rtol=4 * EPS, maxiter=_MAX_REFINE)
+            except RuntimeError as exc:
+                raise EventSearchError(
+                    f"brentq did not converge on the event bracket [t={t_start + lo!r}, "
+                    f"t={t_start + hi!r}] {_where(cf)}: {exc}") from exc
         # rounding made the bracket ambiguous: the iteration below copes with it
     a, b = lo, hi
     h = _first_root(f, d1, 0.5 * d2)
     xn = x + h
     if not (a <= xn <= b):
         xn = 0.5 * (a + b)
-    for _ in range(100):
+    for _ in range(_MAX_REFINE):
         x = xn
         f, d1, d2 = fun(x)
         stats.n_refine += 1
@@ -221,8 +180,12 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
             return x
         if f > 0.0:
             b = x
-        else:
+        elif f < 0.0:
             a = x
+        else:
+            raise FloatingPointError(
+                f"the exit function is {f!r} at t={t_start + x!r} during the event "
+                f"refinement {_where(cf)}")
         if b - a <= tol:
             return b
         den = 2.0 * d1 * d1 - f * d2
@@ -235,7 +198,9 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
         e = abs(step)
         if e <= tol or (ad > 0.0 and ((M2 / ad) ** 2 + M3 / ad) * e * e * e <= tol):
             return xn
-    return b
+    raise EventSearchError(
+        f"the event refinement did not converge in {_MAX_REFINE} iterations: bracket "
+        f"[t={t_start + a!r}, t={t_start + b!r}] still wider than {tol!r} s {_where(cf)}")
 
 
 def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str = "newton",
@@ -263,9 +228,25 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
     float or None
         Local time of the event, or ``None`` if the segment reaches
         ``sigma_max`` without one.
+
+    Raises
+    ------
+    EventSearchError
+        When the segment's state/force scale (:func:`_scale`) is beyond
+        :data:`SCALE_LIMIT` (its squares would overflow float64), when the scan
+        cannot advance or the refinement does not converge.  The message names
+        the segment's regime, start time and start state, and why.
+    FloatingPointError
+        When the exit function or its bounds turn out NaN.
     """
     if stats is None:
         stats = ScanStats()
+    scale = _scale(cf)
+    if not scale < SCALE_LIMIT:
+        raise EventSearchError(
+            f"the state/force scale {scale:.3g} of this segment overflows float64 in the "
+            f"event scan (it must stay below {SCALE_LIMIT:.0e}; the scan squares slopes of "
+            f"this size) {_where(cf)}")
     if cf._rc.s == 0:
         return _scan(cf, sigma_max, threshold, ((1.0, threshold), (-1.0, threshold)), refine,
                      stats, False, sigma_from)
@@ -310,8 +291,12 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
     try:
         for it in range(_MAX_ITER):
             rem = smax - sig
-            if rem <= 0.0:
-                return None
+            if not rem > 0.0:
+                if rem <= 0.0:
+                    return None
+                raise FloatingPointError(
+                    f"the event scan reached a non-finite local time {sig!r} (a NaN exit "
+                    f"function or bound) {_where(cf)}")
             if env is not None and sig >= next_env:
                 next_env = sig + cap
                 # slowly varying amplitude of P_r: skip stretches where it stays below mu_s m g
@@ -378,18 +363,23 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
                         sig = lo
                         continue
                     hi = smax
-                return _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf.t_start, refine, stats)
+                return _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf, refine, stats)
             if safe >= H:
                 if H >= rem:
                     return None
                 sig += H
-            else:
+            elif safe > 0.0:
                 sig += safe * _SAFE
+            else:
+                raise EventSearchError(
+                    f"the event scan cannot advance: the proven step is {safe!r} at "
+                    f"t={cf.t_start + sig!r} (exit function {f!r}, slope {d1!r}, bound "
+                    f"M2={M2!r}) {_where(cf)}")
     finally:
         stats.n_eval += n_eval
     raise EventSearchError(
-        f"{cf.regime.value} event scan made no progress after {_MAX_ITER} points at "
-        f"t={cf.t_start + sig!r} (segment start {cf.t_start!r}, state {cf.y_start!r})")
+        f"the event scan made no progress after {_MAX_ITER} points: at t={cf.t_start + sig!r}, "
+        f"{smax - sig!r} s before the end of the span, {_where(cf)}")
 
 
 def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
@@ -425,9 +415,14 @@ def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
             if fun(smax)[0] < 0.0:
                 return False, lo
             hi = smax
-        return True, _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf.t_start, refine, stats)
+        return True, _refine(fun, sig, f, d1, d2, lo, hi, M2, M3, cf, refine, stats)
     if best_safe >= H:
         if sig + H >= smax:
             return True, None
         return False, sig + H
+    if not best_safe > 0.0:
+        raise EventSearchError(
+            f"the event scan cannot advance: the proven step of the two-sided rolling scan "
+            f"is {best_safe!r} at t={cf.t_start + sig!r} (rolling force {v!r}, bound "
+            f"M2={M2!r}) {_where(cf)}")
     return False, sig + best_safe * _SAFE
