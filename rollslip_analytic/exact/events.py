@@ -89,8 +89,10 @@ _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
 #: Largest scale of a segment's exit function (see :func:`_scale`): the scan squares
 #: slopes and multiplies bounds by values (``d1^2 + 2 M2 |f|``), so products of two
-#: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``.
-SCALE_LIMIT = 1e150
+#: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``; a factor ~10 is
+#: left for the sums.  (The thesis case with ``F = 1e152`` N still runs; from
+#: ``F = 1e155`` N the scan's squares overflowed to inf/NaN and it stalled.)
+SCALE_LIMIT = 1e153
 
 
 class ScanStats:
