@@ -118,6 +118,19 @@ def _where(cf: ClosedForm) -> str:
             f"{cf.y_start!r}")
 
 
+def _stalled(cf: ClosedForm, sig: float, what: str, step: float, values) -> Exception:
+    """The error for a scan step that is not positive: FloatingPointError when the
+    exit function, its slope or its bounds ``values`` (or the step) are not finite,
+    EventSearchError when they are (the step underflowed: the scan cannot advance)."""
+    f, d1, M2, M3 = values
+    detail = f"(exit function {f!r}, slope {d1!r}, bounds M2={M2!r}, M3={M3!r})"
+    if all(math.isfinite(x) for x in (step, f, d1, M2, M3)):
+        return EventSearchError(f"the event scan cannot advance: the {what} is {step!r} at "
+                                f"t={cf.t_start + sig!r} {detail} {_where(cf)}")
+    return FloatingPointError(f"the event scan met a non-finite value: the {what} is {step!r} "
+                              f"at t={cf.t_start + sig!r} {detail} {_where(cf)}")
+
+
 def _scale(cf: ClosedForm) -> float:
     """Size of the numbers the scan of segment ``cf`` computes with: the force terms
     of its ODE per unit mass (``|A| + |C| + |p x'| + |q (x - L)| + R |theta''|``
@@ -373,10 +386,7 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
             elif safe > 0.0:
                 sig += safe * _SAFE
             else:
-                raise EventSearchError(
-                    f"the event scan cannot advance: the proven step is {safe!r} at "
-                    f"t={cf.t_start + sig!r} (exit function {f!r}, slope {d1!r}, bound "
-                    f"M2={M2!r}) {_where(cf)}")
+                raise _stalled(cf, sig, "proven step", safe, (f, d1, M2, M3))
     finally:
         stats.n_eval += n_eval
     raise EventSearchError(
@@ -423,8 +433,6 @@ def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
             return True, None
         return False, sig + H
     if not best_safe > 0.0:
-        raise EventSearchError(
-            f"the event scan cannot advance: the proven step of the two-sided rolling scan "
-            f"is {best_safe!r} at t={cf.t_start + sig!r} (rolling force {v!r}, bound "
-            f"M2={M2!r}) {_where(cf)}")
+        raise _stalled(cf, sig, "proven step of the two-sided rolling scan", best_safe,
+                       (v, v1, M2, M3))
     return False, sig + best_safe * _SAFE

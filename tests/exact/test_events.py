@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from rollslip_analytic import ClosedForm, DiskParams, EndReason, Regime, solve
+from rollslip_analytic import ClosedForm, DiskParams, EndReason, EventSearchError, Regime, solve
 from rollslip_analytic.exact.events import ScanStats, find_exit
 from rollslip_analytic.model.regimes import linear_coefficients, rolling_force
 
@@ -214,3 +214,140 @@ def test_start_step_rejects_a_real_outward_slope():
     assert _start_step(1e-16, -1.23, 18.1, 27.9, 0.73, 1e-15) > 0.1
     # and a negative slope proves an interval of its own
     assert _start_step(-0.5, 1.0, 2.0, 3.0, 0.73, 0.0) > 0.0
+
+
+# ------------------------------------------------------------------ faults say where and why
+# Every raise of the event search is exercised here, most by fault injection (the faults
+# cannot happen in a healthy run); each test checks the type and that the message names
+# the segment (regime, start time, start state) and the reason.
+
+def _assert_names_segment(msg, regime, t_start, state):
+    assert f"in a {regime} segment that started at t={t_start!r} from state {tuple(state)!r}" in msg
+
+
+def test_state_scale_beyond_float64_is_named():
+    # F = 1e300 N: A = F/m_eff = 6.67e299 m/s^2 in the first (rolling) segment from rest;
+    # the scan would square it.  Before: 200000 stalled scan points, then "no progress".
+    from rollslip_analytic.exact.events import SCALE_LIMIT
+    p = DiskParams.thesis(F=1e300)
+    with pytest.raises(EventSearchError) as info:
+        solve(p, 10.0)
+    msg = str(info.value)
+    assert "state/force scale 6.67e+299" in msg and "overflows float64" in msg
+    assert f"{SCALE_LIMIT:.0e}" in msg
+    _assert_names_segment(msg, "roll", 0.0, (p.L, 0.0, 0.0, 0.0))
+    # a slip segment of the same parameters, called directly: the scale is A = F/m
+    cf = ClosedForm(p, Regime.SLIP_NEG, 2.5, (p.L, 0.0, 0.0, 0.0))
+    with pytest.raises(EventSearchError, match=r"state/force scale 1e\+300 .* slip- segment "
+                                               r"that started at t=2\.5"):
+        find_exit(cf, 1.0, p.static_limit)
+    # the largest scale the scan handles still runs
+    assert solve(DiskParams.thesis(F=1e152), 3.0).n_segments >= 1
+
+
+def test_scan_iteration_cap(monkeypatch):
+    from rollslip_analytic.exact import events
+    # a slip started at vc = 10 m/s: friction takes 170 s (181 scan points) to stop it
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    y0 = (p.L, 0.0, 0.0, -10.0 / p.R)
+    stats = ScanStats()
+    assert find_exit(ClosedForm(p, Regime.SLIP_POS, 0.0, y0), 1000.0, p.static_limit,
+                     stats=stats) == pytest.approx(169.85, abs=0.01)
+    assert stats.n_eval > 5
+    monkeypatch.setattr(events, "_MAX_ITER", 5)
+    with pytest.raises(EventSearchError) as info:
+        find_exit(ClosedForm(p, Regime.SLIP_POS, 0.0, y0), 1000.0, p.static_limit)
+    msg = str(info.value)
+    assert "event scan made no progress after 5 points: at t=" in msg
+    _assert_names_segment(msg, "slip+", 0.0, y0)
+
+
+def test_zero_proven_step_raises_at_once(monkeypatch):
+    # fault injection: the proven step comes out 0 (the scan could only stall)
+    from rollslip_analytic.exact import events
+    monkeypatch.setattr(events, "_steps", lambda *a: (0.0, math.inf))
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    y0 = (p.L, 0.0, 0.0, -10.0 / p.R)
+    with pytest.raises(EventSearchError) as info:
+        find_exit(ClosedForm(p, Regime.SLIP_POS, 3.0, y0), 100.0, p.static_limit)
+    msg = str(info.value)
+    assert "cannot advance: the proven step is 0.0 at t=3.0" in msg
+    _assert_names_segment(msg, "slip+", 3.0, y0)
+    # the same in the two-sided rolling step (forced: the far side is never cleared by
+    # its quadratic bound), in a rolling segment next to resonance (no envelope skips)
+    monkeypatch.setattr(events, "_first_root", lambda *a: -1.0)
+    pr = p.replace(c=1e-9, omega=math.sqrt(2 / 3) * (1 - 1e-8))
+    yr = (p.L + 0.01, 0.0, 0.0, 0.0)
+    with pytest.raises(EventSearchError) as info:
+        find_exit(ClosedForm(pr, Regime.ROLL, 3.0, yr), 100.0, pr.static_limit)
+    msg = str(info.value)
+    assert "proven step of the two-sided rolling scan is 0.0 at t=3.0" in msg
+    _assert_names_segment(msg, "roll", 3.0, yr)
+
+
+@pytest.mark.parametrize("refine", ["newton", "brentq"])
+def test_refinement_iteration_cap(monkeypatch, refine):
+    from rollslip_analytic.exact import events
+    p, y0, _ = steady_rolling(delta=1e-2)
+    cf = ClosedForm(p, Regime.ROLL, 0.0, y0)
+    assert find_exit(cf, 2 * p.period, p.static_limit, refine=refine) is not None
+    if refine == "newton":
+        monkeypatch.setattr(events, "_MAX_REFINE", 0)
+        expect = "event refinement did not converge in 0 iterations: bracket [t="
+    else:
+        def no_convergence(*a, **k):
+            raise RuntimeError("Failed to converge after 100 iterations, value is 0.5")
+        monkeypatch.setattr(events, "brentq", no_convergence)
+        expect = "brentq did not converge on the event bracket [t="
+    with pytest.raises(EventSearchError) as info:
+        find_exit(cf, 2 * p.period, p.static_limit, refine=refine)
+    msg = str(info.value)
+    assert expect in msg
+    _assert_names_segment(msg, "roll", 0.0, y0)
+
+
+def test_nan_exit_function_in_refinement(monkeypatch):
+    # the exit function (not the scan's probe) turns NaN: the refinement says so
+    p, y0, _ = steady_rolling(delta=1e-2)
+    monkeypatch.setattr(ClosedForm, "exit3", lambda self, sig: (math.nan, math.nan, math.nan))
+    cf = ClosedForm(p, Regime.ROLL, 0.0, y0)
+    with pytest.raises(FloatingPointError) as info:
+        find_exit(cf, 2 * p.period, p.static_limit)
+    msg = str(info.value)
+    assert "the exit function is nan at t=" in msg and "during the event refinement" in msg
+    _assert_names_segment(msg, "roll", 0.0, y0)
+
+
+@pytest.mark.parametrize("regime", [Regime.ROLL, Regime.SLIP_POS])
+def test_nan_closed_form_in_scan(regime):
+    # the segment's closed form evaluates to NaN after its start (fault injected into this
+    # one object's evaluation core): the scan stops with a FloatingPointError at the first
+    # NaN step instead of stepping by NaN until its iteration cap.  Rolling next to
+    # resonance, where no envelope skip passes over the whole span without evaluating
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    if regime is Regime.ROLL:
+        p = p.replace(c=1e-9, omega=math.sqrt(2 / 3) * (1 - 1e-8))
+    # (the slip at vc = 10 m/s lasts 170 s: no crossing is proven from the start state)
+    y0 = (p.L, 0.0, 0.0, -10.0 / p.R) if regime is Regime.SLIP_POS else (p.L + 0.01, 0.0, 0.0, 0.0)
+    cf = ClosedForm(p, regime, 7.0, y0)
+    cf._cs = lambda sig: (math.nan, math.nan, math.nan, math.nan, 1.0)
+    with pytest.raises(FloatingPointError) as info:
+        find_exit(cf, 100.0, p.static_limit)
+    msg = str(info.value)
+    assert "the event scan met a non-finite value: the proven step is nan at t=" in msg
+    _assert_names_segment(msg, regime.value, 7.0, y0)
+
+
+def test_nan_local_time_in_scan(monkeypatch):
+    # a NaN step that slips past the step checks (here: a start step of NaN) is caught
+    # when the scan's local time becomes NaN
+    from rollslip_analytic.exact import events
+    monkeypatch.setattr(events, "_start_step", lambda *a: math.nan)
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    y0 = (p.L + 0.01, 0.02, 0.0, 0.02 / p.R)
+    cf = ClosedForm(p, Regime.SLIP_POS, 7.0, y0, vc_start=0.0)
+    with pytest.raises(FloatingPointError) as info:
+        find_exit(cf, 100.0, p.static_limit)
+    msg = str(info.value)
+    assert "reached a non-finite local time nan (a NaN exit function or bound)" in msg
+    _assert_names_segment(msg, "slip+", 7.0, y0)
