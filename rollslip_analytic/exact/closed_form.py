@@ -33,9 +33,14 @@ All exponentials have segment-local arguments ``-p sigma / 2 <= 0``, so a
 horizon of any length cannot overflow (thesis eqs. 29-48 use
 ``exp(p tau_s/2) exp(-p tau/2)``, which overflows after ``p tau_s/2 > 709``).
 
-Accuracy: relative to the size of the state, the error is a few units of
-roundoff times ``max(1, min(1/rho, 1/RESONANCE_SWITCH))`` with
-``rho = |Z| / max(q, omega^2)``, i.e. at most about ``1e3`` ulps anywhere.
+Accuracy (``docs/model.md``, section 5): relative to the size of the state
+(the largest ``|x - L|``, resp. ``|x'|``, of the segment), the error of ``x`` and
+``x'`` is at most ``64 max(1, min(1/rho, 1/RESONANCE_SWITCH))`` ulps with
+``rho = |Z| / max(q, omega^2)``, and never more than ``1e3`` ulps, in every
+damping case including within ``1e-8`` of critical damping and of resonance.
+Measured against a 60-digit reference (``tests/exact/test_closed_form.py``): at
+most 37 ulps where the bound is 64 (overdamped, near-critical), 183 ulps at
+``1/rho = 227`` (the thesis rolling case), 10 ulps next to resonance.
 
 The class also provides rigorous upper bounds on ``|y^(k)|`` over an interval
 (:meth:`ClosedForm.derivative_bound`, from :mod:`rollslip_analytic.exact.bounds`),

@@ -10,6 +10,7 @@ from scipy.integrate import solve_ivp
 from rollslip_analytic import ClosedForm, DiskParams, Regime
 from rollslip_analytic.exact.closed_form import RESONANCE_SWITCH
 from rollslip_analytic.model.regimes import linear_coefficients
+from rollslip_analytic.model.switching import EPS
 
 THESIS = DiskParams.thesis(omega=0.815, mu_s=0.01)
 Y0 = (1.013, 0.021, 0.3, 0.017)
@@ -62,20 +63,34 @@ def cases():
     yield "static (omega=0)", p.replace(omega=0.0), Regime.SLIP_POS
 
 
+def guarantee_ulps(co):
+    """The documented accuracy of the closed forms (rollslip_analytic.exact.closed_form):
+    ``64 max(1, min(1/rho, 1/RESONANCE_SWITCH))`` ulps of the state scale, at most 1e3,
+    with ``rho = |Z| / max(q, omega^2)``."""
+    rho = abs(complex(co.q - co.omega ** 2, co.p * co.omega)) / max(co.q, co.omega ** 2)
+    amp = 1.0 / RESONANCE_SWITCH if rho == 0 else max(1.0, min(1.0 / rho, 1.0 / RESONANCE_SWITCH))
+    return min(1e3, 64.0 * amp)
+
+
 @pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
 def test_matches_high_precision_reference(name, params, regime):
-    # relative 1e-9 of the state scale within 1e-8 of the critical-damping and
-    # resonance boundaries (issue 2); the reference is the textbook form at 60 digits
+    # the documented guarantee (guarantee_ulps: 64 ulps of the state scale, times the
+    # resonance amplification, at most 1e3), within 1e-8 of the critical-damping and
+    # resonance boundaries; the reference is the textbook form at 60 digits.  Measured
+    # (array and scalar paths): at most 195 ulps (thesis roll, 1/rho = 227: bound 1e3),
+    # 37 ulps where the bound is 64 (overdamped roll), 10 ulps next to resonance
     t_s = 123.4
     cf = ClosedForm(params, regime, t_s, Y0)
     co = linear_coefficients(params, regime)
-    sig = np.array([0.0, 1e-6, 0.37, 1.9, 7.3, 25.0, 61.0])
+    sig = np.concatenate([[0.0, 1e-6, 0.37, 1.9, 7.3, 25.0, 61.0], np.linspace(0.5, 20.5, 21)])
+    sig = (t_s + sig) - t_s        # the local times the absolute times t_s + sig stand for
     ref = mp_reference(co, t_s, Y0[0] - params.L, Y0[1], sig)
-    got = cf(t_s + sig)
     scale_y = max(np.max(np.abs(ref[0])), 1e-300)
     scale_v = max(np.max(np.abs(ref[1])), 1e-300)
-    assert np.max(np.abs(got[0] - params.L - ref[0])) <= 1e-9 * scale_y
-    assert np.max(np.abs(got[1] - ref[1])) <= 1e-9 * scale_v
+    tol = guarantee_ulps(co) * EPS
+    for got in (cf(t_s + sig), np.array([cf.state_scalar(s) for s in sig]).T):
+        assert np.max(np.abs(got[0] - params.L - ref[0])) <= tol * scale_y
+        assert np.max(np.abs(got[1] - ref[1])) <= tol * scale_v
 
 
 @pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
@@ -83,7 +98,12 @@ def test_ode_residual_in_integral_form(name, params, regime):
     """y' integrates to y and (A sin + C - p y' - q y) integrates to y': together the
     closed form satisfies its ODE.  Gauss-Legendre with 20 nodes on pieces of at
     most 0.1 s (the fastest time scale here is 1/33 s) is exact to roundoff for
-    these smooth integrands, so 1e-10 of the scale leaves a margin of ~1e4."""
+    these smooth integrands.  Tolerance: the closed forms' documented 1e3 ulps of
+    the scale (the state's, plus the integrated size of the integrand's terms),
+    plus the rounding of the nodes t_s + sigma (half an ulp of t, 7e-15 s at
+    t = 70 s) times the integrated derivative of the integrand.  Measured: at most
+    0.42 of the tolerance (near critical damping, where the node rounding is 3/4 of it;
+    elsewhere below 0.06)."""
     t_s = 50.0
     cf = ClosedForm(params, regime, t_s, Y0)
     co = linear_coefficients(params, regime)
@@ -97,24 +117,30 @@ def test_ode_residual_in_integral_form(name, params, regime):
         st = cf(tt)
         y, v = st[0] - params.L, st[1]
         acc = co.A * np.sin(co.omega * tt) + co.C - co.p * v - co.q * y
+        jerk = co.A * co.omega * np.cos(co.omega * tt) - co.p * acc - co.q * v
+        terms = np.abs(co.A * np.sin(co.omega * tt)) + abs(co.C) + np.abs(co.p * v) + np.abs(co.q * y)
         w = (half[:, None] * weights[None, :]).ravel()
         ends = cf(np.array([t_s + a, t_s + b]))       # rows x, x_dot at a and b
-        scale_y = max(np.max(np.abs(y)), abs(co.C / co.q), 1e-12)
-        scale_v = max(np.max(np.abs(v)), 1e-12)
-        assert abs(np.dot(w, v) - (ends[0, 1] - ends[0, 0])) <= 1e-10 * scale_y
-        assert abs(np.dot(w, acc) - (ends[1, 1] - ends[1, 0])) <= 1e-10 * scale_v
+        dt = 0.5 * np.spacing(t_s + b)                # rounding of the absolute node times
+        scale_y = max(np.max(np.abs(y)), abs(co.C / co.q)) + np.dot(w, np.abs(v))
+        scale_v = np.max(np.abs(v)) + np.dot(w, terms)
+        tol_y = 1e3 * EPS * scale_y + dt * np.dot(w, np.abs(acc))
+        tol_v = 1e3 * EPS * scale_v + dt * np.dot(w, np.abs(jerk))
+        assert abs(np.dot(w, v) - (ends[0, 1] - ends[0, 0])) <= tol_y
+        assert abs(np.dot(w, acc) - (ends[1, 1] - ends[1, 0])) <= tol_v
 
 
 def test_initial_values_are_reproduced():
     for _, params, regime in cases():
         cf = ClosedForm(params, regime, 10.0, Y0)
         st = cf.state_scalar(0.0)
-        # a couple of ulps: the start value is a sum of the parts of the representation
-        assert st[0] == pytest.approx(Y0[0], rel=1e-14)
-        assert st[1] == pytest.approx(Y0[1], rel=1e-12, abs=1e-15)
+        # 8 ulps: the start value is a sum of the parts of the representation, each
+        # rounded (measured: x exact, x' and theta' at most 2.2 ulps, thesis roll)
+        assert abs(st[0] - Y0[0]) <= 8 * EPS * abs(Y0[0])
+        assert abs(st[1] - Y0[1]) <= 8 * EPS * abs(Y0[1])
         assert st[2] == Y0[2]
         if regime is Regime.ROLL:
-            assert st[3] == pytest.approx(Y0[1] / params.R, rel=1e-12)
+            assert abs(st[3] - Y0[1] / params.R) <= 8 * EPS * abs(Y0[1] / params.R)
         else:
             assert st[3] == Y0[3]
 
@@ -131,7 +157,9 @@ def test_free_decay_matches_characteristic_roots():
         t = np.linspace(0, 30, 301)
         exact = (c1 * np.exp(r1 * t) + c2 * np.exp(r2 * t)).real + co.C / co.q
         cf = ClosedForm(p, regime, 0.0, (p.L + 0.05, -0.02, 0.0, 0.0))
-        assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 1e-13   # absolute; amplitude 0.05
+        # 64 ulps of the amplitude 0.05 (documented: 64 ulps away from resonance; the
+        # reference's own error, |r| t eps with |r| t <= 30, is inside it); measured 14 ulps
+        assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 64 * EPS * 0.05
 
 
 def test_exact_resonance_secular_growth():
@@ -144,13 +172,17 @@ def test_exact_resonance_secular_growth():
     exact = C + A / (2 * w * w) * np.sin(w * t) - A / (2 * w) * t * np.cos(w * t)
     cf = ClosedForm(p, Regime.SLIP_POS, 0.0, (p.L + C, 0.0, 0.0, 0.0))
     assert cf.dd
-    assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 1e-13 * np.max(np.abs(exact))
+    # 64 ulps of the scale: exactly tuned and undamped, a1 = 0 and phi(a1) = sigma exactly,
+    # so the divided-difference form has no cancellation to amplify (the 1e3 ulps of the
+    # guarantee are for a1 -> 0 nearby); measured 2.3 ulps
+    assert np.max(np.abs(cf(t)[0] - p.L - exact)) <= 64 * EPS * np.max(np.abs(exact))
     # and it keeps growing linearly: amplitude ~ A t / (2 w)
     assert np.max(np.abs(exact[-200:] - C)) > 0.9 * A * 200 / (2 * w)
 
 
 def test_agrees_with_scipy_every_damping_case():
-    # DOP853 at rtol 1e-13 is accurate to ~1e-12 of the scale over 40 s
+    # limited by the reference: DOP853 at rtol 1e-13 over 40 s is accurate to ~1e-13 of
+    # the scale (measured: at most 1.7e-13); 1e-12 leaves a margin of 6
     for _, params, regime in cases():
         co = linear_coefficients(params, regime)
         t_s = 3.0
@@ -162,7 +194,7 @@ def test_agrees_with_scipy_every_damping_case():
         tt = np.linspace(t_s, t_s + 40, 97)
         ref = sol.sol(tt)
         got = ClosedForm(params, regime, t_s, Y0)(tt)
-        assert np.max(np.abs(got[0] - params.L - ref[0])) <= 1e-10 * np.max(np.abs(ref[0]))
+        assert np.max(np.abs(got[0] - params.L - ref[0])) <= 1e-12 * np.max(np.abs(ref[0]))
 
 
 def test_forms_agree_across_the_resonance_switch():
@@ -174,9 +206,21 @@ def test_forms_agree_across_the_resonance_switch():
     a = ClosedForm(p.replace(omega=w_switch * (1 - 1e-12)), Regime.SLIP_POS, 7.0, Y0)
     b = ClosedForm(p.replace(omega=w_switch * (1 + 1e-12)), Regime.SLIP_POS, 7.0, Y0)
     assert a.dd != b.dd
-    t = 7.0 + np.linspace(0, 50, 101)
-    # the frequencies differ by 2e-12 relative: states differ by < 1e-9 of the scale
-    assert np.max(np.abs(a(t)[0] - b(t)[0])) <= 1e-9 * np.max(np.abs(a(t)[0] - p.L))
+    sig = np.linspace(0, 50, 101)
+    t = 7.0 + sig
+    refs = []
+    for cf in (a, b):
+        # each form meets the guarantee at its own frequency (1e3 ulps here, |Z|/q = 1e-3);
+        # measured: 4.8 ulps (divided-difference side), 199 ulps (particular+homogeneous)
+        co = linear_coefficients(cf.params, Regime.SLIP_POS)
+        ref = mp_reference(co, 7.0, Y0[0] - p.L, Y0[1], sig)
+        assert np.max(np.abs(cf(t)[0] - p.L - ref[0])) <= 1e3 * EPS * np.max(np.abs(ref[0]))
+        refs.append(ref[0])
+    # and they are continuous across the switch: they differ by the true change of the
+    # motion with the frequency (4.4e-11 of the scale over 50 s) and their two errors
+    scale = np.max(np.abs(refs[0]))
+    true = np.max(np.abs(refs[0] - refs[1]))
+    assert np.max(np.abs(a(t)[0] - b(t)[0])) <= true + 2e3 * EPS * scale
 
 
 def test_long_horizon_local_time_no_overflow():
@@ -215,7 +259,7 @@ def test_reduced_phase_is_exact_to_an_ulp():
             err = abs(d - mp.nint(d)) * 2 * mp.pi
             # 4 ulps of the reduced phase (|r| < 2 pi + 1e-15): the first-order
             # correction of the product's rounding leaves only the final additions
-            assert err <= 4 * 2.0 ** -52 * max(1.0, abs(r)), (w, t, r, float(err))
+            assert err <= 4 * EPS * max(1.0, abs(r)), (w, t, r, float(err))
 
 
 @pytest.mark.parametrize("periods", [1400, 14000])
@@ -236,10 +280,10 @@ def test_long_rolling_segment_is_exact_to_rounding(periods):
     vs = np.max(np.abs(Y[1]))
     for i, t in enumerate(ts):
         ref = hp.state(float(t))
-        assert abs(Y[0, i] - float(ref[0])) <= 8 * 2.2e-16            # 4 ulps of x ~ 1
+        assert abs(Y[0, i] - float(ref[0])) <= 4 * 2 * EPS            # 4 ulps of x ~ 1 (ulp 2 EPS)
         # x' is a sum of terms of ~0.075 m/s (transient and forced part beat); a few ulps
         # of each, with numpy's sin/cos (a few ulps), give ~5e-16; 1e-14 of |x'| still
         # fails the uncompensated phase (4.5e-15 at 1400 periods, 2.6e-14 at 14000)
         assert abs(Y[1, i] - float(ref[1])) <= 1e-14 * vs
     y = sol.segments[0].y_end
-    assert abs(y[0] - float(hp.state(T)[0])) <= 8 * 2.2e-16
+    assert abs(y[0] - float(hp.state(T)[0])) <= 4 * 2 * EPS
