@@ -33,7 +33,8 @@ class SignalBound:
 
     __slots__ = ("beat", "Fa", "Ba", "La", "Fb", "Bb", "Lb", "ra", "rb")
 
-    def __init__(self, beat, Fa, Ba, La, Fb, Bb, Lb, ra, rb) -> None:
+    def __init__(self, beat: float, Fa: complex, Ba: complex, La: float, Fb: complex,
+                 Bb: complex, Lb: float, ra: float, rb: float) -> None:
         self.beat = beat
         self.Fa, self.Ba, self.La, self.ra = Fa, Ba, La, ra
         self.Fb, self.Bb, self.Lb, self.rb = Fb, Bb, Lb, rb
@@ -48,7 +49,8 @@ class GenericBound:
     __slots__ = ("lim_inf", "m0_cap", "ha0", "ha1", "fa", "hb0", "hb1", "fb",
                  "cap0", "dd_a0", "dd_a1", "dd_b0", "dd_b1")
 
-    def __init__(self, lim_inf, m0_cap, ha0, ha1, fa, hb0, hb1, fb) -> None:
+    def __init__(self, lim_inf: float, m0_cap: float, ha0: float, ha1: float, fa: float,
+                 hb0: float, hb1: float, fb: float) -> None:
         self.lim_inf, self.m0_cap = lim_inf, m0_cap
         self.ha0, self.ha1, self.fa = ha0, ha1, fa
         self.hb0, self.hb1, self.fb = hb0, hb1, fb

@@ -67,7 +67,7 @@ __all__ = ["ClosedForm", "RESONANCE_SWITCH", "reduced_phase"]
 
 
 class ClosedForm(BoundsMixin):
-    """The exact motion in one regime from a start state.
+    """The exact motion in one regime from a start state (``docs/model.md``, section 5).
 
     Parameters
     ----------
@@ -83,9 +83,14 @@ class ClosedForm(BoundsMixin):
         starts at a switch, so that the exit function ``s vc`` is exactly zero
         at the start instead of a rounding residue of either sign.
 
+    Notes
+    -----
     Calling the object with an array of absolute times returns the state,
     shape ``(4, n)``; :meth:`state_scalar` and :meth:`exit_scalar` are the fast
-    scalar paths used by the event scan.
+    scalar paths used by the event scan, :meth:`probe` and
+    :meth:`derivative_bound` its rigorous bounds (``docs/model.md``, section 7).
+    The regime-level constants (``p, q, A, C, omega, kind, dd, ...``) are
+    read-only attributes.
     """
 
     __slots__ = (
@@ -232,7 +237,18 @@ class ClosedForm(BoundsMixin):
         return (self.theta0 + sig * (self.thetad0 + 0.5 * ta * sig), self.thetad0 + ta * sig)
 
     def __call__(self, t) -> np.ndarray:
-        """State at absolute times ``t`` (array): shape ``(4, n)``."""
+        """The state at absolute times.
+
+        Parameters
+        ----------
+        t : array_like
+            Absolute times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(x, x_dot, theta, theta_dot)`` rows, shape ``(4,) + shape(t)``.
+        """
         sig = np.asarray(t, dtype=float) - self.t_start
         y, yd, _, _, _ = self._core(sig, np)
         th, thd = self._theta(sig, y, yd)
@@ -245,7 +261,9 @@ class ClosedForm(BoundsMixin):
 
     @property
     def coefficients(self) -> dict:
-        """The closed-form coefficients of this segment (for inspection and export)."""
+        """The closed-form coefficients of this segment, for inspection and export
+        (names as in ``docs/model.md``, section 5): regime, damping case, ODE
+        coefficients, the start phase, the representation used and its coefficients."""
         d = {
             "regime": self.regime.value, "t_start": self.t_start, "damping": self.kind,
             "p": self.p, "q": self.q, "A": self.A, "C": self.C, "omega": self.omega,
@@ -259,14 +277,25 @@ class ClosedForm(BoundsMixin):
         return d
 
     # ------------------------------------------------------------------ scalar fast paths
-    def state_scalar(self, sig: float):
-        """``(x, x_dot, theta, theta_dot)`` at local time ``sig`` (floats)."""
+    def state_scalar(self, sig: float) -> tuple[float, float, float, float]:
+        """The state at one local time (the scalar fast path).
+
+        Parameters
+        ----------
+        sig : float
+            Local time ``t - t_start`` [s].
+
+        Returns
+        -------
+        (x, x_dot, theta, theta_dot) : floats
+        """
         y, yd, _, _, _ = self._cs(sig)
         th, thd = self._theta(sig, y, yd)
         return (y + self.params.L, yd, th, thd)
 
-    def derivatives_scalar(self, sig: float):
-        """``(y, y', y'', y''', y'''')`` at local time ``sig`` (``y = x - L``)."""
+    def derivatives_scalar(self, sig: float) -> tuple[float, float, float, float, float]:
+        """``y = x - L`` and its first four derivatives at local time ``sig`` [s] (the
+        higher ones from the regime's ODE, ``docs/model.md`` section 5)."""
         y, yd, s_abs, c_abs, _ = self._cs(sig)
         A, p, q, w = self.A, self.p, self.q, self.omega
         ydd = A * s_abs - p * yd - q * y + self.C
@@ -274,17 +303,26 @@ class ClosedForm(BoundsMixin):
         y4 = -A * w * w * s_abs - p * yddd - q * ydd
         return y, yd, ydd, yddd, y4
 
-    def exit_scalar(self, sig: float):
-        """The regime's exit quantity and its time derivative at ``sig``.
+    def exit_scalar(self, sig: float) -> tuple[float, float]:
+        """The regime's exit quantity and its time derivative (``docs/model.md``, section 6).
 
-        Rolling: ``(P_r, dP_r/dt)``, the rolling contact force [N].
-        Slip ``s``: ``(s vc, s dvc/dt)``, which is positive during the slip.
+        Parameters
+        ----------
+        sig : float
+            Local time [s].
+
+        Returns
+        -------
+        (float, float)
+            Rolling: ``(P_r, dP_r/dt)``, the rolling contact force [N] and its rate.
+            Slip ``s``: ``(s vc, s dvc/dt)``, which is positive during the slip.
         """
         v, v1, _ = self.exit3(sig)
         return v, v1
 
-    def exit3(self, sig: float):
-        """Exit quantity with its first and second time derivatives at ``sig``."""
+    def exit3(self, sig: float) -> tuple[float, float, float]:
+        """The exit quantity of :meth:`exit_scalar` with its first and second time
+        derivatives at local time ``sig`` [s]."""
         y, yd, s_abs, c_abs, _ = self._cs(sig)
         rc = self._rc
         A, p, q, w = rc.A, rc.p, rc.q, rc.omega

@@ -106,7 +106,7 @@ class RegimeConstants:
         self.force_terms = abs(A) + abs(C) + abs(self.taR)
         self.scan_factor = max(1.0, self.k_exit) * max(1.0, w, math.sqrt(q), p) ** 3
 
-    def sig_powers(self, ka: int, kb: int):
+    def sig_powers(self, ka: int, kb: int) -> tuple[tuple, tuple, tuple, tuple, tuple]:
         """Regime constants of the analytic-signal bounds for derivative orders
         ``ka``, ``kb``: ``(i w)^k``, ``r1^k``, ``|r1|^k |a1|``, ``|A/Z| w^k``, ``|r1|^k``.
 

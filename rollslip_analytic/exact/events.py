@@ -96,7 +96,9 @@ SCALE_LIMIT = 1e153
 
 
 class ScanStats:
-    """Counters for one call of :func:`find_exit` (evaluations, skips, iterations)."""
+    """Counters of the event scan (``docs/model.md``, section 7), accumulated over
+    the calls of :func:`find_exit` that share it: ``n_eval`` closed-form
+    evaluations, ``n_skip`` envelope skips, ``n_refine`` refinement evaluations."""
 
     __slots__ = ("n_eval", "n_skip", "n_refine")
 
@@ -219,8 +221,9 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
 
 
 def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str = "newton",
-              stats: ScanStats | None = None, sigma_from: float = 0.0):
-    """First exit time of the segment ``cf`` in local time ``(0, sigma_max]``.
+              stats: ScanStats | None = None, sigma_from: float = 0.0) -> float | None:
+    """First exit time of the segment ``cf`` in local time ``(0, sigma_max]``, located
+    with the guarantee of the module docstring (``docs/model.md``, sections 6 and 7).
 
     Parameters
     ----------
