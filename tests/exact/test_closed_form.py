@@ -287,3 +287,33 @@ def test_long_rolling_segment_is_exact_to_rounding(periods):
         assert abs(Y[1, i] - float(ref[1])) <= 1e-14 * vs
     y = sol.segments[0].y_end
     assert abs(y[0] - float(hp.state(T)[0])) <= 4 * 2 * EPS
+
+
+@pytest.mark.parametrize("name,params,regime", list(cases()), ids=[c[0] for c in cases()])
+def test_exit_quantity_is_the_model_force(name, params, regime):
+    """The exit quantity the scan watches, formed from the closed form's coefficient
+    algebra (P_r = (I/R^2) y'' while rolling, s vc carried from its start value in slip),
+    is the model's rolling force / contact velocity (model.forces) of the segment's state.
+    Tolerance: 64 ulps of the largest term of each formula over the samples (the closed
+    form's own error, 64 ulps of the state scale away from resonance, is inside it), plus
+    the rounding of the uncompensated phase omega t in model.forces (half an ulp of
+    omega t, times F).  Measured: at most 0.18 of it (thesis rolling)."""
+    from rollslip_analytic.model.forces import contact_velocity, rolling_force
+    t_s = 41.3
+    cf = ClosedForm(params, regime, t_s, Y0)
+    rows = []
+    for sig in (0.0, 0.71, 3.9, 17.2):
+        x, xd, _, thd = cf.state_scalar(sig)
+        t = t_s + sig
+        if regime is Regime.ROLL:
+            ref = rolling_force(params, t, x, xd)
+            terms = params.one_minus_gamma * (params.F + abs(params.c * xd)
+                                              + abs(params.k * (x - params.L)))
+            phase = params.one_minus_gamma * params.F * np.spacing(params.omega * t)
+        else:
+            ref = regime.sign * contact_velocity(params, xd, thd)
+            terms, phase = abs(xd) + params.R * abs(thd), 0.0
+        rows.append((cf.exit_scalar(sig)[0], ref, terms, phase))
+    scale = max(r[2] for r in rows)
+    for v, ref, _, phase in rows:
+        assert abs(v - ref) <= 64 * EPS * scale + phase, (v, ref)
