@@ -1,41 +1,112 @@
 """Physical parameters of the roll-slip disk and their nondimensional groups.
 
-All quantities are SI.  The model is specified in ``shared/MODEL.md``: a disk
-of mass ``m``, moment of inertia ``I`` and radius ``R`` rolls (or slips) on a
-flat surface; its centre is tied to a wall by a spring ``k`` of unstretched
-length ``L`` and a damper ``c`` and is driven by ``F sin(omega t)``.  Friction
-is Coulomb with static coefficient ``mu_s`` and kinetic coefficient ``mu_k``.
+All quantities are SI.  The model is the one of ``docs/model.md`` (section 1,
+"The system"; section 4, "Nondimensional form"): a disk of mass ``m``, moment
+of inertia ``I`` and radius ``R`` rolls (or slips) on a flat surface; its
+centre is tied to a wall by a spring ``k`` of unstretched length ``L`` and a
+damper ``c`` and is driven by ``F sin(omega t)``.  Friction is Coulomb with
+static coefficient ``mu_s`` and kinetic coefficient ``mu_k``.
+
+Construction validates every field (``ValueError`` naming it) and every
+derived scale the solvers compute from the fields (``m R^2``, ``m_eff``, the
+natural frequencies, the friction limits, the force and displacement scales,
+the nondimensional groups): a scale that overflows float64, underflows to
+zero where it must be positive, or is not a number is refused up front, with
+the parameters involved in the message, so no solver meets an ``inf`` later.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
 
 import numpy as np
-from dataclasses import dataclass, field
 
-__all__ = ["DiskParams", "finite_real"]
+__all__ = ["DiskParams", "PARAM_FIELDS", "finite_real"]
 
-_FIELDS = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
+#: The eleven fields of :class:`DiskParams`, in order; the one list of them.
+PARAM_FIELDS: tuple[str, ...] = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
+
+#: The thesis parameter set except the two swept values ``omega`` and ``mu_s``
+#: (``docs/model.md`` section 8); :meth:`DiskParams.thesis` is its one user.
+_THESIS_BASE: Mapping[str, float | None] = {
+    "m": 1.0, "R": 0.5, "k": 1.0, "c": 0.003, "L": 1.0, "F": 0.003, "mu_k": 0.003,
+    "I": None, "g": 9.81,
+}
 
 
-def finite_real(name: str, value) -> float:
+def _type_name(value: object) -> str:
+    return type(value).__name__
+
+
+def finite_real(name: str, value: Any) -> float:
     """``value`` as a finite float, or ``ValueError`` naming ``name`` and the value.
-    Booleans are refused (``True`` is not a length)."""
-    if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : int, float, numpy integer or floating scalar, 0-d real array
+        Any real number (:class:`numbers.Real`, e.g. also ``fractions.Fraction``).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        For strings (``"1.0"`` is not a number here), booleans (``True`` is
+        not a length), ``None``, complex numbers and other objects, for NaN and
+        infinities, and for integers too large for a float64.
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a real number, got {value!r} ({_type_name(value)})")
     try:
         out = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    except OverflowError:  # an int (or Fraction) beyond the float64 range
+        raise ValueError(f"{name}={value!r} overflows float64") from None
     if not math.isfinite(out):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return out
 
 
+
+def _extremeness(value: float) -> float:
+    """How far ``value`` is from 1 in decades (0 for 0): the likelier culprit first."""
+    return abs(math.log10(abs(value))) if value != 0.0 and math.isfinite(value) else 0.0
+
+
+def _checked_scale(label: str, value: float, involved: Mapping[str, float],
+                   nonzero: bool = True) -> float:
+    """``value`` if it is a usable float64, else ``ValueError`` naming the scale and the
+    parameters it is computed from (the most extreme first).
+
+    ``nonzero`` says that the exact value is not zero, so a computed ``0.0`` is an
+    underflow."""
+    if math.isnan(value):
+        what = "is not a number (nan)"
+    elif math.isinf(value):
+        what = f"overflows float64 ({value!r})"
+    elif nonzero and value == 0.0:
+        what = "underflows float64 (0.0)"
+    else:
+        return value
+    names = sorted(involved, key=lambda n: -_extremeness(involved[n]))
+    who = ", ".join(f"{n}={involved[n]!r}" for n in names)
+    raise ValueError(f"{who}: {label} {what}; rescale the units")
+
+
 @dataclass(frozen=True, kw_only=True)
 class DiskParams:
     """Parameters of the forced, spring-tensioned, damped rolling disk.
+
+    The system and its conventions are those of ``docs/model.md`` sections 1-3;
+    the derived groups are those of section 4.
 
     Parameters
     ----------
@@ -56,9 +127,13 @@ class DiskParams:
     Raises
     ------
     ValueError
-        On construction, naming the field and its value, for non-finite
+        On construction, naming the field and its value, for anything that is
+        not a real number (strings, booleans, ``None``, complex), non-finite
         numbers, ``m, R, k, L, I, g <= 0``, ``c < 0``, ``omega < 0``,
-        ``mu_k < 0`` and ``mu_s < mu_k``.
+        ``mu_k < 0`` and ``mu_s < mu_k``; and, naming the parameters involved,
+        when a derived scale (``m R^2``, ``m_eff``, ``k/m``, the friction
+        limits, ``F/k``, ``mu_s g/omega^2``, a nondimensional group...)
+        overflows float64, underflows to zero or is NaN.
     """
 
     m: float
@@ -72,11 +147,12 @@ class DiskParams:
     mu_k: float
     I: float | None = None
     g: float = 9.81
-    _derived: dict = field(default=None, init=False, repr=False, compare=False, hash=False)
+    _derived: dict[str, float] = field(default=None, init=False, repr=False, compare=False,
+                                       hash=False)
 
     def __post_init__(self) -> None:
-        values = {}
-        for name in _FIELDS:
+        values: dict[str, float] = {}
+        for name in PARAM_FIELDS:
             raw = getattr(self, name)
             if name == "I" and raw is None:
                 continue
@@ -98,47 +174,149 @@ class DiskParams:
                 "the model is ill-posed there (for mu_s*m*g < |P| < mu_k*m*g neither rolling "
                 "nor slipping is consistent, so an event loop would chatter forever)"
             )
-        if "I" not in values:
-            values["I"] = 0.5 * values["m"] * values["R"] ** 2
+        derived = self._derived_scales(values)
         for name, val in values.items():
             object.__setattr__(self, name, val)
-        m, R, k, c, I = values["m"], values["R"], values["k"], values["c"], values["I"]
-        mr2 = m * R * R
-        object.__setattr__(
-            self,
-            "_derived",
-            {
-                "gamma": mr2 / (I + mr2),
-                "one_minus_gamma": I / (I + mr2),
-                "m_eff": m + I / (R * R),
-            },
+        object.__setattr__(self, "_derived", derived)
+        self._check_groups(values)
+
+    @staticmethod
+    def _derived_scales(values: dict[str, float]) -> dict[str, float]:
+        """Resolve a uniform disk's ``I`` into ``values`` and check every derived scale.
+
+        Each scale is computed with the expression the package uses for it, in an
+        order where every divisor has been checked non-zero before, so no
+        arithmetic exception can occur; a scale that is not a usable float64
+        raises ``ValueError`` (see :func:`_checked_scale`)."""
+        v = values
+
+        def chk(label: str, value: float, names: tuple[str, ...], nonzero: bool = True) -> float:
+            return _checked_scale(label, value, {n: v[n] for n in names}, nonzero)
+
+        m, R, k, c, L, F, om = v["m"], v["R"], v["k"], v["c"], v["L"], v["F"], v["omega"]
+        mu_s, mu_k, g = v["mu_s"], v["mu_k"], v["g"]
+        mr2 = chk("m R^2", m * R * R, ("m", "R"))
+        r2 = chk("R^2", R * R, ("R",))
+        if "I" not in v:
+            try:
+                r2_pow = R ** 2           # the uniform disk's I as it was always computed
+            except OverflowError:         # only possible within an ulp of the float64 limit
+                r2_pow = math.inf
+            chk("R^2", r2_pow, ("R",))
+            v["I"] = chk("I = m R^2 / 2", 0.5 * m * r2_pow, ("m", "R"))
+        I = v["I"]
+        total = chk("I + m R^2", I + mr2, ("I", "m", "R"))
+        gamma = chk("gamma = m R^2 / (I + m R^2)", mr2 / total, ("m", "R", "I"))
+        one_minus_gamma = chk("1 - gamma = I / (I + m R^2)", I / total, ("I", "m", "R"))
+        chk("I / R^2", I / r2, ("I", "R"))
+        m_eff = chk("m_eff = m + I / R^2", m + I / (R * R), ("m", "I", "R"))
+        # natural frequencies and damping rates of the two linear regimes (section 5)
+        chk("w_n^2 = k / m", k / m, ("k", "m"))
+        chk("w_roll^2 = k / m_eff", k / m_eff, ("k", "m", "I", "R"))
+        for mass, who in ((m, ("c", "m")), (m_eff, ("c", "m", "I", "R"))):
+            tag = "m" if mass is m else "m_eff"
+            rate = chk(f"c / {tag}", c / mass, who, nonzero=c > 0.0)
+            chk(f"(c / 2 {tag})^2", (0.5 * rate) * (0.5 * rate), who, nonzero=False)
+            chk(f"F / {tag}", F / mass, ("F",) + who[1:], nonzero=F != 0.0)
+            if om > 0.0:
+                chk(f"(c / {tag}) omega", rate * om, who + ("omega",), nonzero=False)
+        # friction limits and the slip accelerations
+        chk("m g", m * g, ("m", "g"))
+        chk("static limit mu_s m g", mu_s * m * g, ("mu_s", "m", "g"), nonzero=mu_s > 0.0)
+        chk("kinetic force mu_k m g", mu_k * m * g, ("mu_k", "m", "g"), nonzero=mu_k > 0.0)
+        chk("mu_k g", mu_k * g, ("mu_k", "g"), nonzero=mu_k > 0.0)
+        chk("slip angular acceleration mu_k m g R / I", mu_k * m * g * R / I,
+            ("mu_k", "m", "g", "R", "I"), nonzero=False)
+        # force and displacement scales
+        chk("spring force scale k L", k * L, ("k", "L"))
+        chk("displacement scale F / k", F / k, ("F", "k"), nonzero=F != 0.0)
+        chk("slip offset mu_k g / (k / m)", mu_k * g / (k / m), ("mu_k", "g", "k", "m"),
+            nonzero=False)
+        if om > 0.0:
+            chk("forcing rate F omega", F * om, ("F", "omega"), nonzero=F != 0.0)
+            om2 = chk("omega^2", om * om, ("omega",))
+            chk("displacement scale mu_s g / omega^2", mu_s * g / om2, ("mu_s", "g", "omega"),
+                nonzero=False)
+            chk("period 2 pi / omega", 2.0 * math.pi / om, ("omega",))
+        chk("k m", k * m, ("k", "m"))
+        return {"gamma": gamma, "one_minus_gamma": one_minus_gamma, "m_eff": m_eff}
+
+    def _check_groups(self, values: Mapping[str, float]) -> None:
+        """Check the frequencies and nondimensional groups as the properties compute them."""
+        groups: tuple[tuple[str, tuple[str, ...], bool], ...] = (
+            ("w_n", ("k", "m"), True), ("w_roll", ("k", "m", "I", "R"), True),
+            ("w_f", ("omega", "k", "m"), values["omega"] > 0.0),
+            ("f_m", ("F", "k", "L"), values["F"] != 0.0), ("alpha", ("m", "g", "k", "L"), True),
+            ("beta", ("m", "g", "R", "k", "I"), True), ("a", ("c", "k", "m"), values["c"] > 0.0),
+            ("d", ("m", "R", "I", "c", "k"), values["c"] > 0.0), ("l", ("L", "R"), True),
         )
+        for name, who, nonzero in groups:
+            _checked_scale(name, getattr(self, name), {n: values[n] for n in who}, nonzero)
 
     # ------------------------------------------------------------------ constructors
     @classmethod
-    def thesis(cls, omega: float = 0.815, mu_s: float = 0.01, **overrides) -> "DiskParams":
-        """The thesis parameter set: m=1, c=0.003, k=1, F=0.003, L=1, R=0.5,
-        mu_k=0.003, uniform disk, g=9.81.  Any field may be overridden."""
-        base = dict(m=1.0, R=0.5, k=1.0, c=0.003, L=1.0, F=0.003, omega=omega,
-                    mu_s=mu_s, mu_k=0.003, I=None, g=9.81)
+    def thesis(cls, omega: float = 0.815, mu_s: float = 0.01, **overrides: Any) -> "DiskParams":
+        """The thesis parameter set (``docs/model.md`` section 8), the one definition of it.
+
+        Parameters
+        ----------
+        omega : float
+            Forcing frequency [rad/s] (the thesis sweeps it; 0.815 by default).
+        mu_s : float
+            Static friction coefficient (0.01 by default; the thesis also uses
+            0.004, 0.006, 0.008 and 0.012).
+        **overrides
+            Any other field, replacing its thesis value.
+
+        Returns
+        -------
+        DiskParams
+            ``m=1, R=0.5, k=1, c=0.003, L=1, F=0.003, mu_k=0.003``, a uniform
+            disk (``I = m R^2 / 2``) and ``g=9.81``, with ``omega``, ``mu_s``
+            and ``overrides`` applied.
+        """
+        base: dict[str, Any] = dict(_THESIS_BASE, omega=omega, mu_s=mu_s)
         base.update(overrides)
         return cls(**base)
 
-    def replace(self, **changes) -> "DiskParams":
-        """A copy with some fields changed (validated again).  Changing ``m`` or
-        ``R`` of a uniform disk keeps ``I`` at its old value unless ``I=None``
-        is passed too."""
-        current = {name: getattr(self, name) for name in _FIELDS}
+    def replace(self, **changes: Any) -> "DiskParams":
+        """A copy with some fields changed (validated again).
+
+        Changing ``m`` or ``R`` of a uniform disk keeps ``I`` at its old value
+        unless ``I=None`` is passed too.
+
+        Parameters
+        ----------
+        **changes
+            New values of fields of :data:`PARAM_FIELDS`.
+
+        Returns
+        -------
+        DiskParams
+        """
+        current = {name: getattr(self, name) for name in PARAM_FIELDS}
         current.update(changes)
         return DiskParams(**current)
 
-    def to_dict(self) -> dict:
-        """The eleven fields as a plain dict (``I`` resolved to a number)."""
-        return {name: getattr(self, name) for name in _FIELDS}
+    def to_dict(self) -> dict[str, float]:
+        """The eleven fields of :data:`PARAM_FIELDS` as a plain dict (``I`` resolved to a number)."""
+        return {name: getattr(self, name) for name in PARAM_FIELDS}
 
     @classmethod
-    def from_dict(cls, data: dict) -> "DiskParams":
-        return cls(**{name: data[name] for name in _FIELDS if name in data})
+    def from_dict(cls, data: Mapping[str, Any]) -> "DiskParams":
+        """The parameters in ``data`` (keys of :data:`PARAM_FIELDS`; others are ignored).
+
+        Parameters
+        ----------
+        data : mapping
+            Field values, e.g. the output of :meth:`to_dict`; missing ``I`` and
+            ``g`` take their defaults.
+
+        Returns
+        -------
+        DiskParams
+        """
+        return cls(**{name: data[name] for name in PARAM_FIELDS if name in data})
 
     # ------------------------------------------------------------------ derived
     @property
@@ -217,7 +395,7 @@ class DiskParams:
         return math.inf if self.omega == 0.0 else 2.0 * math.pi / self.omega
 
     def nondimensional(self) -> dict:
-        """All nondimensional groups of MODEL.md section 4 as a dict."""
+        """All nondimensional groups of ``docs/model.md`` section 4 as a dict."""
         return {name: getattr(self, name)
                 for name in ("alpha", "beta", "gamma", "a", "d", "l", "f_m", "w_f")}
 
