@@ -102,3 +102,84 @@ def test_solution_checks_tiling():
     with pytest.raises(ValueError, match="tile"):
         Solution(P, segs, SOL.t0 + 1.0, segs[2].t_end)              # wrong t0
     assert Solution(P, segs, SOL.t0, segs[2].t_end).n_segments == 3
+
+
+TIME_METHODS = ("__call__", "segment_index", "regime_at", "slip_sign", "contact_velocity",
+                "contact_force", "power")
+
+
+@pytest.mark.parametrize("method", TIME_METHODS)
+@pytest.mark.parametrize("bad,what", [
+    ("3", "str"), (None, "NoneType"), (True, "bool"), (np.bool_(False), "bool"),
+    (3 + 0j, "complex"),
+    ([1.0, "2"], "str"), ([1.0, True], "bool"), (np.array([1.0, 2.0], dtype=object), "object"),
+    (np.array([1j]), "complex"), (np.array(["3"]), "<U1"),
+])
+def test_times_must_be_real_numbers(method, bad, what):
+    # before: sol("3") evaluated at t=3, sol(True) at t=1, sol(None) said "t contains NaN"
+    with pytest.raises(ValueError, match="^t ") as info:
+        getattr(SOL, method)(bad)
+    assert info.match(what)
+
+
+@pytest.mark.parametrize("method", TIME_METHODS)
+def test_times_of_every_real_kind_agree(method):
+    f = getattr(SOL, method)
+    ref = f(np.array([3.0, 7.0]))
+    for t in ([3, 7], (3.0, 7.0), [np.int64(3), np.float32(7.0)], np.array([3, 7], dtype=np.int32),
+              np.array([3.0, 7.0], dtype=np.float32)):
+        assert np.array_equal(f(t), ref)
+    assert np.array_equal(f(3), f(3.0)) and np.array_equal(f(np.int16(7)), f(7.0))
+    assert np.shape(f([[3.0], [7.0]]))[-2:] == (2, 1)
+
+
+def test_segment_call_takes_real_times_only():
+    seg = SOL.segments[0]
+    assert np.array_equal(seg(1), seg(1.0)) and seg([0.5, 1]).shape == (4, 2)
+    for bad in ("1", None, True, [1.0, None]):
+        with pytest.raises(ValueError, match="^t "):
+            seg(bad)
+
+
+def test_segment_validates_its_types():
+    seg = SOL.segments[0]
+    with pytest.raises(ValueError, match="t_start must be a real number"):
+        Segment(seg.regime, "0", 1.0, seg.y_start, seg.y_end, seg.end_reason, seg.dense)
+    with pytest.raises(ValueError, match=r"y_end\[1\].*bool"):
+        Segment(seg.regime, 0.0, 1.0, seg.y_start, (1.0, True, 0.0, 0.0), seg.end_reason,
+                seg.dense)
+    with pytest.raises(ValueError,
+                       match=r"regime must be one of 'roll', 'slip\+', 'slip-', got 'sideways'"):
+        Segment("sideways", 0.0, 1.0, seg.y_start, seg.y_end, seg.end_reason, seg.dense)
+    with pytest.raises(ValueError, match="end_reason must be one of .*got .bored."):
+        Segment(seg.regime, 0.0, 1.0, seg.y_start, seg.y_end, "bored", seg.dense)
+    ok = Segment("roll", 0, 1, [1, 0, 0, 0], np.array([1.0, 0, 0, 0]), "t_end", seg.dense)
+    assert ok.regime is Regime.ROLL and ok.t_end == 1.0 and type(ok.t_end) is float
+    assert ok.y_end == (1.0, 0.0, 0.0, 0.0)
+
+
+def test_solution_names_what_is_wrong():
+    from rollslip_analytic import Solution
+    segs = SOL.segments[:3]
+    end = segs[2].t_end
+    with pytest.raises(ValueError, match="params must be a DiskParams"):
+        Solution(P.to_dict(), segs, SOL.t0, end)
+    with pytest.raises(ValueError, match=r"segments\[1\] must be a Segment, got dict"):
+        Solution(P, (segs[0], segs[1].to_record()), SOL.t0, segs[1].t_end)
+    with pytest.raises(ValueError, match="at least one segment"):
+        Solution(P, (), 0.0, 1.0)
+    with pytest.raises(ValueError, match="t0 must be a real number"):
+        Solution(P, segs, "0", end)
+    with pytest.raises(ValueError, match="t_end must be greater than t0"):
+        Solution(P, segs, end, end)
+    with pytest.raises(ValueError, match=r"tile.*segment 0 ends at [0-9.e+-]+ but segment 1 "
+                                         r"starts at 0\.0 \(an overlap\)"):
+        Solution(P, (segs[0], segs[0], segs[1]), SOL.t0, segs[1].t_end)
+    with pytest.raises(ValueError, match="tile.*a gap"):
+        Solution(P, (segs[0], segs[2]), SOL.t0, end)
+    with pytest.raises(ValueError, match="method must be a str"):
+        Solution(P, segs, SOL.t0, end, method=None)
+    sol = Solution(P, list(segs), 0, end)          # a list and an int are fine
+    assert isinstance(sol.segments, tuple) and type(sol.t0) is float
+    with pytest.raises(Exception):
+        sol.t0 = 1.0                                # frozen

@@ -13,17 +13,18 @@ infinities and values outside the float64 range.  The state convention
 
 from __future__ import annotations
 
+import enum
 import math
 import sys
 from collections.abc import Mapping, Set
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
-from .params import DiskParams, finite_real
+from .params import DiskParams, finite_real, is_real
 
-__all__ = ["check_params", "check_time_span", "check_state", "check_max_segments",
-           "default_max_segments"]
+__all__ = ["check_params", "check_time_span", "check_state", "state_tuple", "check_times",
+           "check_max_segments", "default_max_segments", "check_member"]
 
 
 def check_params(params: Any) -> DiskParams:
@@ -73,11 +74,8 @@ def check_time_span(t0: Any, t_end: Any) -> tuple[float, float]:
 
 
 def _state_error(name: str, y0: Any, why: str) -> ValueError:
-    shown = repr(y0)
-    if len(shown) > 160:
-        shown = shown[:150] + " ... " + shown[-5:]
     return ValueError(f"{name} must be four finite real numbers (x, x_dot, theta, theta_dot), "
-                      f"got {shown}: {why}")
+                      f"got {_short_repr(y0, 160)}: {why}")
 
 
 def check_state(params: DiskParams, y0: Any, name: str = "y0") -> tuple[float, float, float, float]:
@@ -105,28 +103,33 @@ def check_state(params: DiskParams, y0: Any, name: str = "y0") -> tuple[float, f
     """
     if y0 is None:
         return (params.L, 0.0, 0.0, 0.0)
-    if isinstance(y0, np.ndarray):
-        if y0.dtype.kind not in "iuf":
-            raise _state_error(name, y0, f"an array of dtype {y0.dtype} (need integer or float)")
-        if y0.shape != (4,):
-            raise _state_error(name, y0, f"an array of shape {y0.shape}")
-        items = [y0[i] for i in range(4)]
-    elif isinstance(y0, (str, bytes, Mapping, Set)):
-        raise _state_error(name, y0, f"a {type(y0).__name__}")
+    return state_tuple(y0, name)
+
+
+def state_tuple(y: Any, name: str) -> tuple[float, float, float, float]:
+    """``y`` as four finite floats (:func:`check_state` without the default)."""
+    if isinstance(y, np.ndarray):
+        if y.dtype.kind not in "iuf":
+            raise _state_error(name, y, f"an array of dtype {y.dtype} (need integer or float)")
+        if y.shape != (4,):
+            raise _state_error(name, y, f"an array of shape {y.shape}")
+        items = [y[i] for i in range(4)]
+    elif isinstance(y, (str, bytes, Mapping, Set)):
+        raise _state_error(name, y, f"a {type(y).__name__}")
     else:
         try:
-            items = list(y0)
+            items = list(y)
         except TypeError:
-            raise _state_error(name, y0, f"a {type(y0).__name__}, not a sequence") from None
+            raise _state_error(name, y, f"a {type(y).__name__}, not a sequence") from None
         if len(items) != 4:
-            raise _state_error(name, y0, f"{len(items)} elements")
+            raise _state_error(name, y, f"{len(items)} elements")
     out = []
     for i, item in enumerate(items):
         try:
             out.append(finite_real(f"{name}[{i}]", item))
         except ValueError as exc:
-            raise _state_error(name, y0, str(exc)) from None
-    return tuple(out)
+            raise _state_error(name, y, str(exc)) from None
+    return (out[0], out[1], out[2], out[3])
 
 
 def check_max_segments(max_segments: Any) -> int:
@@ -184,3 +187,71 @@ def default_max_segments(params: DiskParams, span: float) -> int:
             f"(10000 + 100 per period > sys.maxsize = {sys.maxsize}); pass max_segments "
             f"explicitly")
     return int(count)
+
+
+def _short_repr(value: Any, limit: int = 120) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 10] + " ... " + text[-5:]
+
+
+def check_times(t: Any, name: str = "t") -> np.ndarray:
+    """``t`` as a float64 array (0-d for a scalar), or ``ValueError`` naming ``name``.
+
+    The contract for every method of :class:`~rollslip_analytic.solution.Solution`
+    and :class:`~rollslip_analytic.solution.Segment` that takes times.
+
+    Parameters
+    ----------
+    t : real number, real NumPy array or (nested) sequence of real numbers
+        NumPy arrays must have an integer or floating dtype.
+    name : str
+        The argument's name in error messages.
+
+    Returns
+    -------
+    numpy.ndarray
+        Of dtype float64; ``t`` itself when it already is such an array.  NaN
+        and range are not checked here (the caller knows its span).
+
+    Raises
+    ------
+    ValueError
+        For strings, booleans, ``None``, complex numbers, objects, arrays of
+        other dtypes and integers beyond the float64 range.
+    """
+    if type(t) is float:
+        return np.asarray(t)
+    if isinstance(t, np.ndarray):
+        if t.dtype.kind not in "iuf":
+            raise ValueError(f"{name} must be real numbers, got an array of dtype {t.dtype}: "
+                             f"{_short_repr(t)}")
+        return t if t.dtype == np.float64 else t.astype(float)
+    if not is_real(t):
+        if isinstance(t, (str, bytes, bool, np.bool_, complex, np.complexfloating)) or t is None \
+                or not hasattr(t, "__iter__"):
+            raise ValueError(f"{name} must be a real number or an array of them, got "
+                             f"{_short_repr(t)} ({type(t).__name__})")
+        obj = np.asarray(t, dtype=object)
+        bad = [v for v in obj.flat if not is_real(v)][:1]
+        if bad:
+            bad = bad[0]
+            raise ValueError(f"{name} must be real numbers, got {_short_repr(bad)} "
+                             f"({type(bad).__name__}) in {_short_repr(t)}")
+    else:
+        obj = t
+    try:
+        return np.asarray(obj, dtype=float)
+    except OverflowError:   # a Python int beyond the float64 range
+        raise ValueError(f"{name} overflows float64: {_short_repr(t)}") from None
+
+
+_E = TypeVar("_E", bound=enum.Enum)
+
+
+def check_member(name: str, kind: type[_E], value: Any) -> _E:
+    """``kind(value)`` (a member or its value), else ``ValueError`` naming ``name``."""
+    try:
+        return kind(value)
+    except ValueError:
+        choices = ", ".join(repr(m.value) for m in kind)
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}") from None

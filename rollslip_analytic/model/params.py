@@ -24,7 +24,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-__all__ = ["DiskParams", "PARAM_FIELDS", "finite_real"]
+__all__ = ["DiskParams", "PARAM_FIELDS", "finite_real", "is_real"]
 
 #: The eleven fields of :class:`DiskParams`, in order; the one list of them.
 PARAM_FIELDS: tuple[str, ...] = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
@@ -39,6 +39,11 @@ _THESIS_BASE: Mapping[str, float | None] = {
 
 def _type_name(value: object) -> str:
     return type(value).__name__
+
+
+def is_real(value: Any) -> bool:
+    """Whether ``value`` is a real number: a :class:`numbers.Real` that is not a boolean."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
 
 def finite_real(name: str, value: Any) -> float:
@@ -64,7 +69,7 @@ def finite_real(name: str, value: Any) -> float:
     """
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         value = value[()]
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+    if not is_real(value):
         raise ValueError(f"{name} must be a real number, got {value!r} ({_type_name(value)})")
     try:
         out = float(value)
@@ -299,7 +304,7 @@ class DiskParams:
         return DiskParams(**current)
 
     def to_dict(self) -> dict[str, float]:
-        """The eleven fields of :data:`PARAM_FIELDS` as a plain dict (``I`` resolved to a number)."""
+        """The fields of :data:`PARAM_FIELDS` as a plain dict (``I`` resolved to a number)."""
         return {name: getattr(self, name) for name in PARAM_FIELDS}
 
     @classmethod

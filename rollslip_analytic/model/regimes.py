@@ -9,14 +9,15 @@ the centre, ``y = x - L``, obeys a linear ODE with constant coefficients::
 rolling:  ``(p, q, A, C) = (c, k, F, 0) / m_eff``
 slip s:   ``(p, q, A, C) = (c/m, k/m, F/m, -s mu_k g)``
 
-This module only holds these coefficients and the force formulas that follow
-from the model (``docs/model.md``); it knows nothing about how a solution is computed.
+(``docs/model.md`` section 3 for the equations, section 5 for their closed
+forms).  This module only holds these coefficients and the force formulas that
+follow from the model; it knows nothing about how a solution is computed.
 """
 
 from __future__ import annotations
 
 import enum
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -27,10 +28,22 @@ __all__ = ["Regime", "LinearCoefficients", "linear_coefficients", "rolling_force
            "contact_velocity", "contact_force"]
 
 
-
-
 class Regime(str, enum.Enum):
-    """Regime of motion.  ``Regime("roll")``, ``Regime("slip+")``, ``Regime("slip-")``."""
+    """Regime of motion (``docs/model.md`` sections 3 and 6).
+
+    A ``str`` enum, so ``Regime("slip+") is Regime.SLIP_POS`` and a regime
+    compares equal to its value; ``str(regime)`` is the value.
+
+    Attributes
+    ----------
+    ROLL : "roll"
+        Rolling without slip: ``vc = x' - R theta' = 0``, the contact force is
+        the rolling force ``P_r`` with ``|P_r| <= mu_s m g``.
+    SLIP_POS : "slip+"
+        Slipping with ``vc > 0``; the contact force is ``+mu_k m g``.
+    SLIP_NEG : "slip-"
+        Slipping with ``vc < 0``; the contact force is ``-mu_k m g``.
+    """
 
     ROLL = "roll"
     SLIP_POS = "slip+"
@@ -43,11 +56,28 @@ class Regime(str, enum.Enum):
 
     @property
     def is_slip(self) -> bool:
+        """Whether this is one of the two slip regimes."""
         return self is not Regime.ROLL
 
     @classmethod
     def slip(cls, s: int) -> "Regime":
-        """The slip regime of direction ``s`` (``+1`` or ``-1``)."""
+        """The slip regime of direction ``s``.
+
+        Parameters
+        ----------
+        s : int
+            ``+1`` or ``-1`` (any positive or negative number).
+
+        Returns
+        -------
+        Regime
+            :attr:`SLIP_POS` or :attr:`SLIP_NEG`.
+
+        Raises
+        ------
+        ValueError
+            For ``s == 0``.
+        """
         if s > 0:
             return cls.SLIP_POS
         if s < 0:
@@ -62,7 +92,11 @@ _SIGN = {Regime.ROLL: 0, Regime.SLIP_POS: 1, Regime.SLIP_NEG: -1}
 
 
 class LinearCoefficients(NamedTuple):
-    """``y'' + p y' + q y = A sin(omega t) + C`` and ``theta'' = theta_acc`` (slip only)."""
+    """``y'' + p y' + q y = A sin(omega t) + C`` and ``theta'' = theta_acc`` (slip only).
+
+    ``p`` [1/s], ``q`` [1/s^2], ``A`` and ``C`` [m/s^2], ``omega`` [rad/s],
+    ``theta_acc`` [rad/s^2] (0 while rolling, where ``R theta' = x'`` gives theta).
+    """
 
     p: float
     q: float
@@ -72,8 +106,20 @@ class LinearCoefficients(NamedTuple):
     theta_acc: float
 
 
-def linear_coefficients(params: DiskParams, regime: Regime) -> LinearCoefficients:
-    """Coefficients of the regime's linear ODE in ``y = x - L`` (SI units, time in s)."""
+def linear_coefficients(params: DiskParams, regime: Regime | str) -> LinearCoefficients:
+    """Coefficients of the regime's linear ODE in ``y = x - L`` (SI units, time in s).
+
+    Parameters
+    ----------
+    params : DiskParams
+    regime : Regime or str
+
+    Returns
+    -------
+    LinearCoefficients
+        ``(p, q, A, C, omega, theta_acc)`` of the module docstring; all finite,
+        since :class:`DiskParams` refuses parameters whose scales overflow.
+    """
     regime = Regime(regime)
     if regime is Regime.ROLL:
         me = params.m_eff
@@ -92,8 +138,23 @@ rolling_force = rolling_force_array
 contact_velocity = contact_velocity_array
 
 
-def contact_force(params: DiskParams, regime: Regime, t, x, x_dot):
-    """The actual contact force ``P``: ``P_r`` while rolling, ``s mu_k m g`` while slipping."""
+def contact_force(params: DiskParams, regime: Regime | str, t: Any, x: Any,
+                  x_dot: Any) -> np.ndarray:
+    """The actual contact force ``P`` [N]: ``P_r`` while rolling, ``s mu_k m g`` while slipping.
+
+    Parameters
+    ----------
+    params : DiskParams
+    regime : Regime or str
+    t, x, x_dot : array_like
+        Times [s], positions [m] and velocities [m/s], broadcast together
+        (``x`` and ``x_dot`` are unused while slipping).
+
+    Returns
+    -------
+    numpy.ndarray
+        Of the shape of ``t`` when slipping, of the broadcast shape when rolling.
+    """
     regime = Regime(regime)
     if regime is Regime.ROLL:
         return rolling_force(params, t, x, x_dot)

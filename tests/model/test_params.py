@@ -1,8 +1,15 @@
 import math
+from fractions import Fraction
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from rollslip_analytic import DiskParams
+from rollslip_analytic.model.inputs import default_max_segments
+from rollslip_analytic.model.params import PARAM_FIELDS, finite_real
+from rollslip_analytic.model.regimes import Regime, linear_coefficients
 
 BASE = dict(m=1.0, R=0.5, k=1.0, c=0.003, L=1.0, F=0.003, omega=0.815, mu_s=0.01, mu_k=0.003)
 
@@ -41,6 +48,11 @@ def test_keyword_only_and_frozen():
     ("g", 0.0), ("c", -1e-9), ("omega", -0.1), ("mu_k", -0.001),
     ("m", math.nan), ("c", math.inf), ("F", math.nan), ("omega", -math.inf), ("mu_s", math.nan),
     ("k", "stiff"), ("F", None), ("m", True),
+    # strings that float() would accept were numbers before this check
+    ("m", "1.0"), ("R", "0.5"), ("omega", " 0.8 "), ("mu_s", "1e-2"), ("I", "0.125"),
+    ("g", b"9.81"),
+    ("c", 0.003 + 0j), ("F", np.complex128(1.0)), ("L", np.bool_(True)), ("k", [1.0]),
+    ("k", np.array([1.0])), ("m", 10 ** 400),
 ])
 def test_bad_values_name_the_field(field, value):
     kwargs = dict(BASE, **{field: value})
@@ -67,3 +79,105 @@ def test_replace_and_dict_round_trip():
     assert DiskParams.from_dict(p.to_dict()) == p
     with pytest.raises(ValueError, match="mu_s"):
         p.replace(mu_s=0.0)
+
+
+def test_param_fields_is_the_field_list():
+    p = DiskParams.thesis()
+    assert PARAM_FIELDS == tuple(p.to_dict())
+    assert set(PARAM_FIELDS) == {f for f in p.__dataclass_fields__ if not f.startswith("_")}
+
+
+def test_finite_real_accepts_real_numbers_only():
+    for value in (1, 1.5, np.int8(3), np.uint64(7), np.float32(0.25), np.float64(2.0),
+                  Fraction(1, 8), np.array(4.0), np.array(5)):
+        out = finite_real("x", value)
+        assert type(out) is float and out == float(value)
+    for value in ("1.0", b"1", None, True, np.bool_(False), 1j, [1.0], np.array([1.0]),
+                  np.array("1.0"), object()):
+        with pytest.raises(ValueError, match="x must be a real number"):
+            finite_real("x", value)
+
+
+# Each example of the brief, and a few more: a derived scale that overflows, underflows
+# to 0 or is NaN is refused in DiskParams with the parameters and the scale named
+# (before: ZeroDivisionError / OverflowError, or silent inf).
+@pytest.mark.parametrize("changes,message", [
+    (dict(m=5e-324), r"m=5e-324, R=0.5: m R\^2 underflows"),        # was ZeroDivisionError
+    (dict(R=1e308), r"R=1e\+308, m=1.0: m R\^2 overflows float64 \(inf\)"),  # was OverflowError
+    (dict(R=1e200, m=1e-300), r"R\^2 overflows"),                     # m R^2 fine, R**2 not
+    (dict(omega=1e308), r"omega=1e\+308: omega\^2 overflows"),
+    (dict(omega=1e-170), r"omega\^2 underflows"),
+    (dict(m=1e-300, k=1e10), r"w_n\^2 = k / m overflows"),
+    (dict(k=1e-300, m=1e30), r"w_n\^2 = k / m underflows"),
+    (dict(I=1e-320), r"mu_k m g R / I overflows"),
+    (dict(I=1e300, m=1e-20, R=1e-5), r"gamma = m R\^2 / \(I \+ m R\^2\) underflows"),
+    (dict(I=1e300, m=1e300, R=1e-10), r"I / R\^2 overflows"),
+    (dict(c=1e200), r"\(c / 2 m\)\^2 overflows"),
+    (dict(F=1e308, omega=10.0), r"F omega overflows"),
+    (dict(F=1e300, k=1e-10), r"F / k overflows"),
+    (dict(mu_s=1e308, mu_k=0.0), r"mu_s m g overflows"),
+    (dict(mu_s=1e-320, mu_k=0.0, m=1e-10), r"static limit mu_s m g underflows"),
+    (dict(k=1e200, L=1e200), r"k L overflows"),
+    (dict(g=1e300, m=1e10), r"m g overflows"),
+    (dict(mu_s=1e300, mu_k=0.0, omega=1e-100), r"mu_s g / omega\^2 overflows"),
+    (dict(omega=5e-324, F=0.0), r"omega\^2 underflows"),
+    (dict(L=1e300, R=1e-10), r"l overflows"),
+    (dict(m=1e200, R=1e-150, k=1e-100), r"overflows"),
+])
+def test_derived_scales_checked_up_front(changes, message):
+    with pytest.raises(ValueError, match=message):
+        DiskParams.thesis(**changes)
+
+
+def _log_uniform(lo: int, hi: int):
+    return st.tuples(st.floats(1.0, 9.99), st.integers(lo, hi)).map(
+        lambda me: float(f"{me[0]}e{me[1]}"))
+
+
+@st.composite
+def _extreme_params(draw):
+    # A few fields (0 to 3) anywhere in the float64 range, subnormals and hypothesis's own
+    # float edge cases included; the others moderate, so that many examples construct.
+    extreme = st.one_of(_log_uniform(-325, 308),
+                        st.floats(min_value=0.0, allow_nan=False, allow_infinity=False))
+    moderate = _log_uniform(-20, 20)
+    names = ("m", "R", "k", "c", "L", "omega", "g", "F", "mu_k", "I")
+    wild = draw(st.sets(st.sampled_from(names), max_size=3))
+    kw = {name: draw(extreme if name in wild else moderate) for name in names}
+    kw["F"] *= draw(st.sampled_from([1.0, -1.0, 0.0]))
+    kw["mu_k"] *= draw(st.sampled_from([1.0, 0.0]))
+    kw["mu_s"] = kw["mu_k"] * draw(st.sampled_from([1.0, 1.5, 10.0]))
+    if draw(st.booleans()):
+        kw["I"] = None
+    return kw
+
+
+# Pure float arithmetic (the cost is hypothesis's own, ~10 ms an example on a loaded
+# machine): 300 derandomized examples reach the float64 edges in every field, and about
+# two thirds of them construct, so both outcomes are exercised.
+@settings(max_examples=300)
+@given(_extreme_params(), st.sampled_from([1.0, 1e3, 1e30, 1e300]))
+def test_extreme_exponents_either_succeed_cleanly_or_raise_value_error(kw, span):
+    try:
+        p = DiskParams(**kw)
+    except ValueError:
+        return
+    assert all(math.isfinite(getattr(p, f)) for f in PARAM_FIELDS)
+    assert 0.0 < p.gamma <= 1.0 and 0.0 < p.one_minus_gamma <= 1.0
+    for name in ("I", "m_eff", "w_n", "w_roll", "alpha", "beta", "l", "period"):
+        assert getattr(p, name) > 0.0, name
+    assert p.period == math.inf if p.omega == 0.0 else math.isfinite(p.period)
+    for name in ("static_limit", "kinetic_force", "a", "d"):
+        value = getattr(p, name)
+        assert math.isfinite(value) and value >= 0.0, name
+    assert all(math.isfinite(v) for v in p.nondimensional().values())
+    assert p.static_limit > 0.0 or p.mu_s == 0.0
+    for regime in Regime:
+        co = linear_coefficients(p, regime)
+        assert all(math.isfinite(v) for v in co) and co.q > 0.0
+    try:
+        n = default_max_segments(p, span)
+    except ValueError as exc:
+        assert "max_segments" in str(exc)
+    else:
+        assert isinstance(n, int) and n >= 10_000
