@@ -411,7 +411,7 @@ class Solution:
         """
         p = self.params
 
-        def f(seg, tt):
+        def f(seg: Segment, tt: np.ndarray) -> np.ndarray:
             if seg.regime is Regime.ROLL:
                 return np.zeros((1, tt.size))
             y = seg.dense(tt)
@@ -438,7 +438,7 @@ class Solution:
         """
         p = self.params
 
-        def f(seg, tt):
+        def f(seg: Segment, tt: np.ndarray) -> np.ndarray:
             if seg.regime is Regime.ROLL:
                 y = seg.dense(tt)
                 return _rolling_force(p, tt, y[0], y[1])[None, :]

@@ -74,7 +74,9 @@ def finite_real(name: str, value: Any) -> float:
     try:
         out = float(value)
     except OverflowError:  # an int (or Fraction) beyond the float64 range
-        raise ValueError(f"{name}={value!r} overflows float64") from None
+        text = repr(value)
+        shown = text if len(text) <= 40 else f"{text[:12]}... ({len(text)} characters)"
+        raise ValueError(f"{name}={shown} overflows float64") from None
     if not math.isfinite(out):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return out
@@ -268,8 +270,8 @@ class DiskParams:
         omega : float
             Forcing frequency [rad/s] (the thesis sweeps it; 0.815 by default).
         mu_s : float
-            Static friction coefficient (0.01 by default; the thesis also uses
-            0.004, 0.006, 0.008 and 0.012).
+            Static friction coefficient (0.01 by default; the thesis's figures
+            also use 0.004, 0.006, 0.008 and 10).
         **overrides
             Any other field, replacing its thesis value.
 
@@ -399,7 +401,7 @@ class DiskParams:
         """Forcing period ``2 pi / omega`` [s] (``inf`` for ``omega = 0``)."""
         return math.inf if self.omega == 0.0 else 2.0 * math.pi / self.omega
 
-    def nondimensional(self) -> dict:
+    def nondimensional(self) -> dict[str, float]:
         """All nondimensional groups of ``docs/model.md`` section 4 as a dict."""
         return {name: getattr(self, name)
                 for name in ("alpha", "beta", "gamma", "a", "d", "l", "f_m", "w_f")}
