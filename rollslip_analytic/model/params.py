@@ -245,7 +245,8 @@ class DiskParams:
             chk("displacement scale mu_s g / omega^2", mu_s * g / om2, ("mu_s", "g", "omega"),
                 nonzero=False)
             chk("period 2 pi / omega", 2.0 * math.pi / om, ("omega",))
-        chk("k m", k * m, ("k", "m"))
+        chk("k m", k * m, ("k", "m"))           # divisor of the group a
+        chk("k I", k * I, ("k", "I"))           # divisor of the group beta
         return {"gamma": gamma, "one_minus_gamma": one_minus_gamma, "m_eff": m_eff}
 
     def _check_groups(self, values: Mapping[str, float]) -> None:

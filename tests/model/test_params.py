@@ -123,6 +123,8 @@ def test_finite_real_accepts_real_numbers_only():
     (dict(omega=5e-324, F=0.0), r"omega\^2 underflows"),
     (dict(L=1e300, R=1e-10), r"l overflows"),
     (dict(m=1e200, R=1e-150, k=1e-100), r"overflows"),
+    (dict(k=1e-200, I=1e-200), r"k=1e-200, I=1e-200: k I underflows"),   # was ZeroDivisionError
+    (dict(k=1e-200, m=1e-200, c=0.0), r"k m underflows"),                  # was ZeroDivisionError
 ])
 def test_derived_scales_checked_up_front(changes, message):
     with pytest.raises(ValueError, match=message):
