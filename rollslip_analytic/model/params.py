@@ -220,8 +220,7 @@ class DiskParams:
         # natural frequencies and damping rates of the two linear regimes (section 5)
         chk("w_n^2 = k / m", k / m, ("k", "m"))
         chk("w_roll^2 = k / m_eff", k / m_eff, ("k", "m", "I", "R"))
-        for mass, who in ((m, ("c", "m")), (m_eff, ("c", "m", "I", "R"))):
-            tag = "m" if mass is m else "m_eff"
+        for tag, mass, who in (("m", m, ("c", "m")), ("m_eff", m_eff, ("c", "m", "I", "R"))):
             rate = chk(f"c / {tag}", c / mass, who, nonzero=c > 0.0)
             chk(f"(c / 2 {tag})^2", (0.5 * rate) * (0.5 * rate), who, nonzero=False)
             chk(f"F / {tag}", F / mass, ("F",) + who[1:], nonzero=F != 0.0)
