@@ -8,7 +8,9 @@ from .exact.closed_form import ClosedForm
 from .model.errors import EventSearchError, SegmentLimitError
 from .exact.solver import solve
 from .check.numeric import solve_ode
-from .studies.analysis import SteadyStateMetrics, SweepResult, steady_state_metrics, sweep
+from .studies.metrics import SteadyStateMetrics, steady_state_metrics
+from .studies.result import SweepResult
+from .studies.sweep import sweep
 from .studies.store import SweepStore
 
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",

@@ -45,7 +45,7 @@ MAX_LINES = 520
 #: cannot go stale.
 PENDING_IMPORTS = {"check/properties.py"}
 PENDING_SIZE = {"bench/core.py", "check/highprec.py", "check/numeric.py", "check/properties.py",
-                "exact/closed_form.py", "studies/analysis.py"}
+                "exact/closed_form.py"}
 
 
 def _modules():

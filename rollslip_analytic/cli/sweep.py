@@ -1,9 +1,11 @@
-"""``rollslip sweep`` and ``rollslip figures``: argparse pieces for the main CLI.
+"""``rollslip sweep`` and ``rollslip figures``.
 
 :func:`add_sweep_parser` and :func:`add_figures_parser` each add one
-subcommand to an ``argparse`` subparsers object and set ``func=`` so that
-``args.func(args)`` runs it and returns an exit code (0 success, 1 some points
-failed, 2 bad arguments or a missing optional dependency, 130 interrupted).
+subcommand to an ``argparse`` subparsers object and set ``func=`` so that the
+dispatcher of :mod:`rollslip_analytic.cli.main` runs it.  Exit codes: 0
+success, 1 some points failed (listed), 2 a fault (one line on stderr), 130
+interrupted (with the count of saved points and the command that resumes).
+The grid defaults are the thesis's (``docs/model.md``, section 8).
 
 Examples
 --------
@@ -11,35 +13,35 @@ Examples
 
     rollslip sweep --n-omega 201 --workers 2 --store thesis.sqlite --csv sweep.csv
     rollslip sweep --store thesis.sqlite --resume          # after an interruption
-    rollslip figures --out figs --store thesis.sqlite
+    rollslip figures --store thesis.sqlite                 # into ./rollslip-figures/
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import os
+import shlex
 import sys
 import time
 
 import numpy as np
 
-from ..studies.analysis import THESIS_MU_S, sweep
 from ..model.params import DiskParams
+from ..studies.pool import process_pool
+from ..studies.result import SweepResult
 from ..studies.store import SweepStore, point_key
+from ..studies.sweep import sweep
+from ..studies.thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
+                              THESIS_PERIODS)
+from .common import (CommandError, check_output_path, finite_float, int_at_least,
+                     non_negative_int, positive_int)
 
 __all__ = ["add_sweep_parser", "add_figures_parser", "cmd_sweep", "cmd_figures", "summary_table",
-           "main"]
+           "resume_command", "DEFAULT_FIGURES_DIR"]
 
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
-    return value
+#: Where ``rollslip figures`` writes without ``--out``: a folder of its own in the
+#: current directory, never the repository's tracked ``docs/figures``.
+DEFAULT_FIGURES_DIR = "rollslip-figures"
 
 
 def _executor_for(workers: int | None):
@@ -48,17 +50,15 @@ def _executor_for(workers: int | None):
         return None
     if workers == 1:
         return "serial"
-    import concurrent.futures as cf
-
-    from ..studies.analysis import _ignore_sigint
-    return cf.ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint)
+    return process_pool(workers)
 
 
 def _add_common(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--workers", type=_positive_int, default=None,
-                    help="worker processes (default: all cores; 1 = in this process)")
+    ap.add_argument("--workers", type=positive_int, default=None,
+                    help="worker processes, >= 1 (default: all cores; 1 = in this process)")
     ap.add_argument("--store", metavar="FILE", default=None,
-                    help="SQLite file recording every finished point (resumable)")
+                    help="SQLite file recording every finished point (resumable; its directory "
+                         "must exist)")
     bar = ap.add_mutually_exclusive_group()
     bar.add_argument("--progress", dest="progress", action="store_true", default=None,
                      help="always show a progress bar (needs tqdm)")
@@ -67,52 +67,90 @@ def _add_common(ap: argparse.ArgumentParser) -> None:
 
 
 def add_sweep_parser(subparsers) -> argparse.ArgumentParser:
-    """Add ``sweep`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``)."""
+    """Add ``sweep`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``).
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The new subcommand's parser (``func=cmd_sweep``).
+    """
+    lo, hi = THESIS_OMEGA_RANGE
     ap = subparsers.add_parser(
         "sweep", help="steady-state metrics over a grid of omega and mu_s",
-        description="Run the thesis's frequency sweep (or any grid): one 1400-period run from "
-                    "rest per (mu_s, omega) point, RMS metrics over the last 400 periods.  "
-                    "Prints a summary table per mu_s.")
+        description=f"Run the thesis's frequency sweep (or any grid): one {THESIS_PERIODS}-period "
+                    f"run from rest per (mu_s, omega) point, RMS metrics over the last "
+                    f"{THESIS_PERIODS - THESIS_DISCARD} periods.  Prints a summary table per mu_s.")
     g = ap.add_argument_group("grid")
-    g.add_argument("--omega-min", type=float, default=0.78, help="lowest omega [rad/s] (0.78)")
-    g.add_argument("--omega-max", type=float, default=0.86, help="highest omega [rad/s] (0.86)")
-    g.add_argument("--n-omega", type=_positive_int, default=201, help="omega points (201)")
-    g.add_argument("--mu-s", type=float, nargs="+", default=list(THESIS_MU_S), metavar="MU",
-                   help="static friction values (default 0.004 0.006 0.008 0.01 10)")
-    g.add_argument("--periods", type=_positive_int, default=1400,
-                   help="run length in forcing periods (1400)")
-    g.add_argument("--discard", type=int, default=1000,
-                   help="leading periods excluded from the averages (1000)")
+    g.add_argument("--omega-min", type=finite_float, default=lo, help=f"lowest omega [rad/s] ({lo})")
+    g.add_argument("--omega-max", type=finite_float, default=hi, help=f"highest omega [rad/s] ({hi})")
+    g.add_argument("--n-omega", type=positive_int, default=THESIS_N_OMEGA,
+                   help=f"omega points, >= 1 ({THESIS_N_OMEGA})")
+    g.add_argument("--mu-s", type=finite_float, nargs="+", default=list(THESIS_MU_S), metavar="MU",
+                   help="static friction values (default " + " ".join(f"{m:g}" for m in THESIS_MU_S)
+                        + ")")
+    g.add_argument("--periods", type=positive_int, default=THESIS_PERIODS,
+                   help=f"run length in forcing periods, >= 1 ({THESIS_PERIODS})")
+    g.add_argument("--discard", type=non_negative_int, default=THESIS_DISCARD,
+                   help=f"leading periods excluded from the averages, < --periods ({THESIS_DISCARD})")
     _add_common(ap)
     ap.add_argument("--resume", action="store_true",
                     help="reuse the points already in --store (without it, a store that already "
                          "holds points of this sweep is refused)")
-    ap.add_argument("--csv", metavar="PATH", default=None, help="write every point as CSV")
+    ap.add_argument("--csv", metavar="PATH", default=None,
+                    help="write every point as CSV (its directory must exist)")
     ap.set_defaults(func=cmd_sweep)
     return ap
 
 
 def add_figures_parser(subparsers) -> argparse.ArgumentParser:
-    """Add ``figures`` to ``subparsers``."""
+    """Add ``figures`` to ``subparsers``.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The new subcommand's parser (``func=cmd_figures``).
+    """
     ap = subparsers.add_parser(
         "figures", help="reproduce the thesis's Figs. 3-1 to 3-6 (PNG + CSV)",
         description="Write fig3_1..fig3_6 as PNG with their data as CSV, and sweep.csv, to DIR. "
                     "Needs matplotlib.")
-    ap.add_argument("--out", metavar="DIR", required=True, help="output directory")
-    ap.add_argument("--n-omega", type=_positive_int, default=201,
-                    help="frequency points on 0.78..0.86 rad/s (201; e.g. 21 for a quick look)")
+    ap.add_argument("--out", metavar="DIR", default=DEFAULT_FIGURES_DIR,
+                    help=f"output directory, created if missing when its parent exists (default "
+                         f"./{DEFAULT_FIGURES_DIR}; existing files of the same names are replaced)")
+    lo, hi = THESIS_OMEGA_RANGE
+    ap.add_argument("--n-omega", type=int_at_least(2), default=THESIS_N_OMEGA,
+                    help=f"frequency points on {lo}..{hi} rad/s, >= 2 ({THESIS_N_OMEGA}; e.g. 21 "
+                         "for a quick look)")
     _add_common(ap)
     ap.set_defaults(func=cmd_figures)
     return ap
 
 
-def _fmt(v: float, spec: str = ".4g") -> str:
+def _fmt(v: float | None, spec: str = ".4g") -> str:
     return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, spec)
 
 
-def summary_table(result) -> str:
-    """A text table: per ``mu_s`` the peak RMS displacement and its omega, the slipping
-    band, the largest RMS slip velocity and power, and failed points."""
+def summary_table(result: SweepResult) -> str:
+    """A text table of a sweep, one row per ``mu_s``.
+
+    Parameters
+    ----------
+    result : SweepResult
+
+    Returns
+    -------
+    str
+        Per ``mu_s``: the peak RMS displacement and its omega, the slipping
+        band, the largest RMS slip velocity and power, and the failed points.
+    """
     head = (f"{'mu_s':>8} {'peak rms(x-L)':>14} {'at omega':>9} {'slip band omega':>19} "
             f"{'#slip':>6} {'max rms vc':>11} {'max rms P vc':>13} {'errors':>6}")
     lines = [head, "-" * len(head)]
@@ -126,49 +164,106 @@ def summary_table(result) -> str:
     return "\n".join(lines)
 
 
-def _err(cmd: str, msg: str) -> int:
-    print(f"rollslip {cmd}: error: {msg}", file=sys.stderr)
-    return 2
+def resume_command(args: argparse.Namespace) -> str:
+    """The exact ``rollslip sweep`` command line that resumes the sweep of ``args``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Of ``rollslip sweep`` with ``--store``.
+
+    Returns
+    -------
+    str
+        Shell-quoted; floats are written with ``repr`` so that the resumed
+        grid is bit for bit the interrupted one.
+    """
+    words = ["rollslip", "sweep", "--omega-min", repr(args.omega_min),
+             "--omega-max", repr(args.omega_max), "--n-omega", str(args.n_omega),
+             "--mu-s", *map(repr, args.mu_s), "--periods", str(args.periods),
+             "--discard", str(args.discard), "--store", args.store, "--resume"]
+    if args.workers is not None:
+        words += ["--workers", str(args.workers)]
+    if args.csv:
+        words += ["--csv", args.csv]
+    if args.progress is not None:
+        words.append("--progress" if args.progress else "--no-progress")
+    return shlex.join(words)
 
 
-def cmd_sweep(args) -> int:
-    """Run ``rollslip sweep``; returns the exit code."""
-    if not (math.isfinite(args.omega_min) and math.isfinite(args.omega_max)) \
-            or args.omega_min < 0 or args.omega_max < args.omega_min:
-        return _err("sweep", f"need 0 <= --omega-min <= --omega-max, got {args.omega_min} "
-                             f"and {args.omega_max}")
-    if not 0 <= args.discard < args.periods:
-        return _err("sweep", f"need 0 <= --discard < --periods, got {args.discard} and {args.periods}")
+def _check_grid(args: argparse.Namespace) -> None:
+    if args.omega_min < 0 or args.omega_max < args.omega_min:
+        raise CommandError(f"need 0 <= --omega-min <= --omega-max, got {args.omega_min} "
+                           f"and {args.omega_max}")
+    if not args.discard < args.periods:
+        raise CommandError(f"need 0 <= --discard < --periods, got {args.discard} and "
+                           f"{args.periods}")
     if args.resume and not args.store:
-        return _err("sweep", "--resume needs --store FILE")
+        raise CommandError("--resume needs --store FILE")
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """Run ``rollslip sweep``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From the parser of :func:`add_sweep_parser`.
+
+    Returns
+    -------
+    int
+        0, or 1 when some points failed, or 130 after Ctrl-C (the message gives
+        the points saved and :func:`resume_command`).  Faults (bad grid,
+        unwritable ``--csv``, an unusable ``--store``) are raised before any
+        point is computed, for the common handler.
+    """
+    _check_grid(args)
+    check_output_path("--csv", args.csv)
+    check_output_path("--store", args.store)
     base = DiskParams.thesis()
     omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
-    store = None
-    if args.store:
-        store = SweepStore(args.store)
-        if not args.resume:
-            keys = [point_key({**base.to_dict(), "omega": float(w), "mu_s": float(mu)},
-                              args.periods, args.discard) for mu in args.mu_s for w in omegas]
+    keys = [point_key({**base.to_dict(), "omega": float(w), "mu_s": float(mu)},
+                      args.periods, args.discard) for mu in args.mu_s for w in omegas]
+    store = SweepStore(args.store) if args.store else None
+    executor = None
+    try:
+        if store is not None and not args.resume:
             found = len(store.get(keys))
             if found:
-                store.close()
-                return _err("sweep", f"{args.store} already holds {found} points of this sweep; "
-                                     "pass --resume to continue it, or use another file")
-    executor = _executor_for(args.workers)
-    t0 = time.perf_counter()
-    try:
-        result = sweep(base, omegas, args.mu_s, periods=args.periods, discard=args.discard,
-                       executor=executor, store=store, progress=args.progress)
-    except KeyboardInterrupt:
-        print("\nrollslip sweep: interrupted" + (f"; finished points are in {args.store}, "
-              "rerun with --resume" if args.store else ""), file=sys.stderr)
-        return 130
+                raise CommandError(f"{args.store} already holds {found} points of this sweep; "
+                                   "pass --resume to continue it, or use another file")
+        executor = _executor_for(args.workers)
+        t0 = time.perf_counter()
+        try:
+            result = sweep(base, omegas, args.mu_s, periods=args.periods, discard=args.discard,
+                           executor=executor, store=store, progress=args.progress)
+        except KeyboardInterrupt:
+            print(f"\nrollslip sweep: interrupted; {_saved_message(args, store, keys)}",
+                  file=sys.stderr)
+            return 130
     finally:
         if store is not None:
             store.close()
         if executor not in (None, "serial"):
             executor.shutdown(wait=True, cancel_futures=True)
     wall = time.perf_counter() - t0
+    _report(args, result, wall)
+    if args.csv:
+        print(f"\nwrote {result.to_csv(args.csv)}")
+    return 1 if result.errors else 0
+
+
+def _saved_message(args: argparse.Namespace, store: SweepStore | None, keys: list) -> str:
+    if store is None:
+        return "nothing was saved (no --store was given); rerun with --store FILE to make the " \
+               "sweep resumable"
+    saved = len(store.get(keys))
+    return (f"{saved} of {len(set(keys))} points are saved in {args.store}; resume with: "
+            f"{resume_command(args)}")
+
+
+def _report(args: argparse.Namespace, result: SweepResult, wall: float) -> None:
     st = result.stats
     print(f"sweep: {len(args.mu_s)} mu_s x {args.n_omega} omegas "
           f"({args.omega_min:g}..{args.omega_max:g} rad/s), {args.periods} periods, "
@@ -183,44 +278,39 @@ def cmd_sweep(args) -> int:
             print(f"failed: mu_s={result.mu_s_values[i]:g} omega={result.omegas[j]:.6g}: {text}")
         if len(result.errors) > 10:
             print(f"... and {len(result.errors) - 10} more")
-    if args.csv:
-        print(f"\nwrote {result.to_csv(args.csv)}")
-    return 1 if result.errors else 0
 
 
-def cmd_figures(args) -> int:
-    """Run ``rollslip figures``; returns the exit code."""
-    try:
-        from ..studies.figures import _require_matplotlib, make_figures
-        _require_matplotlib()
-    except ImportError as exc:
-        return _err("figures", str(exc))
+def cmd_figures(args: argparse.Namespace) -> int:
+    """Run ``rollslip figures``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From the parser of :func:`add_figures_parser`.
+
+    Returns
+    -------
+    int
+        0.  A missing matplotlib, a missing parent of ``--out`` or an unusable
+        ``--store`` is raised before any computation, for the common handler.
+    """
+    from ..studies.figures import make_figures, require_matplotlib
+
+    require_matplotlib()
+    check_output_path("--out", args.out.rstrip("/\\") or args.out, dir_ok=True)
+    check_output_path("--store", args.store)
+    store = SweepStore(args.store) if args.store else None
     executor = _executor_for(args.workers)
     t0 = time.perf_counter()
     try:
-        paths = make_figures(args.out, n_omega=args.n_omega, executor=executor,
-                             store=args.store, progress=args.progress)
-    except KeyboardInterrupt:
-        print("\nrollslip figures: interrupted", file=sys.stderr)
-        return 130
+        paths = make_figures(args.out, n_omega=args.n_omega, executor=executor, store=store,
+                             progress=args.progress)
     finally:
+        if store is not None:
+            store.close()
         if executor not in (None, "serial"):
             executor.shutdown(wait=True, cancel_futures=True)
     for path in paths:
         print(path)
     print(f"{len(paths)} files in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return 0
-
-
-def main(argv=None) -> int:
-    """Stand-alone entry point: ``python -m rollslip_analytic.cli_sweep sweep ...``."""
-    ap = argparse.ArgumentParser(prog="rollslip")
-    sub = ap.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    add_sweep_parser(sub)
-    add_figures_parser(sub)
-    args = ap.parse_args(argv)
-    return args.func(args)
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -34,12 +34,15 @@ import os
 
 import numpy as np
 
-from .analysis import THESIS_MU_S, SweepResult, sweep
+from .result import SweepResult
+from .sweep import sweep
+from .thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
+                     THESIS_PERIODS)
 from ..model.params import DiskParams
 from ..solution import Solution
 
 __all__ = ["make_figures", "time_series_data", "plot_time_series", "plot_response",
-           "slip_cap", "TIME_SERIES_CASES"]
+           "slip_cap", "TIME_SERIES_CASES", "require_matplotlib"]
 
 #: (name, omega, mu_s, title) of the two time-series figures.
 TIME_SERIES_CASES = (
@@ -54,14 +57,27 @@ _METRIC_LABELS = {
 }
 
 
-def _require_matplotlib():
+def require_matplotlib() -> tuple:
+    """matplotlib's ``Figure`` and ``FigureCanvasAgg`` classes.
+
+    Returns
+    -------
+    tuple
+        ``(Figure, FigureCanvasAgg)``.
+
+    Raises
+    ------
+    ImportError
+        When matplotlib (the ``figures`` extra) is not installed, with the
+        command that installs it.
+    """
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
-    except ImportError as exc:  # pragma: no cover - exercised only without matplotlib
+    except ImportError as exc:
         raise ImportError(
-            "rollslip_analytic.figures needs matplotlib, an optional dependency: "
-            "pip install matplotlib  (or pip install 'rollslip_analytic[figures]')") from exc
+            "the figures need matplotlib, an optional dependency: "
+            "pip install 'rollslip_analytic[figures]' (or pip install matplotlib)") from exc
     return Figure, FigureCanvasAgg
 
 
@@ -142,7 +158,7 @@ def _write_columns(path: str, columns: dict) -> str:
 def plot_time_series(data: dict, png_path: str, title: str = "", params: DiskParams | None = None):
     """Three stacked panels, ``theta``, ``vc`` and ``x`` against ``t``, of
     :func:`time_series_data` output, saved as PNG (slips shaded).  Returns the path."""
-    Figure, Canvas = _require_matplotlib()
+    Figure, Canvas = require_matplotlib()
     fig = Figure(figsize=(9, 8), dpi=110)
     Canvas(fig)
     axes = fig.subplots(3, 1, sharex=True)
@@ -182,7 +198,7 @@ def plot_response(result: SweepResult, metric: str, png_path: str, title: str = 
     caps : bool
         Also draw :func:`slip_cap` for every finite-slip ``mu_s`` (dotted).
     """
-    Figure, Canvas = _require_matplotlib()
+    Figure, Canvas = require_matplotlib()
     fig = Figure(figsize=(8, 5.5), dpi=110)
     Canvas(fig)
     ax = fig.subplots()
@@ -224,21 +240,35 @@ def _response_columns(result: SweepResult, metric: str, mask=None) -> dict:
     return cols
 
 
-def make_figures(out_dir, n_omega: int = 201, executor=None, store=None, progress=None, *,
-                 omega_range=(0.78, 0.86), mu_s_values=THESIS_MU_S, periods: int = 1400,
-                 discard: int = 1000, base_params: DiskParams | None = None) -> list:
+def _make_out_dir(out_dir: str) -> None:
+    """Create ``out_dir`` itself if missing, never its parents."""
+    if os.path.isdir(out_dir):
+        return
+    if os.path.exists(out_dir):
+        raise NotADirectoryError(f"{out_dir} exists and is not a directory")
+    parent = os.path.dirname(os.path.abspath(out_dir))
+    if not os.path.isdir(parent):
+        raise FileNotFoundError(f"the parent directory {parent} of {out_dir} does not exist")
+    os.mkdir(out_dir)
+
+
+def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=None,
+                 progress: bool | None = None, *, omega_range=THESIS_OMEGA_RANGE,
+                 mu_s_values=THESIS_MU_S, periods: int = THESIS_PERIODS,
+                 discard: int = THESIS_DISCARD, base_params: DiskParams | None = None) -> list:
     """Reproduce the thesis's Figs. 3-1 to 3-6 in ``out_dir``.
 
     Parameters
     ----------
     out_dir : str or os.PathLike
-        Created if missing; the files of the module docstring's table are
-        (over)written there.
+        Created if missing (its parent must exist: nothing above it is
+        created); the files of the module docstring's table are (over)written
+        there.
     n_omega : int
         Points of the frequency grid, uniform on ``omega_range`` (the thesis
         resolution is the default 201; use e.g. 21 for a quick look).
     executor, store, progress
-        Passed to :func:`rollslip_analytic.analysis.sweep`.
+        Passed to :func:`rollslip_analytic.studies.sweep.sweep`.
     omega_range, mu_s_values, periods, discard, base_params
         The sweep (defaults: the thesis's, ``DiskParams.thesis()``).
 
@@ -252,14 +282,18 @@ def make_figures(out_dir, n_omega: int = 201, executor=None, store=None, progres
     ------
     ImportError
         When matplotlib is not installed (before any computation).
+    FileNotFoundError
+        When the parent of ``out_dir`` does not exist (before any computation).
+    NotADirectoryError
+        When ``out_dir`` exists and is not a directory.
     """
-    _require_matplotlib()
+    require_matplotlib()
     from ..exact.solver import solve
 
     if int(n_omega) < 2:
         raise ValueError(f"n_omega must be >= 2, got {n_omega!r}")
     out_dir = os.fspath(out_dir)
-    os.makedirs(out_dir, exist_ok=True)
+    _make_out_dir(out_dir)
     base = DiskParams.thesis() if base_params is None else base_params
     paths = []
 

@@ -1,9 +1,9 @@
 """Resumable storage of sweep points in an embedded SQLite file.
 
 A :class:`SweepStore` holds one row per computed point of a frequency sweep
-(:func:`rollslip_analytic.analysis.sweep`).  A point is identified by
+(:func:`rollslip_analytic.studies.sweep.sweep`).  A point is identified by
 :func:`point_key`, a SHA-256 hash of the *full* parameter set of that point
-(all eleven :class:`~rollslip_analytic.params.DiskParams` fields, with the
+(all eleven :class:`~rollslip_analytic.model.params.DiskParams` fields, with the
 point's ``omega`` and ``mu_s``), the run length ``periods``, the discarded
 transient ``discard`` and :data:`METRICS_VERSION`.  Two sweeps that share
 points therefore share rows, whatever grids they were started with, and a
@@ -20,7 +20,7 @@ Design
   crash or power loss can drop the last few commits (never corrupt the file).
   Readers (e.g. a progress monitor in another process) never block the writer.
 * **Only the parent process writes.**  Sweep workers return plain data; the
-  process that runs :func:`~rollslip_analytic.analysis.sweep` is the only one
+  process that runs :func:`~rollslip_analytic.studies.sweep.sweep` is the only one
   that opens the store.  Several such processes may share a file (SQLite locks
   it; ``timeout`` is the busy wait), but nothing else coordinates them.
 * **Exact floats.**  Metrics are stored as SQLite ``REAL`` (IEEE double, bit
@@ -35,6 +35,7 @@ Design
 from __future__ import annotations
 
 import csv
+import dataclasses
 import datetime as _dt
 import hashlib
 import json
@@ -44,15 +45,15 @@ import sqlite3
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Mapping
 
-__all__ = ["METRIC_NAMES", "PARAM_NAMES", "METRICS_VERSION", "SweepStore", "PointRecord",
-           "point_key", "write_points_csv", "read_points_csv"]
+from ..model.params import DiskParams
+from .metrics import METRIC_NAMES
 
-#: The steady-state metrics stored per point, in column order.
-METRIC_NAMES = ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power",
-                "slip_fraction", "slips_per_period", "theta_drift")
+__all__ = ["METRIC_NAMES", "PARAM_NAMES", "METRICS_VERSION", "SweepStore", "StoreError",
+           "PointRecord", "point_key", "write_points_csv", "read_points_csv"]
 
-#: The :class:`~rollslip_analytic.params.DiskParams` fields, in column order.
-PARAM_NAMES = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
+#: The :class:`~rollslip_analytic.model.params.DiskParams` fields, in column order
+#: (read from the dataclass itself, never listed twice).
+PARAM_NAMES = tuple(f.name for f in dataclasses.fields(DiskParams) if f.init)
 
 #: Part of every point key: bump it when the definition or the numerical method of
 #: the metrics changes, so that old rows are not silently reused.
@@ -148,31 +149,97 @@ def _none_to_nan(value) -> float:
     return math.nan if value is None else float(value)
 
 
+class StoreError(ValueError):
+    """A file that cannot be used as a :class:`SweepStore`: not an SQLite
+    database, an SQLite database of another schema, or a store of an
+    unsupported schema version.  The message names the file and the fault."""
+
+
+#: The columns of the ``points`` table, in order.
+_POINT_COLUMNS = ("key", "params", "omega", "mu_s", "periods", "discard", "status",
+                  *METRIC_NAMES, "error", "traceback", "elapsed", "created")
+
+
 class SweepStore:
     """An SQLite file of finished sweep points (see the module docstring).
 
     Parameters
     ----------
     path : str or os.PathLike
-        The database file; created (with its directory) if missing.
+        The database file; created if missing (its directory must exist).  An
+        existing file must be an empty SQLite database or a sweep store; any
+        other file is refused before anything is written to it.
     timeout : float
         Seconds to wait for a lock held by another connection.
 
+    Raises
+    ------
+    FileNotFoundError
+        When the directory of ``path`` does not exist.
+    StoreError
+        When ``path`` is a directory, not an SQLite database, an SQLite
+        database with other tables, or a store of another schema version.
+
+    Notes
+    -----
     The store is a context manager; :meth:`close` it when done.  It is not
     meant to be shared between threads or pickled to worker processes.
     """
 
     def __init__(self, path, *, timeout: float = 30.0) -> None:
         self.path = os.fspath(path)
+        self._conn = None
         directory = os.path.dirname(os.path.abspath(self.path))
-        os.makedirs(directory, exist_ok=True)
-        # isolation_level=None: autocommit; every write below is its own explicit transaction.
-        self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
-        self._conn.execute("PRAGMA journal_mode=WAL")
-        self._conn.execute("PRAGMA synchronous=NORMAL")
-        self._create()
+        if not os.path.isdir(directory):
+            raise FileNotFoundError(f"{self.path}: the directory {directory} does not exist")
+        if os.path.isdir(self.path):
+            raise StoreError(f"{self.path}: is a directory, not a sweep store file")
+        try:
+            # isolation_level=None: autocommit; every write below is its own explicit transaction.
+            conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise StoreError(f"{self.path}: cannot be opened as an SQLite database ({exc})") from None
+        try:
+            self._conn = conn
+            self._open()
+        except BaseException:
+            conn.close()
+            self._conn = None
+            raise
 
     # ------------------------------------------------------------------ schema
+    def _open(self) -> None:
+        """Check the file is empty or a store (reading only), then set it up."""
+        try:
+            tables = self._tables()
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"{self.path}: not an SQLite database ({exc})") from None
+        self._check_tables(tables)
+        try:
+            self._conn.execute("PRAGMA journal_mode=WAL")
+            self._conn.execute("PRAGMA synchronous=NORMAL")
+            self._create()
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"{self.path}: cannot be set up as a sweep store ({exc})") from None
+
+    def _tables(self) -> set:
+        rows = self._conn.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'")
+        return {name for (name,) in rows}
+
+    def _check_tables(self, tables: set) -> None:
+        """Refuse an SQLite file that holds anything but (possibly) this schema."""
+        if not tables:
+            return
+        if tables != {"meta", "points"}:
+            raise StoreError(f"{self.path}: an SQLite database but not a sweep store "
+                             f"(its tables are {', '.join(sorted(tables))}; a store has meta "
+                             f"and points)")
+        columns = tuple(row[1] for row in self._conn.execute("PRAGMA table_info(points)"))
+        if columns != _POINT_COLUMNS:
+            raise StoreError(f"{self.path}: its points table is not a sweep store's (columns "
+                             f"{', '.join(columns)})")
+
     def _create(self) -> None:
         metric_cols = ",\n".join(f"    {name} REAL" for name in METRIC_NAMES)
         with self._transaction() as cur:
@@ -195,9 +262,9 @@ class SweepStore:
             cur.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
                         (str(_SCHEMA_VERSION),))
             row = cur.execute("SELECT value FROM meta WHERE name = 'schema_version'").fetchone()
-        if int(row[0]) != _SCHEMA_VERSION:
-            raise RuntimeError(f"{self.path}: store schema version {row[0]} is not supported "
-                               f"(this code writes version {_SCHEMA_VERSION})")
+        if row[0] != str(_SCHEMA_VERSION):
+            raise StoreError(f"{self.path}: store schema version {row[0]} is not supported "
+                             f"(this code reads and writes version {_SCHEMA_VERSION})")
 
     class _Tx:
         def __init__(self, conn):
@@ -340,11 +407,21 @@ def write_points_csv(path, rows: Iterable[Mapping]) -> str:
     Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
     (``ok``/``error``), the metrics of :data:`METRIC_NAMES` and ``error``.
     Floats are written with ``repr`` precision (exact round trip); a missing or
-    NaN metric is an empty field.  Returns the path.
+    NaN metric is an empty field.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (its directory must exist; nothing is created above it).
+    rows : iterable of mapping
+        One mapping per point with the keys above (missing ones are empty).
+
+    Returns
+    -------
+    str
+        The path.
     """
     path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
     with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow(_CSV_COLUMNS)

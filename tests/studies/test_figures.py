@@ -1,11 +1,11 @@
-"""Figures 3-1 to 3-6 (skipped without matplotlib) and the sweep/figures command line.
+"""Figures 3-1 to 3-6 (skipped without matplotlib) and their data.  The ``figures``
+command line is tested in tests/cli.
 
 Runtime: about 10 s on 2 cores.
 """
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import os
@@ -14,18 +14,9 @@ import numpy as np
 import pytest
 
 from rollslip_analytic import DiskParams, solve
-from rollslip_analytic.cli.sweep import add_figures_parser, add_sweep_parser
 from rollslip_analytic.studies.figures import slip_cap, time_series_data
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def _parser():
-    ap = argparse.ArgumentParser(prog="rollslip")
-    sub = ap.add_subparsers(dest="command")
-    add_sweep_parser(sub)
-    add_figures_parser(sub)
-    return ap
 
 
 def test_slip_cap_formula():
@@ -75,43 +66,17 @@ def test_make_figures_quick_grid(tmp_path):
     assert head == ["t", "x", "x_dot", "theta", "theta_dot", "vc", "P", "power", "slip_sign"]
 
 
-def test_figures_command(tmp_path, capsys):
-    pytest.importorskip("matplotlib")
-    args = _parser().parse_args(["figures", "--out", str(tmp_path / "f"), "--n-omega", "3",
-                                 "--workers", "1", "--store", str(tmp_path / "f.sqlite")])
-    assert args.func(args) == 0
-    out = capsys.readouterr().out.split()
-    assert len(out) == 13 and all(os.path.exists(p) for p in out)
+def test_make_figures_creates_only_the_folder_itself(tmp_path):
+    from rollslip_analytic.studies.figures import _make_out_dir, make_figures
 
-
-def test_sweep_command(tmp_path, capsys):
-    ap = _parser()
-    csv_path = tmp_path / "s.csv"
-    args = ap.parse_args(["sweep", "--omega-min", "0.81", "--omega-max", "0.83", "--n-omega", "3",
-                          "--mu-s", "0.004", "10", "--periods", "60", "--discard", "20",
-                          "--workers", "1", "--csv", str(csv_path)])
-    assert args.func(args) == 0
-    out = capsys.readouterr().out
-    assert "6 points: 6 computed" in out and "peak rms(x-L)" in out and "0.004" in out
-    assert csv_path.exists()
-    # a failing mu_s gives exit code 1 and lists the failure
-    args = ap.parse_args(["sweep", "--n-omega", "2", "--mu-s", "0.001", "--periods", "20",
-                          "--discard", "10", "--workers", "1"])
-    assert args.func(args) == 1
-    assert "mu_s must be >= mu_k" in capsys.readouterr().out
-
-
-@pytest.mark.parametrize("argv,message", [
-    (["sweep", "--resume"], "--resume needs --store"),
-    (["sweep", "--periods", "10", "--discard", "10"], "--discard < --periods"),
-    (["sweep", "--omega-min", "0.9", "--omega-max", "0.8"], "--omega-min <= --omega-max"),
-])
-def test_sweep_command_argument_errors(argv, message, capsys):
-    args = _parser().parse_args(argv)
-    assert args.func(args) == 2
-    assert message in capsys.readouterr().err
-
-
-def test_workers_must_be_positive():
-    with pytest.raises(SystemExit):
-        _parser().parse_args(["sweep", "--workers", "0"])
+    with pytest.raises((FileNotFoundError, ImportError)):
+        make_figures(tmp_path / "no" / "such", n_omega=3, executor="serial")
+    assert not (tmp_path / "no").exists()
+    _make_out_dir(str(tmp_path / "new"))
+    assert (tmp_path / "new").is_dir()
+    _make_out_dir(str(tmp_path / "new"))                    # existing: fine
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(NotADirectoryError):
+        _make_out_dir(str(tmp_path / "file"))
+    with pytest.raises(FileNotFoundError, match="parent directory"):
+        _make_out_dir(str(tmp_path / "no" / "such"))

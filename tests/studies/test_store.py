@@ -9,6 +9,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import math
 import os
+import shlex
 import signal
 import sqlite3
 import subprocess
@@ -21,9 +22,11 @@ import pytest
 
 import rollslip_analytic
 from rollslip_analytic import DiskParams
-from rollslip_analytic.studies.analysis import METRIC_NAMES, SweepResult, sweep, sweep_point
-from rollslip_analytic.studies.store import (PARAM_NAMES, SweepStore, point_key, read_points_csv,
-                                     write_points_csv)
+from rollslip_analytic.studies.metrics import METRIC_NAMES
+from rollslip_analytic.studies.result import SweepResult
+from rollslip_analytic.studies.sweep import sweep, sweep_point
+from rollslip_analytic.studies.store import (PARAM_NAMES, StoreError, SweepStore, point_key,
+                                             read_points_csv, write_points_csv)
 
 BASE = DiskParams.thesis()
 _PKG_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(rollslip_analytic.__file__)))
@@ -217,7 +220,7 @@ _KILL_SCRIPT = textwrap.dedent("""
     import sys
     import numpy as np
     from rollslip_analytic import DiskParams
-    from rollslip_analytic.studies.analysis import sweep
+    from rollslip_analytic.studies.sweep import sweep
     sweep(DiskParams.thesis(), np.linspace(0.805, 0.83, 24), [0.001, 0.004, 0.006],
           periods=600, discard=300, executor="serial", store=sys.argv[1], progress=False)
     print("finished")
@@ -256,7 +259,7 @@ def test_sigkilled_sweep_resumes_to_identical_results(tmp_path):
 
 def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     store = str(tmp_path / "cli.sqlite")
-    args = [sys.executable, "-m", "rollslip_analytic.cli.sweep", "sweep", "--omega-min", "0.805",
+    args = [sys.executable, "-m", "rollslip_analytic", "sweep", "--omega-min", "0.805",
             "--omega-max", "0.83", "--n-omega", "24", "--mu-s", "0.004", "0.006",
             "--periods", "600", "--discard", "300", "--workers", "2", "--store", store,
             "--no-progress"]
@@ -271,14 +274,20 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
             proc.kill()
             proc.wait()
     assert proc.returncode == 130, err
-    assert "interrupted" in err and "--resume" in err
+    assert "Traceback" not in err
     done = _count_rows(store)
     assert 5 <= done < 48
+    # the message counts the saved points and gives the exact command that resumes
+    assert f"interrupted; {done} of 48 points are saved in {store}; resume with: " in err, err
+    resume = shlex.split(err.split("resume with: ", 1)[1].strip())
+    assert resume[:2] == ["rollslip", "sweep"] and "--resume" in resume
+    assert resume[resume.index("--store") + 1] == store
     # without --resume an existing store is refused
     refused = subprocess.run(args, env=_env(), capture_output=True, text=True)
     assert refused.returncode == 2 and "--resume" in refused.stderr
     csv_path = tmp_path / "resumed.csv"
-    ok = subprocess.run(args + ["--resume", "--csv", str(csv_path)], env=_env(),
+    resume[resume.index("--csv") + 1] = str(csv_path)
+    ok = subprocess.run([sys.executable, "-m", "rollslip_analytic", *resume[1:]], env=_env(),
                         capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0, ok.stderr
     assert f"{done} from the store" in ok.stdout
@@ -301,3 +310,59 @@ def test_store_given_as_path_or_object(tmp_path):
     c = sweep(BASE, omegas, mus, periods=60, discard=10, executor="serial",
               store=tmp_path / "a.sqlite")
     assert c.stats["n_computed"] == 2
+
+
+# ====================================================================== files that are not stores
+def test_store_refuses_files_that_are_not_stores(tmp_path):
+    text = tmp_path / "notes.txt"
+    text.write_text("not a database\n" * 50)
+    with pytest.raises(StoreError, match=r"notes\.txt: not an SQLite database"):
+        SweepStore(text)
+    assert text.read_text().startswith("not a database")            # untouched
+
+    other = tmp_path / "other.sqlite"
+    with sqlite3.connect(other) as conn:
+        conn.execute("CREATE TABLE users (name TEXT)")
+    with pytest.raises(StoreError, match=r"other\.sqlite: an SQLite database but not a sweep "
+                                         r"store \(its tables are users"):
+        SweepStore(other)
+    with sqlite3.connect(other) as conn:
+        assert conn.execute("PRAGMA journal_mode").fetchone()[0] != "wal"   # not switched
+
+    lookalike = tmp_path / "lookalike.sqlite"
+    with sqlite3.connect(lookalike) as conn:
+        conn.execute("CREATE TABLE meta (name TEXT, value TEXT)")
+        conn.execute("CREATE TABLE points (a INTEGER)")
+    with pytest.raises(StoreError, match="points table is not a sweep store's"):
+        SweepStore(lookalike)
+
+    future = tmp_path / "future.sqlite"
+    SweepStore(future).close()
+    with sqlite3.connect(future) as conn:
+        conn.execute("UPDATE meta SET value = '99' WHERE name = 'schema_version'")
+    with pytest.raises(StoreError, match="schema version 99 is not supported"):
+        SweepStore(future)
+
+    with pytest.raises(StoreError, match="is a directory"):
+        SweepStore(tmp_path)
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        SweepStore(tmp_path / "no" / "such.sqlite")
+    assert not (tmp_path / "no").exists()
+    assert issubclass(StoreError, ValueError)
+
+
+def test_store_accepts_an_empty_file(tmp_path):
+    empty = tmp_path / "empty.sqlite"
+    empty.write_bytes(b"")                     # zero bytes: an empty SQLite database
+    with SweepStore(empty) as st:
+        assert len(st) == 0 and st.counts() == {"ok": 0, "error": 0}
+        assert "0 points" in repr(st)
+    assert "closed" in repr(st)
+    with pytest.raises(RuntimeError, match="closed"):
+        len(st)
+
+
+def test_csv_writer_does_not_create_directories(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        write_points_csv(tmp_path / "no" / "p.csv", [])
+    assert not (tmp_path / "no").exists()

@@ -1,0 +1,298 @@
+"""What every ``rollslip`` subcommand shares: option types, output-path checks and
+the fault handler.
+
+Faults
+------
+:func:`run_command` runs a subcommand's ``func(args)`` and turns every fault
+into ONE line on stderr, ``rollslip <command>: error: <message>``, and exit
+code 2 (``--debug`` prints the traceback first).  Ctrl-C prints
+``rollslip <command>: interrupted`` and exits 130.  Argument errors are
+answered by ``argparse`` itself (the subcommand's usage and exit code 2), and
+an output path whose directory does not exist is refused *before* any work
+(:func:`check_output_path`): nothing is created silently.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import sqlite3
+import sys
+import traceback
+from typing import Callable
+
+from ..model.errors import SolverError
+from ..model.params import DiskParams
+
+__all__ = ["CommandError", "KNOWN_ERRORS", "run_command", "error_line", "positive_int",
+           "non_negative_int", "int_at_least", "finite_float", "positive_float",
+           "check_output_path", "param_fields", "add_param_options", "params_from_args"]
+
+
+class CommandError(Exception):
+    """A fault a subcommand reports itself, already worded for the user."""
+
+
+#: Faults reported by their message alone.  Anything else is a bug: still one
+#: line, with the exception type and a hint at ``--debug``.
+KNOWN_ERRORS: tuple[type[BaseException], ...] = (
+    CommandError, ValueError, OSError, SolverError, ImportError, sqlite3.Error)
+
+
+def error_line(exc: BaseException) -> str:
+    """The one-line message of ``exc`` (newlines folded, no traceback).
+
+    Parameters
+    ----------
+    exc : BaseException
+
+    Returns
+    -------
+    str
+    """
+    if isinstance(exc, OSError) and exc.strerror and exc.filename is not None:
+        text = f"{exc.filename}: {exc.strerror}"
+    else:
+        text = str(exc) or type(exc).__name__
+    if isinstance(exc, SolverError):
+        text = f"{type(exc).__name__}: {text}"
+    elif isinstance(exc, sqlite3.Error):
+        text = f"sweep store: {text}"
+    elif not isinstance(exc, KNOWN_ERRORS):
+        text = f"unexpected {type(exc).__name__}: {text} (rerun with --debug for a traceback)"
+    return " ".join(text.split())
+
+
+def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argparse.Namespace,
+                debug: bool = False) -> int:
+    """Run one subcommand under the common fault handling.
+
+    Parameters
+    ----------
+    name : str
+        The subcommand, for the message prefix ``rollslip <name>:``.
+    func : callable
+        ``func(args) -> int``, the subcommand.
+    args : argparse.Namespace
+    debug : bool
+        Print the traceback of a fault before its one-line message.
+
+    Returns
+    -------
+    int
+        ``func``'s exit code; 2 after any fault, 130 after Ctrl-C.
+    """
+    try:
+        code = func(args)
+    except KeyboardInterrupt:
+        if debug:
+            traceback.print_exc()
+        print(f"\nrollslip {name}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # The reader of stdout went away (``rollslip ... | head``): stop quietly, and keep
+        # the interpreter from complaining again when it flushes stdout at exit.
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 2
+    except Exception as exc:  # noqa: BLE001 - every fault becomes one line, by design
+        if debug:
+            traceback.print_exc()
+        print(f"rollslip {name}: error: {error_line(exc)}", file=sys.stderr)
+        return 2
+    return 0 if code is None else int(code)
+
+
+# ---------------------------------------------------------------------- option types
+def _number(text: str, kind: type) -> float | int:
+    try:
+        value = kind(text)
+    except ValueError:
+        what = "an integer" if kind is int else "a number"
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if kind is float and not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def int_at_least(lowest: int) -> Callable[[str], int]:
+    """An ``argparse`` type: an integer ``>= lowest``.
+
+    Parameters
+    ----------
+    lowest : int
+
+    Returns
+    -------
+    callable
+        ``type=`` for ``add_argument``; raises ``ArgumentTypeError`` otherwise.
+    """
+    def parse(text: str) -> int:
+        value = _number(text, int)
+        if value < lowest:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {lowest}, got {value}")
+        return value
+    parse.__name__ = f"int_at_least_{lowest}"
+    return parse
+
+
+#: ``argparse`` type: an integer ``>= 1`` (counts: points, periods, workers).
+positive_int = int_at_least(1)
+
+#: ``argparse`` type: an integer ``>= 0``.
+non_negative_int = int_at_least(0)
+
+
+def finite_float(text: str) -> float:
+    """An ``argparse`` type: a finite float.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For text that is not a number, or ``nan``/``inf``.
+    """
+    return _number(text, float)
+
+
+def positive_float(text: str) -> float:
+    """An ``argparse`` type: a finite float ``> 0``.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For anything else.
+    """
+    value = _number(text, float)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return value
+
+
+# ---------------------------------------------------------------------- output paths
+def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
+                      dir_ok: bool = False) -> None:
+    """Refuse an output path that cannot be written, before any work.
+
+    Parameters
+    ----------
+    option : str
+        The option that gave the path (``"--csv"``), for the message.
+    path : str or None
+        ``None`` (option not given) passes; ``"-"`` passes when ``stdout_ok``.
+    stdout_ok : bool
+        Whether ``-`` means standard output for this option.
+    dir_ok : bool
+        The path names an output directory: an existing directory passes, an
+        existing file does not, and a missing one may be created by the
+        command (its parent must exist).
+
+    Raises
+    ------
+    CommandError
+        When the path's directory does not exist (it is never created), the
+        path is a directory, or the directory is not writable.
+    """
+    if path is None or (stdout_ok and path == "-"):
+        return
+    if path == "":
+        raise CommandError(f"{option}: empty path")
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise CommandError(f"{option} {path}: the directory {directory} does not exist "
+                           "(it is not created; make it first)")
+    if dir_ok:
+        if os.path.exists(path) and not os.path.isdir(path):
+            raise CommandError(f"{option} {path}: exists and is not a directory")
+    elif os.path.isdir(path):
+        raise CommandError(f"{option} {path}: is a directory, not a file")
+    if not os.access(directory, os.W_OK):
+        raise CommandError(f"{option} {path}: the directory {directory} is not writable")
+
+
+# ---------------------------------------------------------------------- disk parameters
+_PARAM_HELP = {"m": "mass [kg]", "R": "radius [m]", "k": "spring stiffness [N/m]",
+               "c": "viscous damping [N s/m]", "L": "unstretched spring length [m]",
+               "F": "forcing amplitude [N]", "omega": "forcing frequency [rad/s]",
+               "mu_s": "static friction coefficient", "mu_k": "kinetic friction coefficient",
+               "I": "moment of inertia [kg m^2]", "g": "gravity [m/s^2]"}
+
+
+def param_fields() -> tuple[str, ...]:
+    """The :class:`~rollslip_analytic.DiskParams` fields, read from the dataclass.
+
+    Returns
+    -------
+    tuple of str
+    """
+    return tuple(f.name for f in dataclasses.fields(DiskParams) if f.init)
+
+
+def add_param_options(ap: argparse.ArgumentParser, skip: tuple[str, ...] = ()) -> None:
+    """Add one ``--<field>`` option per :class:`~rollslip_analytic.DiskParams` field.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    skip : tuple of str
+        Fields not to offer (e.g. the ones a sweep varies).
+
+    Notes
+    -----
+    Defaults are :meth:`DiskParams.thesis` (``docs/model.md``, section 8),
+    except ``I``, whose default ``None`` is the uniform disk ``m R^2 / 2`` of
+    whatever ``m`` and ``R`` are given.
+    """
+    thesis = DiskParams.thesis().to_dict()
+    g = ap.add_argument_group("disk parameters (SI units; defaults: the thesis's set)")
+    for name in param_fields():
+        if name in skip:
+            continue
+        flag = "--" + name.replace("_", "-")
+        if name == "I":
+            g.add_argument(flag, dest=name, type=finite_float, default=None,
+                           help=f"{_PARAM_HELP[name]} (default: uniform disk m R^2/2)")
+        else:
+            g.add_argument(flag, dest=name, type=finite_float, default=thesis[name],
+                           help=f"{_PARAM_HELP.get(name, name)} (default {thesis[name]:g})")
+
+
+def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
+    """The :class:`~rollslip_analytic.DiskParams` of the options of :func:`add_param_options`.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+    **fixed : float
+        Values for the skipped fields.
+
+    Returns
+    -------
+    DiskParams
+
+    Raises
+    ------
+    ValueError
+        From :class:`DiskParams`, naming the field and its value.
+    """
+    values = {name: getattr(args, name) for name in param_fields() if name not in fixed}
+    return DiskParams(**values, **fixed)

@@ -1,0 +1,241 @@
+"""Steady-state metrics of a solution: the numbers behind the thesis's Figs. 3-3 to 3-6.
+
+:func:`steady_state_metrics` reduces a :class:`~rollslip_analytic.solution.Solution`
+to the numbers of the thesis's Figs. 3-3 to 3-6 over a window ``[t0, t1]``
+(by default forcing periods 1000 to 1400, the thesis's retained window; see
+``docs/model.md``, section 8):
+
+``rms_displacement``
+    ``sqrt(<(x - L)^2>)``
+``rms_slip_velocity``
+    ``sqrt(<vc^2>)``, ``vc = x' - R theta'`` (0 while rolling)
+``rms_power``, ``mean_power``
+    ``sqrt(<(P vc)^2>)`` and ``<P vc>`` of the contact power ``P vc`` (0 while
+    rolling, ``mu_k m g |vc| >= 0`` while slipping)
+``slip_fraction``
+    the fraction of the window spent slipping
+``slips_per_period``
+    slip segments *starting* in ``[t0, t1)`` per forcing period.  A reversal
+    (slip+ straight into slip-) starts a new slip segment and counts again.
+``theta_drift``
+    ``(theta(t1) - theta(t0)) / (t1 - t0)``, the mean angular velocity
+
+where ``<f> = (1/(t1 - t0)) int_{t0}^{t1} f dt``.
+
+Numerical method
+----------------
+The integrals are exact time averages evaluated by composite Gauss-Legendre
+quadrature on the segments of the solution, never across a switch: every
+segment's overlap with the window is cut into equal pieces no longer than
+``max_piece`` forcing periods (default 1/8) and each piece gets an
+``nodes``-point Gauss-Legendre rule (default 12).  Inside a segment the
+integrands are analytic (sums of decaying sinusoids of the forcing and the
+regime's natural frequency, their squares, and polynomials in ``t`` for
+``theta``); a 12-point rule over an eighth of a period integrates their
+Taylor content up to degree 23 exactly and leaves a relative error of the
+order of ``(pi/4 * 2 omega_max/omega)^24 / 24!``, below 1e-15 for the thesis's
+frequencies, so the result is converged to rounding (``tests/studies/test_metrics.py``
+checks that doubling the nodes or halving the pieces changes it by less than
+1e-10 relative).  Each segment is evaluated with one vectorised call of its
+``dense`` output; the per-segment sums are added with :func:`math.fsum`.
+Sums avoid BLAS (whose rounding depends on its thread count), so a point gives
+bit-identical metrics in any process: serial, a process pool or a Dask worker.
+``slip_fraction`` and ``slips_per_period`` are exact (sums of segment
+durations and a count).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.regimes import Regime
+from ..solution import Solution
+from .thesis import THESIS_DISCARD, THESIS_PERIODS
+
+__all__ = ["SteadyStateMetrics", "steady_state_metrics", "METRIC_NAMES"]
+
+#: The steady-state metrics of :class:`SteadyStateMetrics` (every field but the
+#: window), in the column order of the store and the CSV files.
+METRIC_NAMES = ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power",
+                "slip_fraction", "slips_per_period", "theta_drift")
+
+_GL_CACHE: dict = {}
+
+
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes on [0, 1] and weights summing to 1 of the ``n``-point rule (cached)."""
+    rule = _GL_CACHE.get(n)
+    if rule is None:
+        x, w = np.polynomial.legendre.leggauss(n)
+        rule = (0.5 * (x + 1.0), 0.5 * w)
+        _GL_CACHE[n] = rule
+    return rule
+
+
+@dataclass(frozen=True)
+class SteadyStateMetrics:
+    """Time-averaged steady-state quantities of a solution over a window.
+
+    Attributes
+    ----------
+    rms_displacement : float
+        RMS of ``x - L`` [m].
+    rms_slip_velocity : float
+        RMS of the contact velocity ``vc`` [m/s].
+    rms_power, mean_power : float
+        RMS and mean of the contact power ``P vc`` [W].
+    slip_fraction : float
+        Fraction of the window's time spent slipping, in ``[0, 1]``.
+    slips_per_period : float
+        Number of slip segments starting in ``[t_start, t_end)`` per forcing
+        period (NaN when ``omega = 0``).
+    theta_drift : float
+        ``(theta(t_end) - theta(t_start)) / (t_end - t_start)`` [rad/s].
+    t_start, t_end : float
+        The window [s].
+    """
+
+    rms_displacement: float
+    rms_slip_velocity: float
+    rms_power: float
+    mean_power: float
+    slip_fraction: float
+    slips_per_period: float
+    theta_drift: float
+    t_start: float
+    t_end: float
+
+    def to_dict(self) -> dict:
+        """The seven metrics (not the window).
+
+        Returns
+        -------
+        dict
+            ``{name: float}`` for every name of :data:`METRIC_NAMES`.
+        """
+        return {name: getattr(self, name) for name in METRIC_NAMES}
+
+
+def _window(solution: Solution, t_start: float | None, t_end: float | None,
+            periods) -> tuple[float, float]:
+    """The window ``[a, b]`` of :func:`steady_state_metrics`, checked against the solution."""
+    T = solution.params.period
+    if t_start is None or t_end is None:
+        try:
+            p0, p1 = periods
+        except (TypeError, ValueError):
+            raise ValueError(f"periods must be a pair (first, last), got {periods!r}") from None
+        if not math.isfinite(T):
+            raise ValueError("omega = 0 has no forcing period: give t_start and t_end explicitly")
+    a = float(solution.t0 + float(p0) * T) if t_start is None else float(t_start)
+    b = float(solution.t0 + float(p1) * T) if t_end is None else float(t_end)
+    # Forgive the rounding of t0 + n T against the solver's own t_end.
+    slack = 8 * np.finfo(float).eps * max(abs(solution.t0), abs(solution.t_end), 1.0)
+    if solution.t0 - slack <= a < solution.t0:
+        a = solution.t0
+    if solution.t_end < b <= solution.t_end + slack:
+        b = solution.t_end
+    if not (math.isfinite(a) and math.isfinite(b)) or not a < b:
+        raise ValueError(f"the window needs t_start < t_end, got [{a!r}, {b!r}]")
+    if a < solution.t0 or b > solution.t_end:
+        raise ValueError(f"the window [{a!r}, {b!r}] is outside the solution's time span "
+                         f"[{solution.t0!r}, {solution.t_end!r}]")
+    return a, b
+
+
+def steady_state_metrics(solution: Solution, t_start: float | None = None,
+                         t_end: float | None = None, *, periods=(THESIS_DISCARD, THESIS_PERIODS),
+                         nodes: int = 12,
+                         max_piece: float = 0.125) -> SteadyStateMetrics:
+    """Steady-state metrics of ``solution`` over a window.
+
+    Parameters
+    ----------
+    solution : Solution
+        From :func:`rollslip_analytic.solve` (or any solver returning a
+        :class:`Solution` with vectorised ``dense`` segments).
+    t_start, t_end : float, optional
+        The window [s].  Each one not given is taken from ``periods``.
+    periods : pair of float
+        ``(first, last)``: the default window is ``t0 + first*T`` to
+        ``t0 + last*T`` with ``T = 2 pi / omega``; the default ``(1000, 1400)``
+        is the thesis's (a run of ``solve(p, 1400 * p.period)`` with the first
+        1000 periods discarded).  A window end that misses the solution's span
+        by a few ulps (the rounding of ``n T``) is clipped to it.
+    nodes : int
+        Gauss-Legendre nodes per piece (see the module docstring).
+    max_piece : float
+        Longest quadrature piece, in forcing periods (or in seconds of
+        ``(t_end - t_start)/8`` when ``omega = 0``).
+
+    Returns
+    -------
+    SteadyStateMetrics
+
+    Raises
+    ------
+    ValueError
+        For a window outside the solution or empty, bad ``periods``, ``nodes``
+        or ``max_piece``, or ``omega = 0`` without explicit times.
+    """
+    nodes = int(nodes)
+    if nodes < 1:
+        raise ValueError(f"nodes must be >= 1, got {nodes!r}")
+    if not (max_piece > 0 and math.isfinite(max_piece)):
+        raise ValueError(f"max_piece must be a positive number of periods, got {max_piece!r}")
+    a, b = _window(solution, t_start, t_end, periods)
+    p = solution.params
+    T = p.period
+    h_max = max_piece * (T if math.isfinite(T) else (b - a))
+    xi, wi = _gauss_legendre(nodes)
+    L, R, fk = p.L, p.R, p.kinetic_force
+
+    int_y2, int_vc2, int_pw, int_pw2 = [], [], [], []
+    slip_time = []
+    n_slips = 0
+    for seg in solution.segments:
+        if seg.t_start >= b:
+            break
+        if seg.regime.is_slip and seg.t_start >= a:
+            n_slips += 1
+        lo, hi = max(seg.t_start, a), min(seg.t_end, b)
+        if hi <= lo:
+            continue
+        if seg.regime.is_slip:
+            slip_time.append(hi - lo)
+        n_pieces = max(1, math.ceil((hi - lo) / h_max))
+        h = (hi - lo) / n_pieces
+        starts = lo + h * np.arange(n_pieces)
+        tt = (starts[:, None] + h * xi[None, :]).ravel()
+        weights = np.tile(wi * h, n_pieces)
+        y = seg.dense(tt)
+        disp = y[0] - L
+        # np.sum (numpy's fixed pairwise order), never np.dot: BLAS splits long dot
+        # products over threads, so its rounding would depend on the thread count of the
+        # process (Dask workers run with one BLAS thread, a plain process with several).
+        int_y2.append(float(np.sum(weights * (disp * disp))))
+        if seg.regime is not Regime.ROLL:
+            vc = y[1] - R * y[3]
+            pw = seg.regime.sign * fk * vc
+            int_vc2.append(float(np.sum(weights * (vc * vc))))
+            int_pw.append(float(np.sum(weights * pw)))
+            int_pw2.append(float(np.sum(weights * (pw * pw))))
+
+    span = b - a
+    th = solution(np.array([a, b]))[2]
+    return SteadyStateMetrics(
+        rms_displacement=math.sqrt(math.fsum(int_y2) / span),
+        rms_slip_velocity=math.sqrt(math.fsum(int_vc2) / span),
+        rms_power=math.sqrt(math.fsum(int_pw2) / span),
+        mean_power=math.fsum(int_pw) / span,
+        slip_fraction=math.fsum(slip_time) / span,
+        slips_per_period=(n_slips * T / span) if math.isfinite(T) else math.nan,
+        theta_drift=float(th[1] - th[0]) / span,
+        t_start=a,
+        t_end=b,
+    )
+
+
