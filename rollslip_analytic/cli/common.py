@@ -225,8 +225,9 @@ def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
             raise CommandError(f"{option} {path}: exists and is not a directory")
     elif os.path.isdir(path):
         raise CommandError(f"{option} {path}: is a directory, not a file")
-    if not os.access(directory, os.W_OK):
-        raise CommandError(f"{option} {path}: the directory {directory} is not writable")
+    target = path if os.path.isdir(path) else directory
+    if not os.access(target, os.W_OK):
+        raise CommandError(f"{option} {path}: the directory {target} is not writable")
 
 
 # ---------------------------------------------------------------------- disk parameters

@@ -59,6 +59,14 @@ def _build() -> tuple[argparse.ArgumentParser, dict]:
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     for add in COMMANDS:
         add(sub)
+    for parser in sub.choices.values():
+        # Also accept --debug after the subcommand; SUPPRESS keeps the top-level value
+        # when it is not given there.  A subcommand that has its own --debug keeps it.
+        try:
+            parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                                help="show the traceback of a fault")
+        except argparse.ArgumentError:
+            pass
     return ap, dict(sub.choices)
 
 

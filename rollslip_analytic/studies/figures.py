@@ -84,6 +84,20 @@ def require_matplotlib() -> tuple:
 def slip_cap(params: DiskParams, omega) -> np.ndarray:
     """The slip cap of the RMS of ``x - L``: ``mu_s g (m R^2/I) / omega^2 / sqrt(2)``.
 
+    Parameters
+    ----------
+    params : DiskParams
+    omega : float or array_like
+        Forcing frequencies [rad/s].
+
+    Returns
+    -------
+    ndarray
+        The cap [m] at each ``omega``.
+
+    Notes
+    -----
+
     Rolling in harmonic steady state needs the contact force
     ``|P_r| = (I/R^2) omega^2 X`` at amplitude ``X``; rolling is possible only
     while ``|P_r| <= mu_s m g``, so a rolling orbit has
@@ -96,6 +110,16 @@ def slip_cap(params: DiskParams, omega) -> np.ndarray:
 def time_series_data(solution: Solution, t_start: float, t_end: float,
                      samples_per_period: int = 40, samples_per_slip: int = 24) -> dict:
     """Sampled state and contact quantities of ``solution`` on ``[t_start, t_end]``.
+
+    Parameters
+    ----------
+    solution : Solution
+    t_start, t_end : float
+        The sampled interval [s], inside the solution's span.
+    samples_per_period : int
+        Uniform samples per forcing period.
+    samples_per_slip : int
+        Extra samples inside every slip segment.
 
     Returns
     -------
@@ -155,9 +179,24 @@ def _write_columns(path: str, columns: dict) -> str:
     return path
 
 
-def plot_time_series(data: dict, png_path: str, title: str = "", params: DiskParams | None = None):
-    """Three stacked panels, ``theta``, ``vc`` and ``x`` against ``t``, of
-    :func:`time_series_data` output, saved as PNG (slips shaded).  Returns the path."""
+def plot_time_series(data: dict, png_path: str, title: str = "",
+                     params: DiskParams | None = None) -> str:
+    """Three stacked panels, ``theta``, ``vc`` and ``x`` against ``t``, saved as PNG.
+
+    Parameters
+    ----------
+    data : dict
+        Output of :func:`time_series_data`; slips are shaded.
+    png_path : str
+    title : str
+    params : DiskParams, optional
+        When given, the ``vc`` panel notes the number of slip onsets.
+
+    Returns
+    -------
+    str
+        ``png_path``.
+    """
     Figure, Canvas = require_matplotlib()
     fig = Figure(figsize=(9, 8), dpi=110)
     Canvas(fig)
@@ -186,17 +225,29 @@ def plot_time_series(data: dict, png_path: str, title: str = "", params: DiskPar
 
 
 def plot_response(result: SweepResult, metric: str, png_path: str, title: str = "", *,
-                  omega_range=None, y_max=None, caps: bool = False, logy: bool = False):
+                  omega_range=None, y_max=None, caps: bool = False, logy: bool = False) -> str:
     """One metric of a sweep against ``omega``, one line per ``mu_s``, saved as PNG.
 
     Parameters
     ----------
+    result : SweepResult
+    metric : str
+        A name of :data:`~rollslip_analytic.studies.metrics.METRIC_NAMES`.
+    png_path : str
+    title : str
     omega_range : (float, float), optional
         Horizontal limits (a zoom).
     y_max : float, optional
         Upper vertical limit.
     caps : bool
         Also draw :func:`slip_cap` for every finite-slip ``mu_s`` (dotted).
+    logy : bool
+        Logarithmic vertical axis.
+
+    Returns
+    -------
+    str
+        ``png_path``.
     """
     Figure, Canvas = require_matplotlib()
     fig = Figure(figsize=(8, 5.5), dpi=110)

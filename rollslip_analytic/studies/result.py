@@ -11,7 +11,7 @@ import numpy as np
 
 from ..model.params import DiskParams
 from .metrics import METRIC_NAMES
-from .store import PARAM_NAMES, read_points_csv, write_points_csv
+from .points_csv import PARAM_NAMES, read_points_csv, write_points_csv
 
 __all__ = ["SweepResult"]
 
@@ -131,7 +131,7 @@ slips_per_period, theta_drift : ndarray
 
         Notes
         -----
-        The format of :func:`rollslip_analytic.studies.store.write_points_csv`:
+        The format of :func:`rollslip_analytic.studies.points_csv.write_points_csv`:
         every parameter field, ``periods``, ``discard``, ``status``, the seven
         metrics, ``error``; floats exact.
         """

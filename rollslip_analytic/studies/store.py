@@ -34,8 +34,6 @@ Design
 
 from __future__ import annotations
 
-import csv
-import dataclasses
 import datetime as _dt
 import hashlib
 import json
@@ -45,23 +43,18 @@ import sqlite3
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Mapping
 
-from ..model.params import DiskParams
 from .metrics import METRIC_NAMES
+from .points_csv import PARAM_NAMES, write_points_csv
 
-__all__ = ["METRIC_NAMES", "PARAM_NAMES", "METRICS_VERSION", "SweepStore", "StoreError",
-           "PointRecord", "point_key", "write_points_csv", "read_points_csv"]
+__all__ = ["METRICS_VERSION", "SweepStore", "StoreError", "PointRecord",
+           "point_key"]
 
-#: The :class:`~rollslip_analytic.model.params.DiskParams` fields, in column order
-#: (read from the dataclass itself, never listed twice).
-PARAM_NAMES = tuple(f.name for f in dataclasses.fields(DiskParams) if f.init)
 
 #: Part of every point key: bump it when the definition or the numerical method of
 #: the metrics changes, so that old rows are not silently reused.
 METRICS_VERSION = 1
 
 _SCHEMA_VERSION = 1
-
-_CSV_COLUMNS = PARAM_NAMES + ("periods", "discard", "status") + METRIC_NAMES + ("error",)
 
 
 def _canonical_params(params: Mapping) -> dict:
@@ -137,6 +130,7 @@ class PointRecord:
 
     @property
     def ok(self) -> bool:
+        """Whether the point finished (``status == "ok"``)."""
         return self.status == "ok"
 
 
@@ -284,8 +278,7 @@ class SweepStore:
             return False
 
     def _transaction(self):
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        self._check_open()
         return SweepStore._Tx(self._conn)
 
     # ------------------------------------------------------------------ writing
@@ -307,17 +300,50 @@ class SweepStore:
 
     def put_result(self, key: str, params: Mapping, periods: int, discard: int,
                    metrics: Mapping, elapsed: float | None = None) -> None:
-        """Record (and commit) a finished point.  ``metrics`` maps every name of
-        :data:`METRIC_NAMES` to a float."""
+        """Record (and commit) a finished point.
+
+        Parameters
+        ----------
+        key : str
+            :func:`point_key` of ``params``, ``periods``, ``discard``.
+        params : mapping
+            The point's eleven parameter fields.
+        periods, discard : int
+        metrics : mapping
+            Every name of :data:`METRIC_NAMES` to a float.
+        elapsed : float, optional
+            Worker wall time [s].
+
+        Raises
+        ------
+        ValueError
+            When ``key`` does not match the point.
+        """
         self._put(key, params, periods, discard, "ok", metrics, None, None, elapsed)
 
     def put_error(self, key: str, params: Mapping, periods: int, discard: int, error: str,
                   traceback: str | None = None, elapsed: float | None = None) -> None:
-        """Record (and commit) a point whose computation raised."""
+        """Record (and commit) a point whose computation raised.
+
+        Parameters
+        ----------
+        key, params, periods, discard
+            As for :meth:`put_result`.
+        error : str
+            ``"ExceptionType: message"``.
+        traceback : str, optional
+        elapsed : float, optional
+        """
         self._put(key, params, periods, discard, "error", None, str(error), traceback, elapsed)
 
     def clear_errors(self) -> int:
-        """Delete every error row (so a resumed sweep retries them); returns how many."""
+        """Delete every error row, so that a resumed sweep retries those points.
+
+        Returns
+        -------
+        int
+            The number of rows deleted.
+        """
         with self._transaction() as cur:
             cur.execute("DELETE FROM points WHERE status = 'error'")
             return cur.rowcount
@@ -335,9 +361,18 @@ class SweepStore:
                + ", error, traceback, elapsed, created FROM points")
 
     def get(self, keys: Iterable[str]) -> dict:
-        """The stored records among ``keys``, as ``{key: PointRecord}``."""
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        """The stored records among ``keys``.
+
+        Parameters
+        ----------
+        keys : iterable of str
+
+        Returns
+        -------
+        dict
+            ``{key: PointRecord}`` of the keys found.
+        """
+        self._check_open()
         keys = list(dict.fromkeys(keys))
         out = {}
         chunk = 500                      # stay below SQLite's bound-parameter limit
@@ -349,26 +384,51 @@ class SweepStore:
         return out
 
     def records(self) -> Iterator[PointRecord]:
-        """Every stored point, ordered by ``mu_s``, ``omega``, then key."""
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        """Every stored point, ordered by ``mu_s``, ``omega``, then key.
+
+        Yields
+        ------
+        PointRecord
+        """
+        self._check_open()
         for row in self._conn.execute(self._SELECT + " ORDER BY mu_s, omega, key").fetchall():
             yield self._record(row)
 
-    def __len__(self) -> int:
+    def _check_open(self) -> None:
         if self._conn is None:
             raise RuntimeError(f"store {self.path} is closed")
+
+    def __len__(self) -> int:
+        self._check_open()
         return int(self._conn.execute("SELECT COUNT(*) FROM points").fetchone()[0])
 
     def counts(self) -> dict:
-        """``{"ok": n_ok, "error": n_error}``."""
+        """Rows per status.
+
+        Returns
+        -------
+        dict
+            ``{"ok": n_ok, "error": n_error}``.
+        """
+        self._check_open()
         out = {"ok": 0, "error": 0}
         for status, n in self._conn.execute("SELECT status, COUNT(*) FROM points GROUP BY status"):
             out[status] = int(n)
         return out
 
     def to_csv(self, path) -> str:
-        """Write every stored point to ``path`` in the format of :func:`write_points_csv`."""
+        """Write every stored point as CSV.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its directory must exist).
+
+        Returns
+        -------
+        str
+            The path (format of :func:`write_points_csv`).
+        """
         rows = []
         for rec in self.records():
             rows.append({**rec.params, "periods": rec.periods, "discard": rec.discard,
@@ -377,6 +437,7 @@ class SweepStore:
 
     # ------------------------------------------------------------------ lifetime
     def close(self) -> None:
+        """Close the connection (idempotent); every point is already committed."""
         if self._conn is not None:
             self._conn.close()
             self._conn = None
@@ -390,63 +451,3 @@ class SweepStore:
     def __repr__(self) -> str:
         state = "closed" if self._conn is None else f"{len(self)} points"
         return f"SweepStore({self.path!r}, {state})"
-
-
-# ---------------------------------------------------------------------- CSV
-def _fmt(value) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return "" if math.isnan(value) else repr(value)
-    return str(value)
-
-
-def write_points_csv(path, rows: Iterable[Mapping]) -> str:
-    """Write sweep points as CSV, one row per point.
-
-    Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
-    (``ok``/``error``), the metrics of :data:`METRIC_NAMES` and ``error``.
-    Floats are written with ``repr`` precision (exact round trip); a missing or
-    NaN metric is an empty field.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The file (its directory must exist; nothing is created above it).
-    rows : iterable of mapping
-        One mapping per point with the keys above (missing ones are empty).
-
-    Returns
-    -------
-    str
-        The path.
-    """
-    path = os.fspath(path)
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(_CSV_COLUMNS)
-        for row in rows:
-            writer.writerow([_fmt(row.get(name)) for name in _CSV_COLUMNS])
-    return path
-
-
-def read_points_csv(path) -> list:
-    """Read a file written by :func:`write_points_csv` back into a list of dicts
-    (floats for parameters and metrics, NaN for empty metrics, ints for
-    ``periods``/``discard``, ``None`` for an empty ``error``)."""
-    out = []
-    with open(os.fspath(path), newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        missing = [c for c in _CSV_COLUMNS if c not in (reader.fieldnames or ())]
-        if missing:
-            raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
-        for raw in reader:
-            row = {name: float(raw[name]) for name in PARAM_NAMES}
-            row["periods"] = int(raw["periods"])
-            row["discard"] = int(raw["discard"])
-            row["status"] = raw["status"]
-            for name in METRIC_NAMES:
-                row[name] = float(raw[name]) if raw[name] != "" else math.nan
-            row["error"] = raw["error"] or None
-            out.append(row)
-    return out

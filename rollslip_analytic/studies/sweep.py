@@ -116,10 +116,12 @@ class _Progress:
                                 dynamic_ncols=True, smoothing=0.05)
 
     def update(self, n: int = 1) -> None:
+        """Advance the bar by ``n`` points."""
         if self.bar is not None:
             self.bar.update(n)
 
     def close(self) -> None:
+        """Close the bar."""
         if self.bar is not None:
             self.bar.close()
 

@@ -195,8 +195,10 @@ def test_debug_shows_the_traceback(capsys):
     assert "Traceback" in err and err.strip().endswith("rollslip demo: error: with traceback")
 
 
-def test_debug_flag_reaches_the_handler(capsys):
-    assert main(["--debug", "simulate", "--m", "-1"]) == 2
+@pytest.mark.parametrize("argv", [["--debug", "simulate", "--m", "-1"],
+                                  ["simulate", "--m", "-1", "--debug"]])
+def test_debug_flag_reaches_the_handler(argv, capsys):
+    assert main(argv) == 2
     err = capsys.readouterr().err
     assert "Traceback" in err and "m must be > 0" in err
 

@@ -25,8 +25,8 @@ from rollslip_analytic import DiskParams
 from rollslip_analytic.studies.metrics import METRIC_NAMES
 from rollslip_analytic.studies.result import SweepResult
 from rollslip_analytic.studies.sweep import sweep, sweep_point
-from rollslip_analytic.studies.store import (PARAM_NAMES, StoreError, SweepStore, point_key,
-                                             read_points_csv, write_points_csv)
+from rollslip_analytic.studies.points_csv import PARAM_NAMES, read_points_csv, write_points_csv
+from rollslip_analytic.studies.store import StoreError, SweepStore, point_key
 
 BASE = DiskParams.thesis()
 _PKG_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(rollslip_analytic.__file__)))

@@ -1,0 +1,103 @@
+"""Sweep points as CSV: one row per point, floats exact (``repr``), read back exactly.
+
+Columns: the eleven :class:`~rollslip_analytic.DiskParams` fields, ``periods``,
+``discard``, ``status`` (``ok``/``error``), the metrics of
+:data:`~rollslip_analytic.studies.metrics.METRIC_NAMES` and ``error``.  Used by
+:meth:`~rollslip_analytic.studies.result.SweepResult.to_csv` and
+:meth:`~rollslip_analytic.studies.store.SweepStore.to_csv`.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import os
+from typing import Iterable, Mapping
+
+from ..model.params import DiskParams
+from .metrics import METRIC_NAMES
+
+__all__ = ["PARAM_NAMES", "CSV_COLUMNS", "write_points_csv", "read_points_csv"]
+
+#: The :class:`~rollslip_analytic.model.params.DiskParams` fields, in column order
+#: (read from the dataclass itself, never listed twice).
+PARAM_NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(DiskParams) if f.init)
+
+#: The columns of a points CSV file, in order.
+CSV_COLUMNS: tuple[str, ...] = PARAM_NAMES + ("periods", "discard", "status") + METRIC_NAMES \
+    + ("error",)
+
+
+def _fmt(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return "" if math.isnan(value) else repr(value)
+    return str(value)
+
+
+def write_points_csv(path, rows: Iterable[Mapping]) -> str:
+    """Write sweep points as CSV, one row per point.
+
+    Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
+    (``ok``/``error``), the metrics of :data:`METRIC_NAMES` and ``error``.
+    Floats are written with ``repr`` precision (exact round trip); a missing or
+    NaN metric is an empty field.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (its directory must exist; nothing is created above it).
+    rows : iterable of mapping
+        One mapping per point with the keys above (missing ones are empty).
+
+    Returns
+    -------
+    str
+        The path.
+    """
+    path = os.fspath(path)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(CSV_COLUMNS)
+        for row in rows:
+            writer.writerow([_fmt(row.get(name)) for name in CSV_COLUMNS])
+    return path
+
+
+def read_points_csv(path) -> list:
+    """Read a file written by :func:`write_points_csv`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    list of dict
+        One dict per row: floats for parameters and metrics, NaN for empty
+        metrics, ints for ``periods``/``discard``, ``None`` for an empty
+        ``error``.
+
+    Raises
+    ------
+    ValueError
+        When columns of the format are missing.
+    """
+    out = []
+    with open(os.fspath(path), newline="", encoding="utf-8") as fh:
+        reader = csv.DictReader(fh)
+        missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or ())]
+        if missing:
+            raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
+        for raw in reader:
+            row = {name: float(raw[name]) for name in PARAM_NAMES}
+            row["periods"] = int(raw["periods"])
+            row["discard"] = int(raw["discard"])
+            row["status"] = raw["status"]
+            for name in METRIC_NAMES:
+                row[name] = float(raw[name]) if raw[name] != "" else math.nan
+            row["error"] = raw["error"] or None
+            out.append(row)
+    return out
