@@ -107,12 +107,35 @@ def process_pool(workers: int) -> cf.ProcessPoolExecutor:
 
 
 def is_serial(executor) -> bool:
-    """Whether ``executor`` asks for in-process evaluation (``False`` or ``"serial"``)."""
+    """Whether ``executor`` asks for in-process evaluation.
+
+    Parameters
+    ----------
+    executor : object
+        A value of ``sweep(executor=...)``.
+
+    Returns
+    -------
+    bool
+        True for ``False`` and ``"serial"``.
+    """
     return executor is False or (isinstance(executor, str) and executor == "serial")
 
 
 def is_executor(executor) -> bool:
-    """Whether ``executor`` is an accepted value of ``sweep(executor=...)``."""
+    """Whether ``executor`` is an accepted value of ``sweep(executor=...)``.
+
+    Parameters
+    ----------
+    executor : object
+
+    Returns
+    -------
+    bool
+        True for ``None``, ``False``, ``"serial"``, a
+        :class:`concurrent.futures.Executor` or any object with ``submit``
+        (e.g. a Dask ``client.get_executor()``).
+    """
     return (executor is None or is_serial(executor) or isinstance(executor, cf.Executor)
             or (not isinstance(executor, str) and hasattr(executor, "submit")))
 
