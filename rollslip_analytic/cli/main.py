@@ -25,6 +25,8 @@ import sys
 from typing import Callable, Sequence
 
 from .._version import __version__
+# At the merge these two become ``from .bench import add_bench_parser`` and
+# ``from .verify import add_verify_parser`` (same function names, nothing else changes).
 from ..bench.core import add_bench_parser
 from ..check.verify import add_verify_parser
 from .common import run_command
