@@ -38,7 +38,9 @@ except ImportError:   # run from a source checkout without installing
 
 from rollslip_analytic import DiskParams
 from rollslip_analytic.bench.provenance import check_out_file, git_commit, make_out_dir
-from rollslip_analytic.studies.analysis import METRIC_NAMES, THESIS_MU_S, sweep
+from rollslip_analytic.studies.metrics import METRIC_NAMES
+from rollslip_analytic.studies.sweep import sweep
+from rollslip_analytic.studies.thesis import THESIS_MU_S
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_JSON = os.path.join(HERE, "out", "bench_sweep.json")

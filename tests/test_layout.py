@@ -44,8 +44,7 @@ MAX_LINES = 520
 #: ``xfail(strict=True)``: an entry that already passes fails the suite, so the list
 #: cannot go stale.
 PENDING_IMPORTS = {"check/properties.py"}
-PENDING_SIZE = {"check/highprec.py", "check/numeric.py", "check/properties.py",
-                "studies/analysis.py"}
+PENDING_SIZE = {"check/highprec.py", "check/numeric.py", "check/properties.py"}
 
 
 def _modules():

@@ -232,9 +232,9 @@ def rms_displacement(sol: Solution, periods: float, window: float) -> float:
     Returns
     -------
     float
-        [m], from :func:`rollslip_analytic.studies.analysis.steady_state_metrics`.
+        [m], from :func:`rollslip_analytic.studies.metrics.steady_state_metrics`.
     """
-    from ..studies.analysis import steady_state_metrics
+    from ..studies.metrics import steady_state_metrics
     m = steady_state_metrics(sol, periods=(periods - window, periods))
     return m.rms_displacement
 

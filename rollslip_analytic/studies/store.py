@@ -1,9 +1,9 @@
 """Resumable storage of sweep points in an embedded SQLite file.
 
 A :class:`SweepStore` holds one row per computed point of a frequency sweep
-(:func:`rollslip_analytic.analysis.sweep`).  A point is identified by
+(:func:`rollslip_analytic.studies.sweep.sweep`).  A point is identified by
 :func:`point_key`, a SHA-256 hash of the *full* parameter set of that point
-(all eleven :class:`~rollslip_analytic.params.DiskParams` fields, with the
+(all eleven :class:`~rollslip_analytic.model.params.DiskParams` fields, with the
 point's ``omega`` and ``mu_s``), the run length ``periods``, the discarded
 transient ``discard`` and :data:`METRICS_VERSION`.  Two sweeps that share
 points therefore share rows, whatever grids they were started with, and a
@@ -20,7 +20,7 @@ Design
   crash or power loss can drop the last few commits (never corrupt the file).
   Readers (e.g. a progress monitor in another process) never block the writer.
 * **Only the parent process writes.**  Sweep workers return plain data; the
-  process that runs :func:`~rollslip_analytic.analysis.sweep` is the only one
+  process that runs :func:`~rollslip_analytic.studies.sweep.sweep` is the only one
   that opens the store.  Several such processes may share a file (SQLite locks
   it; ``timeout`` is the busy wait), but nothing else coordinates them.
 * **Exact floats.**  Metrics are stored as SQLite ``REAL`` (IEEE double, bit
@@ -34,7 +34,6 @@ Design
 
 from __future__ import annotations
 
-import csv
 import datetime as _dt
 import hashlib
 import json
@@ -44,23 +43,18 @@ import sqlite3
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Mapping
 
-__all__ = ["METRIC_NAMES", "PARAM_NAMES", "METRICS_VERSION", "SweepStore", "PointRecord",
-           "point_key", "write_points_csv", "read_points_csv"]
+from .metrics import METRIC_NAMES
+from .points_csv import PARAM_NAMES, write_points_csv
 
-#: The steady-state metrics stored per point, in column order.
-METRIC_NAMES = ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power",
-                "slip_fraction", "slips_per_period", "theta_drift")
+__all__ = ["METRICS_VERSION", "SweepStore", "StoreError", "PointRecord",
+           "point_key"]
 
-#: The :class:`~rollslip_analytic.params.DiskParams` fields, in column order.
-PARAM_NAMES = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
 
 #: Part of every point key: bump it when the definition or the numerical method of
 #: the metrics changes, so that old rows are not silently reused.
 METRICS_VERSION = 1
 
 _SCHEMA_VERSION = 1
-
-_CSV_COLUMNS = PARAM_NAMES + ("periods", "discard", "status") + METRIC_NAMES + ("error",)
 
 
 def _canonical_params(params: Mapping) -> dict:
@@ -136,6 +130,7 @@ class PointRecord:
 
     @property
     def ok(self) -> bool:
+        """Whether the point finished (``status == "ok"``)."""
         return self.status == "ok"
 
 
@@ -148,31 +143,97 @@ def _none_to_nan(value) -> float:
     return math.nan if value is None else float(value)
 
 
+class StoreError(ValueError):
+    """A file that cannot be used as a :class:`SweepStore`: not an SQLite
+    database, an SQLite database of another schema, or a store of an
+    unsupported schema version.  The message names the file and the fault."""
+
+
+#: The columns of the ``points`` table, in order.
+_POINT_COLUMNS = ("key", "params", "omega", "mu_s", "periods", "discard", "status",
+                  *METRIC_NAMES, "error", "traceback", "elapsed", "created")
+
+
 class SweepStore:
     """An SQLite file of finished sweep points (see the module docstring).
 
     Parameters
     ----------
     path : str or os.PathLike
-        The database file; created (with its directory) if missing.
+        The database file; created if missing (its directory must exist).  An
+        existing file must be an empty SQLite database or a sweep store; any
+        other file is refused before anything is written to it.
     timeout : float
         Seconds to wait for a lock held by another connection.
 
+    Raises
+    ------
+    FileNotFoundError
+        When the directory of ``path`` does not exist.
+    StoreError
+        When ``path`` is a directory, not an SQLite database, an SQLite
+        database with other tables, or a store of another schema version.
+
+    Notes
+    -----
     The store is a context manager; :meth:`close` it when done.  It is not
     meant to be shared between threads or pickled to worker processes.
     """
 
     def __init__(self, path, *, timeout: float = 30.0) -> None:
         self.path = os.fspath(path)
+        self._conn = None
         directory = os.path.dirname(os.path.abspath(self.path))
-        os.makedirs(directory, exist_ok=True)
-        # isolation_level=None: autocommit; every write below is its own explicit transaction.
-        self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
-        self._conn.execute("PRAGMA journal_mode=WAL")
-        self._conn.execute("PRAGMA synchronous=NORMAL")
-        self._create()
+        if not os.path.isdir(directory):
+            raise FileNotFoundError(f"{self.path}: the directory {directory} does not exist")
+        if os.path.isdir(self.path):
+            raise StoreError(f"{self.path}: is a directory, not a sweep store file")
+        try:
+            # isolation_level=None: autocommit; every write below is its own explicit transaction.
+            conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise StoreError(f"{self.path}: cannot be opened as an SQLite database ({exc})") from None
+        try:
+            self._conn = conn
+            self._open()
+        except BaseException:
+            conn.close()
+            self._conn = None
+            raise
 
     # ------------------------------------------------------------------ schema
+    def _open(self) -> None:
+        """Check the file is empty or a store (reading only), then set it up."""
+        try:
+            tables = self._tables()
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"{self.path}: not an SQLite database ({exc})") from None
+        self._check_tables(tables)
+        try:
+            self._conn.execute("PRAGMA journal_mode=WAL")
+            self._conn.execute("PRAGMA synchronous=NORMAL")
+            self._create()
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"{self.path}: cannot be set up as a sweep store ({exc})") from None
+
+    def _tables(self) -> set:
+        rows = self._conn.execute(
+            "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'")
+        return {name for (name,) in rows}
+
+    def _check_tables(self, tables: set) -> None:
+        """Refuse an SQLite file that holds anything but (possibly) this schema."""
+        if not tables:
+            return
+        if tables != {"meta", "points"}:
+            raise StoreError(f"{self.path}: an SQLite database but not a sweep store "
+                             f"(its tables are {', '.join(sorted(tables))}; a store has meta "
+                             f"and points)")
+        columns = tuple(row[1] for row in self._conn.execute("PRAGMA table_info(points)"))
+        if columns != _POINT_COLUMNS:
+            raise StoreError(f"{self.path}: its points table is not a sweep store's (columns "
+                             f"{', '.join(columns)})")
+
     def _create(self) -> None:
         metric_cols = ",\n".join(f"    {name} REAL" for name in METRIC_NAMES)
         with self._transaction() as cur:
@@ -195,9 +256,9 @@ class SweepStore:
             cur.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
                         (str(_SCHEMA_VERSION),))
             row = cur.execute("SELECT value FROM meta WHERE name = 'schema_version'").fetchone()
-        if int(row[0]) != _SCHEMA_VERSION:
-            raise RuntimeError(f"{self.path}: store schema version {row[0]} is not supported "
-                               f"(this code writes version {_SCHEMA_VERSION})")
+        if row[0] != str(_SCHEMA_VERSION):
+            raise StoreError(f"{self.path}: store schema version {row[0]} is not supported "
+                             f"(this code reads and writes version {_SCHEMA_VERSION})")
 
     class _Tx:
         def __init__(self, conn):
@@ -217,8 +278,7 @@ class SweepStore:
             return False
 
     def _transaction(self):
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        self._check_open()
         return SweepStore._Tx(self._conn)
 
     # ------------------------------------------------------------------ writing
@@ -240,17 +300,50 @@ class SweepStore:
 
     def put_result(self, key: str, params: Mapping, periods: int, discard: int,
                    metrics: Mapping, elapsed: float | None = None) -> None:
-        """Record (and commit) a finished point.  ``metrics`` maps every name of
-        :data:`METRIC_NAMES` to a float."""
+        """Record (and commit) a finished point.
+
+        Parameters
+        ----------
+        key : str
+            :func:`point_key` of ``params``, ``periods``, ``discard``.
+        params : mapping
+            The point's eleven parameter fields.
+        periods, discard : int
+        metrics : mapping
+            Every name of :data:`METRIC_NAMES` to a float.
+        elapsed : float, optional
+            Worker wall time [s].
+
+        Raises
+        ------
+        ValueError
+            When ``key`` does not match the point.
+        """
         self._put(key, params, periods, discard, "ok", metrics, None, None, elapsed)
 
     def put_error(self, key: str, params: Mapping, periods: int, discard: int, error: str,
                   traceback: str | None = None, elapsed: float | None = None) -> None:
-        """Record (and commit) a point whose computation raised."""
+        """Record (and commit) a point whose computation raised.
+
+        Parameters
+        ----------
+        key, params, periods, discard
+            As for :meth:`put_result`.
+        error : str
+            ``"ExceptionType: message"``.
+        traceback : str, optional
+        elapsed : float, optional
+        """
         self._put(key, params, periods, discard, "error", None, str(error), traceback, elapsed)
 
     def clear_errors(self) -> int:
-        """Delete every error row (so a resumed sweep retries them); returns how many."""
+        """Delete every error row, so that a resumed sweep retries those points.
+
+        Returns
+        -------
+        int
+            The number of rows deleted.
+        """
         with self._transaction() as cur:
             cur.execute("DELETE FROM points WHERE status = 'error'")
             return cur.rowcount
@@ -268,9 +361,18 @@ class SweepStore:
                + ", error, traceback, elapsed, created FROM points")
 
     def get(self, keys: Iterable[str]) -> dict:
-        """The stored records among ``keys``, as ``{key: PointRecord}``."""
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        """The stored records among ``keys``.
+
+        Parameters
+        ----------
+        keys : iterable of str
+
+        Returns
+        -------
+        dict
+            ``{key: PointRecord}`` of the keys found.
+        """
+        self._check_open()
         keys = list(dict.fromkeys(keys))
         out = {}
         chunk = 500                      # stay below SQLite's bound-parameter limit
@@ -282,26 +384,51 @@ class SweepStore:
         return out
 
     def records(self) -> Iterator[PointRecord]:
-        """Every stored point, ordered by ``mu_s``, ``omega``, then key."""
-        if self._conn is None:
-            raise RuntimeError(f"store {self.path} is closed")
+        """Every stored point, ordered by ``mu_s``, ``omega``, then key.
+
+        Yields
+        ------
+        PointRecord
+        """
+        self._check_open()
         for row in self._conn.execute(self._SELECT + " ORDER BY mu_s, omega, key").fetchall():
             yield self._record(row)
 
-    def __len__(self) -> int:
+    def _check_open(self) -> None:
         if self._conn is None:
             raise RuntimeError(f"store {self.path} is closed")
+
+    def __len__(self) -> int:
+        self._check_open()
         return int(self._conn.execute("SELECT COUNT(*) FROM points").fetchone()[0])
 
     def counts(self) -> dict:
-        """``{"ok": n_ok, "error": n_error}``."""
+        """Rows per status.
+
+        Returns
+        -------
+        dict
+            ``{"ok": n_ok, "error": n_error}``.
+        """
+        self._check_open()
         out = {"ok": 0, "error": 0}
         for status, n in self._conn.execute("SELECT status, COUNT(*) FROM points GROUP BY status"):
             out[status] = int(n)
         return out
 
     def to_csv(self, path) -> str:
-        """Write every stored point to ``path`` in the format of :func:`write_points_csv`."""
+        """Write every stored point as CSV.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file (its directory must exist).
+
+        Returns
+        -------
+        str
+            The path (format of :func:`write_points_csv`).
+        """
         rows = []
         for rec in self.records():
             rows.append({**rec.params, "periods": rec.periods, "discard": rec.discard,
@@ -310,6 +437,7 @@ class SweepStore:
 
     # ------------------------------------------------------------------ lifetime
     def close(self) -> None:
+        """Close the connection (idempotent); every point is already committed."""
         if self._conn is not None:
             self._conn.close()
             self._conn = None
@@ -323,53 +451,3 @@ class SweepStore:
     def __repr__(self) -> str:
         state = "closed" if self._conn is None else f"{len(self)} points"
         return f"SweepStore({self.path!r}, {state})"
-
-
-# ---------------------------------------------------------------------- CSV
-def _fmt(value) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        return "" if math.isnan(value) else repr(value)
-    return str(value)
-
-
-def write_points_csv(path, rows: Iterable[Mapping]) -> str:
-    """Write sweep points as CSV, one row per point.
-
-    Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
-    (``ok``/``error``), the metrics of :data:`METRIC_NAMES` and ``error``.
-    Floats are written with ``repr`` precision (exact round trip); a missing or
-    NaN metric is an empty field.  Returns the path.
-    """
-    path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(_CSV_COLUMNS)
-        for row in rows:
-            writer.writerow([_fmt(row.get(name)) for name in _CSV_COLUMNS])
-    return path
-
-
-def read_points_csv(path) -> list:
-    """Read a file written by :func:`write_points_csv` back into a list of dicts
-    (floats for parameters and metrics, NaN for empty metrics, ints for
-    ``periods``/``discard``, ``None`` for an empty ``error``)."""
-    out = []
-    with open(os.fspath(path), newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        missing = [c for c in _CSV_COLUMNS if c not in (reader.fieldnames or ())]
-        if missing:
-            raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
-        for raw in reader:
-            row = {name: float(raw[name]) for name in PARAM_NAMES}
-            row["periods"] = int(raw["periods"])
-            row["discard"] = int(raw["discard"])
-            row["status"] = raw["status"]
-            for name in METRIC_NAMES:
-                row[name] = float(raw[name]) if raw[name] != "" else math.nan
-            row["error"] = raw["error"] or None
-            out.append(row)
-    return out
