@@ -43,9 +43,8 @@ MAX_LINES = 520
 #: Modules still being split or rewired (issue 9); each entry is removed when fixed.
 #: ``xfail(strict=True)``: an entry that already passes fails the suite, so the list
 #: cannot go stale.
-PENDING_IMPORTS = {"check/properties.py"}
-PENDING_SIZE = {"bench/core.py", "check/highprec.py", "check/numeric.py", "check/properties.py",
-                "exact/closed_form.py", "studies/analysis.py"}
+PENDING_IMPORTS: set = set()
+PENDING_SIZE = {"bench/core.py", "check/numeric.py", "exact/closed_form.py", "studies/analysis.py"}
 
 
 def _modules():

@@ -1,8 +1,8 @@
 """High-precision (mpmath) twin of the closed-form segments and of the event equations.
 
-This module re-derives, independently of :mod:`rollslip_analytic.closed_form`
-and :mod:`rollslip_analytic.events`, the exact solution of one regime from a
-start state (MODEL.md sections 3-6) and evaluates it in mpmath at
+This module re-derives, independently of :mod:`rollslip_analytic.exact` (it
+imports nothing of it), the exact solution of one regime from a start state
+(``docs/model.md``, sections 3-6) and evaluates it in mpmath at
 ``DEFAULT_DPS = 40`` significant digits (never fewer than ``MIN_DPS = 30``).  It
 is used to *confirm* float64 results of the exact solver segment by segment:
 event times and end states, and the ODE residual of a segment's dense output.
@@ -13,7 +13,7 @@ Every regime is ``y'' + p y' + q y = A sin(omega t) + C`` with ``y = x - L``:
 rolling ``(p, q, A, C) = (c, k, F, 0) / m_eff``; slip ``s``:
 ``(c/m, k/m, F/m, -s mu_k g)`` and ``theta'' = s mu_k m g R / I``.  All
 coefficients are formed in mpmath from the float64 fields of
-:class:`~rollslip_analytic.params.DiskParams` (taken as exact binary numbers),
+:class:`~rollslip_analytic.model.params.DiskParams` (taken as exact binary numbers),
 so the only approximation is the working precision.
 
 * Particular part (textbook): ``y_p = a_s sin(omega t) + a_c cos(omega t) + C/q``
@@ -38,62 +38,39 @@ so the only approximation is the working precision.
 
 Event equations
 ---------------
-* Rolling, ending in a slip of direction ``s``: ``s P_r(t) - mu_s m g = 0`` with
-  ``P_r = (1 - gamma)(F sin(omega t) - c x' - k (x - L))``.
-* Slip ``s``: ``s vc(t) = 0`` with ``vc = x' - R theta'``.
+* Rolling, ending in a slip of direction ``s``: ``s P_r(t) - mu_s m g = 0``.
+* Slip ``s``: ``s vc(t) = 0``.
 
-Both are solved by Newton's method in mpmath (exact derivatives from the ODE),
+``P_r``, ``dP_r/dt``, ``vc`` and ``vc'`` are those of :mod:`rollslip_analytic.model.forces`
+(``lib=mpmath``, the parameters as mpf numbers: :func:`mp_fields`).  Both are solved by Newton's method in mpmath (exact derivatives from the ODE),
 started from the float64 event time, to ``10^-(dps - 5)`` relative.  If Newton
 does not converge near the guess, or converges to a crossing in the wrong
 direction, the event is *ill-conditioned* (a near-grazing double root): the
 report then carries the exit function's value at the float64 time and its
 extreme value nearby, so a caller can decide whether the event is a tie.
 
-What :func:`confirm_segment` compares
-------------------------------------
-Given a float64 :class:`~rollslip_analytic.solution.Segment`, the mpmath twin is
-started from the segment's own float64 ``(t_start, y_start)`` (taken as exact),
-so only the segment's own computation is tested, not its inheritance.
-
-* ``event_time_error``: ``|t64 - t_mp| / max(|t_mp|, T_c)``, ``T_c = 2 pi / w``
-  with ``w = max(omega, sqrt(k/m_eff))`` (the time scale; absolute times of a
-  run are at least of that size).
-* ``event_residual``: ``|f_mp(t64)| / S_f``, the exact exit function at the
-  float64 event time, relative to the size of its terms (``S_f = mu_s m g`` plus
-  the magnitudes of the three force terms for rolling; ``|x'| + R|theta'|``, at
-  least the velocity scale ``S_v``, for slips).  This is the backward error of the event: it stays small even where
-  the event time is ill-conditioned.
-* ``end_state_error``: ``max_i (|y64_i(t64) - y_mp_i(t64)| - 16 ulp(y64_i)) / S_i``
-  with the component scales of :func:`state_scales` (motion amplitude; positions
-  measured from ``x = L``), comparing at the *same* time ``t64`` so that the
-  closed-form accuracy is not mixed with the event-time error.  The 16 ulps of the
-  stored number are its float64 representation limit, not an error.
+:func:`confirm_segment` starts the twin from a float64 segment's own ``(t_start,
+y_start)`` (taken as exact), so only the segment's own computation is tested
+(:class:`SegmentReport` lists what it reports).
 """
 
 from __future__ import annotations
 
-import math
+from collections import namedtuple
 from dataclasses import dataclass, field
 from typing import Sequence
 
 import mpmath
 import numpy as np
 
+from ..model import forces
 from ..model.params import DiskParams
 from ..model.regimes import Regime
+from .scales import state_scales, time_scale
 
-__all__ = [
-    "DEFAULT_DPS",
-    "MIN_DPS",
-    "HPSegment",
-    "hp_coefficients",
-    "hp_event_time",
-    "EventRoot",
-    "SegmentReport",
-    "confirm_segment",
-    "state_scales",
-    "time_scale",
-]
+__all__ = ["DEFAULT_DPS", "MIN_DPS", "HPSegment", "MPFields", "mp_fields", "hp_coefficients",
+           "hp_event_time", "EventRoot", "SegmentReport", "confirm_segment", "state_scales",
+           "time_scale"]
 
 #: Default working precision [significant decimal digits].
 DEFAULT_DPS = 40
@@ -111,75 +88,56 @@ def _check_dps(dps) -> int:
     return dps
 
 
-# ---------------------------------------------------------------------------- scales
-def time_scale(params: DiskParams) -> float:
-    """``2 pi / max(omega, sqrt(k/m_eff))`` [s]: the shortest forcing/natural period
-    of rolling (the time unit of every relative time error in this package)."""
-    return 2.0 * math.pi / max(params.omega, params.w_roll)
+# ---------------------------------------------------------------------------- parameters in mpf
+#: The parameter fields of :class:`~rollslip_analytic.model.params.DiskParams` and the
+#: derived quantities :mod:`rollslip_analytic.model.forces` reads, as mpf numbers (the
+#: float64 inputs taken as exact), so the force functions evaluate in mpmath without
+#: the float64 rounding of ``m_eff`` or ``1 - gamma``.
+MPFields = namedtuple("MPFields", "m R I k c L F omega g mu_s mu_k m_eff one_minus_gamma "
+                                  "kinetic_force static_limit")
 
 
-def state_scales(params: DiskParams, states) -> np.ndarray:
-    """Component scales ``(S_x, S_v, S_theta, S_omega)`` for relative state errors.
+def mp_fields(params: DiskParams, dps: int = DEFAULT_DPS) -> MPFields:
+    """The parameters as mpf numbers at ``dps`` digits (derived quantities rounded there).
 
     Parameters
     ----------
     params : DiskParams
-    states : array_like, shape (4, n) or (4,)
-        States (rows ``x, x_dot, theta, theta_dot``) sampled over the stretch of
-        motion being compared (e.g. a segment's ends and interior points).
+    dps : int
 
     Returns
     -------
-    ndarray, shape (4,)
-        With the motion amplitude ``Y = max(max|x - L|, |F|/k, mu_k m g/k)``
-        (positions measured from the spring's rest length, so a large ``L`` does
-        not dilute the error) and ``w = max(omega, sqrt(k/m_eff))``:
-        ``S_x = max(Y, 1e-4 max(max|x|, L))`` -- never less than 1e-4 of ``|x|``
-        itself, since no float64 computation of ``x`` (stored as a number near
-        ``L``) is more accurate than its ulps and an ODE integrator controls the
-        error of ``x`` relative to ``|x|``; ``S_v = max(max|x'|, R max|theta'|, w Y)``;
-        ``S_theta = max(max|theta|, Y/R)``; ``S_omega = S_v / R``.
+    MPFields
     """
-    Y = np.asarray(states, dtype=float).reshape(4, -1)
-    p = params
-    w = max(p.omega, p.w_roll)
-    amp = max(float(np.max(np.abs(Y[0] - p.L))), abs(p.F) / p.k, p.kinetic_force / p.k)
-    if amp == 0.0:
-        amp = 1e-9 * p.L
-    sx = max(amp, 1e-4 * max(float(np.max(np.abs(Y[0]))), p.L))
-    sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * amp)
-    sth = max(float(np.max(np.abs(Y[2]))), amp / p.R)
-    return np.array([sx, sv, sth, sv / p.R])
+    with mpmath.workdps(int(dps)):
+        m, R, I, g = (mpf(v) for v in (params.m, params.R, params.I, params.g))
+        mu_s, mu_k = mpf(params.mu_s), mpf(params.mu_k)
+        return MPFields(m, R, I, mpf(params.k), mpf(params.c), mpf(params.L), mpf(params.F),
+                        mpf(params.omega), g, mu_s, mu_k, m + I / (R * R), I / (I + m * R * R),
+                        mu_k * m * g, mu_s * m * g)
 
 
 # ---------------------------------------------------------------------------- coefficients
-@dataclass(frozen=True)
-class _HPCoeffs:
-    p: object
-    q: object
-    A: object
-    C: object
-    w: object
-    theta_acc: object
+_HPCoeffs = namedtuple("_HPCoeffs", "p q A C w theta_acc")
 
 
 def hp_coefficients(params: DiskParams, regime, dps: int = DEFAULT_DPS) -> _HPCoeffs:
     """``(p, q, A, C, omega, theta_acc)`` of a regime, in mpmath at ``dps`` digits.
 
-    Formed from the float64 parameter fields taken as exact (MODEL.md section 3):
+    Formed from the float64 parameter fields taken as exact (``docs/model.md``, section 3):
     rolling ``(c, k, F, 0)/m_eff`` with ``m_eff = m + I/R^2``, ``theta_acc = 0``;
     slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I``.
     """
     regime = Regime(regime)
     dps = _check_dps(dps)
+    mq = mp_fields(params, dps)
     with mpmath.workdps(dps):
-        m, R, k, c, F = (mpf(v) for v in (params.m, params.R, params.k, params.c, params.F))
-        I, g, mu_k, om = mpf(params.I), mpf(params.g), mpf(params.mu_k), mpf(params.omega)
         if regime is Regime.ROLL:
-            me = m + I / (R * R)
-            return _HPCoeffs(c / me, k / me, F / me, mpf(0), om, mpf(0))
-        s = regime.sign
-        return _HPCoeffs(c / m, k / m, F / m, -s * mu_k * g, om, s * mu_k * m * g * R / I)
+            me = mq.m_eff
+            return _HPCoeffs(mq.c / me, mq.k / me, mq.F / me, mpf(0), mq.omega, mpf(0))
+        s, m = regime.sign, mq.m
+        return _HPCoeffs(mq.c / m, mq.k / m, mq.F / m, -s * mq.mu_k * mq.g, mq.omega,
+                         s * mq.kinetic_force * mq.R / mq.I)
 
 
 # ---------------------------------------------------------------------------- segment
@@ -213,12 +171,10 @@ class HPSegment:
         with mpmath.workdps(self.dps + 10):
             z2 = (co0.q - co0.w ** 2) ** 2 + (co0.p * co0.w) ** 2
             big = max(co0.q, co0.w ** 2)
-            if z2 == 0:
-                extra = 0
-            else:
-                extra = max(0, int(mpmath.ceil(mpmath.log10(big / mpmath.sqrt(z2)))))
+            extra = 0 if z2 == 0 else max(0, int(mpmath.ceil(mpmath.log10(big / mpmath.sqrt(z2)))))
         self.work_dps = self.dps + 10 + extra
         self.co = co = hp_coefficients(params, self.regime, self.work_dps)
+        self.mq = mp_fields(params, self.work_dps)
         with mpmath.workdps(self.work_dps):
             self.t0 = mpf(t_start)
             x0, v0, th0, thd0 = (mpf(v) for v in y_start)
@@ -297,14 +253,6 @@ class HPSegment:
             a = self.co.theta_acc
             return x, yd, self.th0 + self.thd0 * s + a * s * s / 2, self.thd0 + a * s
 
-    def acceleration(self, t, y=None, yd=None):
-        """``x''`` from the regime's ODE at time ``t`` (mpf)."""
-        with mpmath.workdps(self.work_dps):
-            if y is None:
-                y, yd = self._y(mpf(t) - self.t0)
-            co = self.co
-            return -co.p * yd - co.q * y + co.A * mpmath.sin(co.w * mpf(t)) + co.C
-
     def residual(self, t):
         """ODE residual ``y'' + p y' + q y - A sin(omega t) - C`` of this twin at
         ``t``, with ``y''`` from numerical differentiation (mpmath ``diff``) of
@@ -328,30 +276,22 @@ class HPSegment:
         Slip ``s``: ``f = -s vc`` (the slip ends when ``f`` rises to 0).  ``S_f``
         is the size of the terms of ``f`` (for relative residuals).
         """
-        pa = self.params
         with mpmath.workdps(self.work_dps):
             t = mpf(t)
             y, yd = self._y(t - self.t0)
-            acc = self.acceleration(t, y, yd)
+            mq = self.mq
+            x = y + mq.L
             if self.regime is Regime.ROLL:
-                m, R, I, g = mpf(pa.m), self.R, mpf(pa.I), mpf(pa.g)
-                omg = I / (I + m * R * R)
-                F, c, k, w = mpf(pa.F), mpf(pa.c), mpf(pa.k), self.co.w
-                lim = mpf(pa.mu_s) * m * g
-                fs = F * mpmath.sin(w * t)
-                Q = fs - c * yd - k * y
-                Pr = omg * Q
-                dPr = omg * (F * w * mpmath.cos(w * t) - c * acc - k * yd)
+                Pr, dPr = forces.rolling_force_and_rate(mq, t, x, yd, mpmath)
                 sgn = direction if direction else (1 if Pr >= 0 else -1)
-                scale = lim + omg * (abs(fs) + abs(c * yd) + abs(k * y))
-                return sgn * Pr - lim, sgn * dPr, scale
+                scale = mq.static_limit + mq.one_minus_gamma * (
+                    abs(mq.F * mpmath.sin(mq.omega * t)) + abs(mq.c * yd) + abs(mq.k * y))
+                return sgn * Pr - mq.static_limit, sgn * dPr, scale
             s = self.regime.sign
-            a = self.co.theta_acc
-            thd = self.thd0 + a * (t - self.t0)
-            vc = yd - self.R * thd
-            dvc = acc - self.R * a
-            scale = abs(yd) + abs(self.R * thd)
-            return -s * vc, -s * dvc, scale
+            thd = self.thd0 + self.co.theta_acc * (t - self.t0)
+            vc = forces.contact_velocity(mq, yd, thd)
+            dvc = forces.slip_velocity_rate(mq, s, t, x, yd, mpmath)
+            return -s * vc, -s * dvc, abs(yd) + abs(mq.R * thd)
 
 
 # ---------------------------------------------------------------------------- events
@@ -435,7 +375,7 @@ def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=N
     with mpmath.workdps(hp.work_dps):
         tg = mpf(t_guess)
         if hp.regime is Regime.ROLL and direction == 0:
-            direction = 1 if hp.exit_function(tg, 1)[0] + mpf(params.static_limit) >= 0 else -1
+            direction = 1 if hp.exit_function(tg, 1)[0] + hp.mq.static_limit >= 0 else -1
         f0, df0, scale = hp.exit_function(tg, direction)
         tol = mpf(10) ** (-(hp.dps - 5))
         t_root, ok, it = _newton(lambda t: hp.exit_function(t, direction)[:2], tg, tol)
@@ -459,7 +399,7 @@ def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=N
 # ---------------------------------------------------------------------------- confirmation
 @dataclass
 class SegmentReport:
-    """Float64 segment versus its mpmath twin (see the module docstring).
+    """Float64 segment versus its mpmath twin started from the segment's own start.
 
     Attributes
     ----------
@@ -467,12 +407,18 @@ class SegmentReport:
     event : EventRoot or None
         ``None`` for a segment that ends at the horizon (``T_END``).
     event_time_error : float
-        ``|t64 - t_mp| / max(|t_mp|, T_c)``; ``nan`` if there is no event or the
-        mpmath root did not converge (ill-conditioned).
+        ``|t64 - t_mp| / max(|t_mp|, T_c)`` (``T_c`` of :func:`time_scale`); ``nan``
+        if there is no event or the mpmath root did not converge (ill-conditioned).
     event_residual : float
-        ``|f_mp(t64)| / S_f`` (backward error of the event); ``nan`` at ``T_END``.
+        ``|f_mp(t64)| / S_f``: the exact exit function at the float64 event time over
+        the size of its terms (``mu_s m g`` plus the three force terms for rolling;
+        ``|x'| + R|theta'|``, at least the velocity scale ``S_v``, for slips).  The
+        backward error of the event, small even where its time is ill-conditioned;
+        ``nan`` at ``T_END``.
     end_state_error : float
-        ``max_i |y64_i - y_mp_i| / S_i`` at ``t64``.
+        ``max_i (|y64_i - y_mp_i| - 16 ulp(y64_i)) / S_i`` at the *same* time ``t64``
+        (so the closed form's accuracy is not mixed with the event-time error; 16
+        ulps are the stored number's representation limit).
     end_state_errors : ndarray, shape (4,)
         Per component.
     scales : ndarray, shape (4,)

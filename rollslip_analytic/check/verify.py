@@ -1,33 +1,33 @@
-"""``rollslip verify``: the property suite, run through hypothesis outside pytest.
+"""The property suite, run through hypothesis outside pytest (``rollslip verify``).
 
-The properties and strategies are those of :mod:`rollslip_analytic.properties` (the
-pytest suite runs the very same functions).  :func:`verify` runs each selected
+The properties and strategies are those of :mod:`rollslip_analytic.check.properties`
+(the pytest suite runs the very same functions).  The method under test is handed
+in (``method=``: a :class:`~rollslip_analytic.check.properties.Method` or a
+``solve`` callable such as ``rollslip_analytic.solve``); this module never imports
+it.  :func:`verify` runs each selected
 property on ``examples`` hypothesis examples (random, reproducible from ``seed``),
 within an optional wall-clock budget, shows progress (tqdm if installed, else a
 plain status line on stderr) and returns a :class:`VerifyReport`: examples tried
 and the worst error seen per property, and for a failure the shrunk
 counterexample as a ready-to-run ``solve(...)`` call.
 
-Command line::
-
-    rollslip verify --examples 10000 --seed 1 --budget 3600 [--property NAME ...] [--jobs 2]
-
-exits 0 when every property held, 1 on a failure, 2 on bad arguments.
+The command line (``rollslip verify``) lives in :mod:`rollslip_analytic.cli.verify`.
+Without hypothesis installed, :func:`verify` raises
+:class:`~rollslip_analytic.check.properties.HypothesisMissing` (an ``ImportError``)
+naming the package and the extra to install.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import sys
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
 
-from .properties import PROPERTIES, Case, PropertyFailure
+from .properties import PROPERTIES, Case, PropertyFailure, as_method
+from .properties.strategies import HypothesisMissing, require_hypothesis
 
-__all__ = ["PropertyStats", "VerifyReport", "verify", "run_property", "add_verify_parser",
-           "cmd_verify"]
+__all__ = ["PropertyStats", "VerifyReport", "verify", "run_property", "HypothesisMissing"]
 
 #: Extra wall time allowed for shrinking once a failure is found [s].
 SHRINK_ALLOWANCE = 120.0
@@ -91,6 +91,7 @@ class PropertyStats:
 
     @property
     def ok(self) -> bool:
+        """True when the property held on every example tried."""
         return self.failure is None
 
 
@@ -111,9 +112,11 @@ class VerifyReport:
 
     @property
     def exit_code(self) -> int:
+        """0 when every property held, 1 otherwise."""
         return 0 if self.ok else 1
 
     def to_dict(self) -> dict:
+        """The report as plain data (for JSON)."""
         return {"seed": self.seed, "examples": self.examples, "time_budget": self.time_budget,
                 "elapsed": self.elapsed, "ok": self.ok,
                 "properties": {k: asdict(v) for k, v in self.properties.items()}}
@@ -154,19 +157,19 @@ def _repro(name: str, case: Case) -> str:
     call = case.solve_call()
     return (call + "\n"
             "# re-check the property:\n"
-            "from rollslip_analytic.properties import PROPERTIES, Case\n"
+            "from rollslip_analytic.check.properties import PROPERTIES, Case, Method\n"
             f"PROPERTIES[{name!r}].check(Case(sol.params, sol.t_end, "
-            f"{None if case.y0 is None else tuple(case.y0)!r}, sol.t0))")
+            f"{None if case.y0 is None else tuple(case.y0)!r}, sol.t0), Method(solve))")
 
 
 def run_property(name: str, examples: int, seed: int, time_budget: float | None = None,
-                 on_example=None) -> PropertyStats:
+                 on_example=None, *, method) -> PropertyStats:
     """Run one property through hypothesis.
 
     Parameters
     ----------
     name : str
-        A key of :data:`rollslip_analytic.properties.PROPERTIES`.
+        A key of :data:`rollslip_analytic.check.properties.PROPERTIES`.
     examples : int
         ``max_examples`` of the hypothesis run.
     seed : int
@@ -176,11 +179,20 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
         shrink already under way gets ``SHRINK_ALLOWANCE`` more seconds).
     on_example : callable, optional
         ``on_example(name, stats)`` after every example (progress display).
+    method : Method or callable
+        The solver under test (keyword only).
 
     Returns
     -------
     PropertyStats
+
+    Raises
+    ------
+    HypothesisMissing
+        Without hypothesis.
     """
+    require_hypothesis()
+    method = as_method(method)
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
 
@@ -206,7 +218,7 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                out = prop.check(case)
+                out = prop.check(case, method)
         except Exception as exc:
             state["failing"] = case
             state["message"] = str(exc) if isinstance(exc, PropertyFailure) else \
@@ -282,12 +294,13 @@ class _Progress:
 
 
 def _worker(args):
-    name, examples, seed, budget = args
-    return run_property(name, examples, seed, budget)
+    name, examples, seed, budget, method = args
+    return run_property(name, examples, seed, budget, method=method)
 
 
 def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
-           properties=None, progress: bool = True, jobs: int = 1) -> VerifyReport:
+           properties=None, progress: bool = True, jobs: int = 1, *,
+           method) -> VerifyReport:
     """Run the property suite through hypothesis.
 
     Parameters
@@ -303,12 +316,15 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
         number of properties still to run (times ``jobs``), so time left over by a
         fast property goes to the later ones.  ``None``: no limit.
     properties : sequence of str or None
-        Names (keys of :data:`~rollslip_analytic.properties.PROPERTIES`); ``None``
-        means all.
+        Names (keys of :data:`~rollslip_analytic.check.properties.PROPERTIES`);
+        ``None`` means all.
     progress : bool
         Show a progress bar (tqdm if installed, else a status line on stderr).
     jobs : int
         Properties run in parallel processes (``1``: in this process).
+    method : Method or callable
+        The solver under test, e.g. ``rollslip_analytic.solve`` (keyword only;
+        picklable for ``jobs > 1``).
 
     Returns
     -------
@@ -317,8 +333,13 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
     Raises
     ------
     ValueError
-        For an unknown property name or non-positive ``examples``/``jobs``.
+        For an unknown property name or non-positive ``examples``/``jobs``/``time_budget``.
+    TypeError
+        When ``method`` is not a Method or a callable.
+    HypothesisMissing
+        Without hypothesis (an ``ImportError`` that says what to install).
     """
+    method = as_method(method)
     names = list(PROPERTIES) if properties is None else list(properties)
     unknown = [n for n in names if n not in PROPERTIES]
     if unknown:
@@ -329,6 +350,7 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
         raise ValueError(f"jobs must be >= 1, got {jobs!r}")
     if time_budget is not None and not (float(time_budget) > 0):
         raise ValueError(f"time_budget must be positive, got {time_budget!r}")
+    require_hypothesis()
     t_start = time.monotonic()
     deadline = None if time_budget is None else t_start + float(time_budget)
     bar = _Progress(len(names) * int(examples), progress)
@@ -349,7 +371,8 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
             bar.update(name, n, st.worst_error, st.tol)
 
         for i, name in enumerate(names):
-            results[name] = run_property(name, examples, seed, share(len(names) - i, 1), on_example)
+            results[name] = run_property(name, examples, seed, share(len(names) - i, 1), on_example,
+                                         method=method)
             done = results[name].examples - seen.get(name, 0)
             if done > 0:
                 bar.update(name, done, results[name].worst_error, results[name].tol)
@@ -362,7 +385,7 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
                 while pending and len(running) < int(jobs):
                     name = pending.pop(0)
                     budget = share(len(pending) + len(running) + 1, int(jobs))
-                    running[ex.submit(_worker, (name, examples, seed, budget))] = name
+                    running[ex.submit(_worker, (name, examples, seed, budget, method))] = name
                 done, _ = wait(list(running), return_when=FIRST_COMPLETED)
                 for fut in done:
                     name = running.pop(fut)
@@ -373,54 +396,3 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
     bar.close()
     return VerifyReport(results, int(seed), int(examples), time_budget,
                         time.monotonic() - t_start)
-
-
-# ---------------------------------------------------------------------------- CLI
-def add_verify_parser(subparsers) -> argparse.ArgumentParser:
-    """Register ``rollslip verify`` on an argparse subparsers object (sets ``func``)."""
-    ap = subparsers.add_parser(
-        "verify", help="run the property-based verification (hypothesis)",
-        description="Run the property suite of rollslip_analytic.properties through "
-                    "hypothesis: agreement with the independent ODE solver, mpmath "
-                    "confirmation, physics and symmetries.  Exits 1 on a failure.")
-    ap.add_argument("--examples", type=int, default=100, help="examples per property (default 100)")
-    ap.add_argument("--seed", type=int, default=0, help="hypothesis seed (default 0)")
-    ap.add_argument("--budget", type=float, default=None, metavar="SECONDS",
-                    help="total wall-clock budget (default: none)")
-    ap.add_argument("--property", dest="properties", action="append", default=None,
-                    metavar="NAME", choices=list(PROPERTIES),
-                    help="run only this property (repeatable); one of: " + ", ".join(PROPERTIES))
-    ap.add_argument("--jobs", type=int, default=1, help="properties run in parallel (default 1)")
-    ap.add_argument("--no-progress", dest="progress", action="store_false",
-                    help="no progress display")
-    ap.add_argument("--json", metavar="PATH", default=None, help="also write the report as JSON")
-    ap.set_defaults(func=cmd_verify)
-    return ap
-
-
-def cmd_verify(args) -> int:
-    """Entry point of ``rollslip verify``: returns the exit code."""
-    try:
-        report = verify(examples=args.examples, seed=args.seed, time_budget=args.budget,
-                        properties=args.properties, progress=args.progress, jobs=args.jobs)
-    except ValueError as exc:
-        print(f"rollslip verify: error: {exc}", file=sys.stderr)
-        return 2
-    print(report.format())
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(report.to_dict(), fh, indent=1, default=str)
-    return report.exit_code
-
-
-def main(argv=None) -> int:
-    """``python -m rollslip_analytic.verify``: the same as ``rollslip verify``."""
-    ap = argparse.ArgumentParser(prog="rollslip")
-    sub = ap.add_subparsers(dest="command")
-    add_verify_parser(sub)
-    args = ap.parse_args(["verify"] + list(sys.argv[1:] if argv is None else argv))
-    return args.func(args)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

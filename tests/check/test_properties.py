@@ -2,10 +2,10 @@
 
 Every property body lives in :mod:`rollslip_analytic.check.properties` (one copy, shared
 with ``rollslip verify``); each test here draws examples from the same strategies
-(re-exported by ``tests/strategies.py``) and calls it.  Each check raises
-``PropertyFailure`` with the error, its tolerance and what was compared; the
-tolerances and what they are relative to are documented next to their constants in
-``rollslip_analytic/properties.py``.  The number of examples comes from the
+(re-exported by ``tests/strategies.py``) and calls it on the exact solver, injected as
+``METHOD``.  Each check raises ``PropertyFailure`` with the error, its tolerance and what
+was compared; the tolerances and what they are relative to are documented next to their
+constants in ``rollslip_analytic/check/properties/tolerances.py``.  The number of examples comes from the
 hypothesis profile (``tests/conftest.py``: ``ci`` 40 derandomized, ``thorough``
 10,000), selected with ``HYPOTHESIS_PROFILE``.
 """
@@ -16,8 +16,12 @@ from __future__ import annotations
 import pytest
 from hypothesis import given
 
+from rollslip_analytic import solve
 from rollslip_analytic.check import properties as P
 from strategies import cases, numeric_cases
+
+#: The method under test, injected into every property.
+METHOD = P.Method(solve)
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 
@@ -26,82 +30,82 @@ pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
 @given(numeric_cases())
 def test_segment_agreement(case):
     """Each exact segment = integrate_segment from the same state (1e-8 relative)."""
-    P.check_segment_agreement(case)
+    P.check_segment_agreement(case, METHOD)
 
 
 @given(numeric_cases())
 def test_trajectory_agreement(case):
     """Whole runs = solve_ode over the reproducible prefix (1e-8 relative; ties only)."""
-    P.check_trajectory_agreement(case)
+    P.check_trajectory_agreement(case, METHOD)
 
 
 # ---------------------------------------------------------------------------- exactness
 @given(cases())
 def test_exact_events(case):
     """Float64 event times = mpmath roots to 1e-12 relative; end states to 1e-11."""
-    P.check_exact_events(case)
+    P.check_exact_events(case, METHOD)
 
 
 @given(cases())
 def test_exact_ode(case):
     """Dense output satisfies each segment's ODE (integral residual in mpmath)."""
-    P.check_exact_ode(case)
+    P.check_exact_ode(case, METHOD)
 
 
 # ---------------------------------------------------------------------------- physics
 @given(cases())
 def test_continuity(case):
     """No jumps of (x, x', theta, theta') at switches; runs cover [t0, t_end]."""
-    P.check_continuity(case)
+    P.check_continuity(case, METHOD)
 
 
 @given(cases())
 def test_rolling_constraint(case):
     """vc = 0 and theta - theta_s = (x - x_s)/R on rolling segments."""
-    P.check_rolling_constraint(case)
+    P.check_rolling_constraint(case, METHOD)
 
 
 @given(cases())
 def test_friction_bound(case):
     """|P_r| <= mu_s m g while rolling, including at every local maximum."""
-    P.check_friction_bound(case)
+    P.check_friction_bound(case, METHOD)
 
 
 @given(cases())
 def test_slip_sign(case):
     """sign(vc) = s while slipping, including at every local minimum of s vc."""
-    P.check_slip_sign(case)
+    P.check_slip_sign(case, METHOD)
 
 
 @given(cases())
 def test_energy_segment(case):
     """Energy ledger per segment to 1e-9 of its largest term."""
-    P.check_energy_segment(case)
+    P.check_energy_segment(case, METHOD)
 
 
 @given(cases())
 def test_energy_run(case):
     """Energy ledger over the whole run to 1e-9 of its largest term."""
-    P.check_energy_run(case)
+    P.check_energy_run(case, METHOD)
 
 
 # ---------------------------------------------------------------------------- symmetries
 @given(cases())
 def test_mirror(case):
     """x - L -> -(x - L), theta -> -theta, F -> -F swaps slip+ and slip-."""
-    P.check_mirror(case)
+    P.check_mirror(case, METHOD)
 
 
 @given(cases())
 def test_time_shift(case):
     """Starting one forcing period later gives the same motion, shifted."""
-    P.check_time_shift(case)
+    P.check_time_shift(case, METHOD)
 
 
 @given(cases())
 def test_scaling(case):
     """Equal nondimensional groups give the same nondimensional trajectory."""
-    P.check_scaling(case)
+    P.check_scaling(case, METHOD)
 
 
 # ---------------------------------------------------------------------------- the suite itself
@@ -118,7 +122,7 @@ def test_failure_message_carries_a_runnable_counterexample():
     ns = {}
     exec(case.solve_call(), ns)
     sol = ns["sol"]
-    ref = case.solve()
+    ref = METHOD.run(case)
     assert sol.regimes == ref.regimes and sol.t_end == 30.0
 
 
@@ -187,7 +191,7 @@ def test_known_counterexamples(key, name):
     spec = KNOWN_COUNTEREXAMPLES[key]
     case = P.Case(DiskParams(**spec["params"]), t_end=spec["t_end"], y0=spec.get("y0"),
                   t0=spec.get("t0", 0.0), label=key)
-    out = P.PROPERTIES[name].check(case)
+    out = P.PROPERTIES[name].check(case, METHOD)
     if spec["strict"]:
         # nothing excused: every segment compared (no tie, no ill-conditioned stop)
         assert not any(k.startswith("stop") or k in ("tie", "ill-conditioned")

@@ -1,0 +1,109 @@
+"""Agreement of the method under test with the independent numerical solver.
+
+``segment_agreement`` compares every segment with
+:func:`~rollslip_analytic.check.numeric.integrate_segment` from the same state;
+``trajectory_agreement`` compares whole runs with
+:func:`~rollslip_analytic.check.numeric.solve_ode` over the reproducible prefix
+(:mod:`.horizon`).  Disagreements go to the referee (:mod:`.referee`); the
+continuation after an event is read from the one rulebook,
+:func:`rollslip_analytic.model.switching.next_regime` (``docs/model.md``,
+section 6).
+"""
+
+from __future__ import annotations
+
+from ...model.switching import next_regime
+from ...solution import EndReason
+from ..highprec import HPSegment
+from ..numeric import integrate_segment, solve_ode
+from . import referee as _ref
+from .cases import Case, Method
+from .horizon import reproducible_prefix
+from .measures import segment_scales, shift_state, state_err, t_allow, time_scale
+from .outcomes import Outcome, fail
+from .referee import Frame
+from .tolerances import TOL_NUMERIC, numeric_max_step
+
+__all__ = ["check_segment_agreement", "check_trajectory_agreement"]
+
+
+def check_segment_agreement(case: Case, method: Method) -> Outcome:
+    """Every exact segment versus :func:`~rollslip_analytic.numeric.integrate_segment`
+    started from the same state in the same regime (DOP853, rtol 1e-12, steps of at
+    most ``NUMERIC_MAX_STEP / rate_max``): same exit
+    time (``TOL_NUMERIC`` over ``max(|t|, T_c)``), same end state (``TOL_NUMERIC``
+    component-wise over the segment's state scales) and the same continuation
+    (stick / reversal / slip direction).  Where the exit times differ, the mpmath
+    referee (:func:`_adjudicate_event`) decides; an ill-conditioned event is then
+    compared through the mpmath state at the numerical end time."""
+    prop = "segment_agreement"
+    p = case.params
+    sol = method.run(case)
+    worst = 0.0
+    notes = {"segments": 0}
+    maxima = {"time": 0.0, "state": 0.0}
+    for i, a in enumerate(sol.segments):
+        b = integrate_segment(p, a.regime, a.t_start, a.y_start, case.t_end, rtol=1e-12,
+                              max_step=numeric_max_step(p))
+        S = segment_scales(p, a)
+        a_ev = a.end_reason is not EndReason.T_END
+        b_ev = b.end_reason is not EndReason.T_END
+        v = _ref.adjudicate_event(p, a.regime, a.t_start, a.y_start, a.t_end, a_ev, b.t_end, b_ev,
+                              S, names=("analytic", "numeric"), tol_t=TOL_NUMERIC)
+        if not v.ok:
+            fail(prop, f"segment {i} ({a.regime.value} from t={a.t_start!r}): {v.message}",
+                  v.time_error, TOL_NUMERIC)
+        notes["segments"] += 1
+        yb = b.y_end
+        if v.kind == "match":
+            worst = max(worst, v.time_error)
+            maxima["time"] = max(maxima["time"], v.time_error)
+            ya = a.y_end
+            yb = shift_state(p, b.regime, b.t_end, b.y_end, a.t_end)
+        elif v.kind == "ill-conditioned":
+            notes["ill-conditioned"] = notes.get("ill-conditioned", 0) + 1
+            ya = tuple(float(u) for u in HPSegment(p, a.regime, a.t_start, a.y_start).state(b.t_end))
+        else:
+            notes[v.kind] = notes.get(v.kind, 0) + 1
+            continue
+        serr = state_err(ya, yb, S, t_allow(p, b.t_end))
+        if serr > TOL_NUMERIC:
+            fail(prop, f"segment {i} ({a.regime.value}, t={a.t_start!r}..{a.t_end!r}): end states "
+                        f"differ by {serr:.3e} > {TOL_NUMERIC:.0e}: analytic {ya}, numeric "
+                        f"{tuple(float(v) for v in yb)} (at the analytic end time)",
+                  serr, TOL_NUMERIC)
+        worst = max(worst, serr)
+        maxima["state"] = max(maxima["state"], serr)
+        if v.kind == "match" and a_ev:
+            nxt_a = next_regime(p, a.regime, a.t_end, a.y_end)[0]
+            nxt_b = b.dense.next_regime
+            if nxt_a is not nxt_b and not (a.regime.is_slip and _ref.slip_end_is_tie(p, a)
+                                           and _ref.slip_end_is_tie(p, b)):
+                fail(prop, f"segment {i} ({a.regime.value}) ends at t={a.t_end!r}: analytic "
+                            f"continues in {nxt_a.value}, numeric in {nxt_b.value}; not a tie")
+    return Outcome(worst, TOL_NUMERIC, notes, maxima)
+
+
+def check_trajectory_agreement(case: Case, method: Method) -> Outcome:
+    """Whole runs of :func:`~rollslip_analytic.solve` and
+    :func:`~rollslip_analytic.numeric.solve_ode` (DOP853, rtol 1e-12, capped steps) over the
+    reproducible prefix (:func:`reproducible_prefix`): the same regime sequence, the
+    same switch times and states (``TOL_NUMERIC``).  A mismatch ends the comparison
+    only if both solutions put it within the tie band (or the mpmath referee accepts
+    the event, see :func:`compare_runs`); otherwise the property fails."""
+    prop = "trajectory_agreement"
+    p = case.params
+    sol = method.run(case)
+    n, amps = reproducible_prefix(case, method, sol)
+    notes = {"prefix": n, "segments": len(sol.segments)}
+    if n == 0:
+        return Outcome(0.0, TOL_NUMERIC, notes)
+    t_stop = min(case.t_end, sol.segments[n - 1].t_end + 0.25 * time_scale(p))
+    num = solve_ode(p, t_stop, y0=case.y0, t0=case.t0, rtol=1e-12, max_step=numeric_max_step(p))
+    res = _ref.compare_runs(prop, sol, num, n, Frame(p), TOL_NUMERIC, TOL_NUMERIC,
+                       names=("analytic", "numeric"))
+    notes["compared"] = res["compared"]
+    if res["stop"]:
+        notes["stop:" + res["stop"].split(" ")[0]] = 1
+    return Outcome(max(res["state_error"], res["time_error"]), TOL_NUMERIC, notes,
+                   {"time": res["time_error"], "state": res["state_error"]})

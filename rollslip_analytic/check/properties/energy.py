@@ -1,0 +1,122 @@
+"""The energy ledger of the method's solutions, per segment and over a run.
+
+Kinetic plus spring energy (:func:`rollslip_analytic.model.forces.mechanical_energy`)
+changes by the forcing work minus the viscous and contact dissipation
+(``docs/model.md``, section 3); the integrals are Gauss-Legendre quadratures of
+the dense output (:func:`.measures.panels`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...model import forces
+from ...model.params import DiskParams
+from ...model.regimes import Regime
+from .cases import Case, Method
+from .measures import acc, energy, panels, theta_acc
+from .outcomes import Outcome, fail
+from .tolerances import TOL_ENERGY
+
+__all__ = ["ledger", "check_energy_segment", "check_energy_run"]
+
+
+def ledger(p: DiskParams, seg):
+    """Energy ledger of one segment by Gauss-Legendre quadrature of its dense output.
+
+    Returns ``(dE, work, visc, fric, gross, tres, abs_work)``: the change of kinetic
+    plus spring energy between the recorded end states, the forcing work
+    ``int F sin(omega t) x'``, the viscous dissipation ``int c x'^2``, the contact
+    dissipation ``int P vc``, the gross size
+    ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)``, the time-resolution
+    allowance ``tres`` and ``int|F sin x'|``.
+
+    The quadrature nodes are absolute times, each rounded to float64 (half an ulp of
+    ``t``), so every integrand is sampled up to that far from its node: ``tres`` is
+    the quadrature of the integrands' rates times one ulp of the node times.  It
+    matters for short segments late in a run (a 7e-4 s slip at t = 9e3 s: 2.7e-9 of
+    its friction work, with ``vc'`` ~ 11 m/s^2); no dense output evaluated at float64
+    absolute times can resolve the integrals better."""
+    nodes, w, _ = panels(p, seg.t_start, seg.t_end)
+    E0 = float(energy(p, np.array(seg.y_start)))
+    E1 = float(energy(p, np.array(seg.y_end)))
+    if nodes.size == 0:
+        return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1), 0.0, 0.0
+    Y = seg.dense(nodes)
+    wt = p.omega * nodes
+    sn = np.sin(wt)
+    fw = p.F * sn * Y[1]
+    cv = p.c * Y[1] ** 2
+    vc = Y[1] - p.R * Y[3]
+    xdd = acc(p, seg.regime, nodes, Y[0], Y[1])
+    vcd = xdd - p.R * theta_acc(p, seg.regime, xdd)
+    if seg.regime is Regime.ROLL:
+        P = forces.rolling_force_array(p, nodes, Y[0], Y[1])
+        Pd = forces.rolling_force_rate_array(p, nodes, Y[0], Y[1])
+    else:
+        P = np.full(nodes.shape, seg.regime.sign * p.kinetic_force)
+        Pd = 0.0
+    pv = P * vc
+    rates = (np.abs(p.F * (p.omega * np.cos(wt) * Y[1] + sn * xdd))
+             + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
+    tres = float(w @ (rates * np.spacing(np.abs(nodes))))
+    work, visc, fric = float(w @ fw), float(w @ cv), float(w @ pv)
+    abs_work = float(w @ np.abs(fw))
+    gross = max(E0, E1, abs_work, visc, float(w @ np.abs(pv)))
+    return E1 - E0, work, visc, fric, gross, tres, abs_work
+
+
+def check_energy_segment(case: Case, method: Method) -> Outcome:
+    """Energy ledger per segment: ``dE = W_F - D_c - D_f`` (kinetic
+    ``m x'^2/2 + I theta'^2/2`` plus spring ``k (x-L)^2/2``; forcing work, viscous and
+    contact dissipation by Gauss-Legendre quadrature of the dense output, see
+    :func:`ledger`) to ``TOL_ENERGY`` relative to the largest term of the ledger."""
+    prop = "energy_segment"
+    p = case.params
+    sol = method.run(case)
+    worst = 0.0
+    for i, seg in enumerate(sol.segments):
+        dE, W, Dc, Df, gross, tres, _ = ledger(p, seg)
+        if gross == 0.0:
+            continue
+        e = max(abs(dE - (W - Dc - Df)) - tres, 0.0) / gross
+        worst = max(worst, e)
+        if e > TOL_ENERGY:
+            fail(prop, f"segment {i} ({seg.regime.value}, t={seg.t_start!r}..{seg.t_end!r}): "
+                        f"dE={dE:.12g} but W_F - D_c - D_f = {W:.12g} - {Dc:.12g} - {Df:.12g} = "
+                        f"{W - Dc - Df:.12g} (relative {e:.3e}, beyond the time-resolution "
+                        f"allowance {tres:.3e})", e, TOL_ENERGY)
+    return Outcome(worst, TOL_ENERGY, {"segments": len(sol.segments)})
+
+
+def check_energy_run(case: Case, method: Method) -> Outcome:
+    """Energy ledger over the whole run: ``E(t_end) - E(t0)`` equals the summed forcing
+    work minus viscous and contact dissipation of all segments, to ``TOL_ENERGY``
+    relative to the largest term (energies at the breakpoints, gross flows); the
+    switches must not create or destroy energy."""
+    prop = "energy_run"
+    p = case.params
+    sol = method.run(case)
+    W = Dc = Df = 0.0
+    gross = 0.0
+    gw = 0.0
+    tres = 0.0
+    for seg in sol.segments:
+        _dE, w, dc, df, g, tr, aw = ledger(p, seg)
+        tres += tr
+        W += w
+        Dc += dc
+        Df += df
+        gross = max(gross, g)
+        gw += aw
+    gross = max(gross, gw, Dc, abs(Df))
+    E0 = float(energy(p, np.array(sol.segments[0].y_start)))
+    E1 = float(energy(p, np.array(sol.segments[-1].y_end)))
+    if gross == 0.0:
+        return Outcome(0.0, TOL_ENERGY, {})
+    e = max(abs((E1 - E0) - (W - Dc - Df)) - tres, 0.0) / gross
+    if e > TOL_ENERGY:
+        fail(prop, f"E(t_end) - E(t0) = {E1 - E0:.12g} but W_F - D_c - D_f = {W - Dc - Df:.12g} "
+                    f"(relative {e:.3e}, beyond the time-resolution allowance {tres:.3e}) over "
+                    f"{len(sol.segments)} segments", e, TOL_ENERGY)
+    return Outcome(e, TOL_ENERGY, {"segments": len(sol.segments)})

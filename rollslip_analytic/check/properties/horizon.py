@@ -1,0 +1,106 @@
+"""The horizon rule: how far two runs of a sensitive motion can be compared.
+
+Roll-slip motion can be sensitive: perturbations grow several-fold per slip, so
+two correct solvers (or one solver and a transformed copy of the problem) part
+ways after a while.  Comparisons of whole runs therefore only cover the
+*reproducible prefix* (:func:`reproducible_prefix`): the segments over which the
+method under test, started from states perturbed by ``PERTURBATIONS = (1e-9,
+1e-12)`` (relative to the state scales), keeps the same regime sequence and an
+amplification of either perturbation of at most ``AMP_MAX = 100``.  Inside the
+prefix the other solver's errors (``<~ 1e-11``) stay below ``1e-9``, well inside
+the tolerances.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...solution import EndReason, Solution
+from . import tolerances as _tol
+from .cases import Case, Method, as_method
+from .measures import shift_state, sol_scales, state_err, time_err
+
+__all__ = ["perturbed_y0", "reproducible_prefix"]
+
+
+def perturbed_y0(case: Case, sol: Solution, delta: float) -> tuple:
+    """The initial state moved by ``delta`` (relative to the state scales) in ``x``
+    and ``x'``, keeping the contact velocity ``vc0`` (so the initial regime is kept).
+
+    Parameters
+    ----------
+    case : Case
+    sol : Solution
+        The run of ``case`` (for its start state and scales).
+    delta : float
+
+    Returns
+    -------
+    tuple of 4 floats
+    """
+    y = np.array(sol.segments[0].y_start, dtype=float)
+    S = sol_scales(sol)
+    p = case.params
+    dx, dv = delta * S[0], -0.6 * delta * S[1]
+    return (y[0] + dx, y[1] + dv, y[2], y[3] + dv / p.R)
+
+
+def reproducible_prefix(case: Case, method: Method, sol: Solution | None = None,
+                        deltas=None, amp_max: float | None = None):
+    """Number of leading segments of the run over which the motion is reproducible.
+
+    The method is run again from the initial state moved by each ``delta``
+    (:func:`perturbed_y0`).  Segment ``i`` is in the prefix if every segment up to
+    it has the same regime in all runs and the difference at its end (state over
+    the run's scales, switch time over ``max(|t|, T_c)``) is at most
+    ``amp_max * delta`` for every ``delta``.
+
+    Parameters
+    ----------
+    case : Case
+    method : Method or callable
+        The solver under test.
+    sol : Solution, optional
+        ``method``'s run of ``case`` (solved here if not given).
+    deltas : sequence of float, optional
+        Default :data:`~.tolerances.PERTURBATIONS`.
+    amp_max : float, optional
+        Default :data:`~.tolerances.AMP_MAX`.
+
+    Returns
+    -------
+    n : int
+        Length of the prefix (0..n_segments); 0 when a perturbed run fails.
+    amp : list of float
+        Largest amplification of the perturbations at the end of each segment of
+        the prefix.
+    """
+    method = as_method(method)
+    deltas = _tol.PERTURBATIONS if deltas is None else deltas
+    amp_max = _tol.AMP_MAX if amp_max is None else amp_max
+    if sol is None:
+        sol = method.run(case)
+    p = case.params
+    S = sol_scales(sol)
+    n = len(sol.segments)
+    amps = [0.0] * n
+    for delta in deltas:
+        try:
+            pert = method.run_from(case, perturbed_y0(case, sol, delta))
+        except Exception:  # noqa: BLE001 - a failure here is found by the other checks
+            return 0, []
+        k = 0
+        for a, b in zip(sol.segments[:n], pert.segments):
+            if a.regime is not b.regime:
+                break
+            yb = shift_state(p, b.regime, b.t_end, b.y_end, a.t_end)
+            err = max(state_err(a.y_end, yb, S, discount=False), time_err(p, a.t_end, b.t_end))
+            amp = err / delta
+            if amp > amp_max:
+                break
+            if (a.end_reason is EndReason.T_END) != (b.end_reason is EndReason.T_END):
+                break
+            amps[k] = max(amps[k], amp)
+            k += 1
+        n = k
+    return n, amps[:n]

@@ -1,0 +1,56 @@
+"""Scales of the relative errors of the cross-check: the time scale ``T_c`` and the
+component scales of a state (``docs/model.md``, section 4 for the natural scales).
+
+Used by the mpmath twin (:mod:`.highprec`) and the property suite
+(:mod:`.properties`), so that every relative error of ``check/`` has one unit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..model.params import DiskParams
+
+__all__ = ["time_scale", "state_scales"]
+
+
+def time_scale(params: DiskParams) -> float:
+    """``2 pi / max(omega, sqrt(k/m_eff))`` [s]: the shortest forcing/natural period
+    of rolling (the time unit of every relative time error in this package)."""
+    return 2.0 * math.pi / max(params.omega, params.w_roll)
+
+
+def state_scales(params: DiskParams, states) -> np.ndarray:
+    """Component scales ``(S_x, S_v, S_theta, S_omega)`` for relative state errors.
+
+    Parameters
+    ----------
+    params : DiskParams
+    states : array_like, shape (4, n) or (4,)
+        States (rows ``x, x_dot, theta, theta_dot``) sampled over the stretch of
+        motion being compared (e.g. a segment's ends and interior points).
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        With the motion amplitude ``Y = max(max|x - L|, |F|/k, mu_k m g/k)``
+        (positions measured from the spring's rest length, so a large ``L`` does
+        not dilute the error) and ``w = max(omega, sqrt(k/m_eff))``:
+        ``S_x = max(Y, 1e-4 max(max|x|, L))`` -- never less than 1e-4 of ``|x|``
+        itself, since no float64 computation of ``x`` (stored as a number near
+        ``L``) is more accurate than its ulps and an ODE integrator controls the
+        error of ``x`` relative to ``|x|``; ``S_v = max(max|x'|, R max|theta'|, w Y)``;
+        ``S_theta = max(max|theta|, Y/R)``; ``S_omega = S_v / R``.
+    """
+    Y = np.asarray(states, dtype=float).reshape(4, -1)
+    p = params
+    w = max(p.omega, p.w_roll)
+    amp = max(float(np.max(np.abs(Y[0] - p.L))), abs(p.F) / p.k, p.kinetic_force / p.k)
+    if amp == 0.0:
+        amp = 1e-9 * p.L
+    sx = max(amp, 1e-4 * max(float(np.max(np.abs(Y[0]))), p.L))
+    sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * amp)
+    sth = max(float(np.max(np.abs(Y[2]))), amp / p.R)
+    return np.array([sx, sv, sth, sv / p.R])
