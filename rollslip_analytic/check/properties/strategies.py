@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 
+from ...model import forces
 from ...model.params import DiskParams
+from ...model.switching import EPS, VC_ZERO_ULPS, vc_is_zero
 from .cases import Case
 
 try:  # the strategies need hypothesis; the checks themselves do not
@@ -22,7 +25,7 @@ except ImportError:  # pragma: no cover - exercised by a test that hides hypothe
     st = None
 
 __all__ = ["HypothesisMissing", "require_hypothesis", "disk_params", "initial_states", "cases",
-           "numeric_cases"]
+           "numeric_cases", "release_on_limit", "PENDING_CORNERS"]
 
 
 class HypothesisMissing(ImportError):
@@ -73,6 +76,75 @@ def _snapped(lo: float, hi: float, tiny: float = 1e-3):
 def _signed(strategy):
     return st.tuples(st.sampled_from((1.0, -1.0)), strategy).map(lambda t: t[0] * t[1])
 
+
+#: Corners whose examples currently fail for a reason outside the suite, drawn only
+#: with ``ROLLSLIP_ALL_CORNERS=1`` in the environment (each has a strict-xfail fixed
+#: example in ``tests/check/test_corners.py``, so the entry goes when its fix lands):
+#:
+#: * ``mu_s_zero``: ``mu_s = mu_k = 0``.  The exact solver chatters (``EventSearchError``)
+#:   when a run starts rolling with ``P_r = 0``: the band ``TIE_BAND mu_s m g`` is 0 and
+#:   ``|P_r| <= mu_s m g - band`` holds with equality, so rolling is chosen with a zero
+#:   friction cone.
+#: * ``vc_tiny``: ``solve_ode`` reads a contact velocity of 2e-15..1e-12 of its terms as
+#:   zero (or with the other sign) where the rulebook's ``vc_is_zero`` does not.
+PENDING_CORNERS = frozenset() if os.environ.get("ROLLSLIP_ALL_CORNERS") == "1" else \
+    frozenset({"mu_s_zero", "vc_tiny"})
+
+#: Friction coefficient that sets the force and length scales when ``mu_s = 0``.
+_MU_REF = 0.01
+
+
+def _y_nat(p: DiskParams) -> float:
+    """The natural length scale ``max(|F|, mu_s m g)/k`` (``mu_s`` read as ``_MU_REF``
+    for a frictionless contact)."""
+    return max(abs(p.F), (p.mu_s if p.mu_s > 0.0 else _MU_REF) * p.m * p.g) / p.k
+
+
+def release_on_limit(p: DiskParams, t0: float, sign: float) -> tuple:
+    """A release from rest at ``t0`` with ``|P_r| = mu_s m g`` as exactly as float64 allows.
+
+    ``x0`` solves ``P_r(t0, x0, 0) = sign mu_s m g`` and is then moved by ulps toward
+    the float64 number whose rolling force
+    (:func:`rollslip_analytic.model.forces.rolling_force`) is closest to the limit
+    (often equal to it).
+
+    Parameters
+    ----------
+    p : DiskParams
+    t0 : float
+    sign : float
+        ``+1`` or ``-1``: the side of the friction cone.
+
+    Returns
+    -------
+    tuple of 4 floats
+        ``(x0, 0, 0, 0)``.
+    """
+    target = sign * p.static_limit
+    x0 = p.L + (p.F * math.sin(p.omega * t0) - target / p.one_minus_gamma) / p.k
+    best, best_d = x0, abs(forces.rolling_force(p, t0, x0, 0.0) - target)
+    for _ in range(64):
+        d = forces.rolling_force(p, t0, x0, 0.0) - target
+        if abs(d) < best_d:
+            best, best_d = x0, abs(d)
+        if d == 0.0:
+            break
+        x0 = math.nextafter(x0, math.inf if d > 0.0 else -math.inf)   # P_r falls as x grows
+    return (best, 0.0, 0.0, 0.0)
+
+
+def _tiny_vc_state(p: DiskParams, x0: float, v: float, th0: float, r: float) -> tuple:
+    """A slipping state whose ``vc = x' - R theta'`` is ``r`` (relative, signed) of its
+    terms, moved by ulps until the rulebook no longer reads it as zero
+    (:func:`rollslip_analytic.model.switching.vc_is_zero`)."""
+    thd = v * (1.0 - r) / p.R
+    away = -math.inf if (v > 0.0) == (r > 0.0) else math.inf
+    for _ in range(16):
+        if not vc_is_zero(p, v, thd):
+            break
+        thd = math.nextafter(thd, away)
+    return (x0, v, th0, thd)
+
 @_composite
 def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
     """``DiskParams`` covering the whole parameter space.
@@ -83,7 +155,8 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
       damping of either regime (rolling ``c = 2 sqrt(k m_eff)``, slip
       ``c = 2 sqrt(k m)``), relative offsets down to ``1e-12``;
     * friction: ``mu_k`` 0 or ``1e-3..0.5``; ``mu_s`` equal to ``mu_k``, just
-      above it, anywhere up to 10, or exactly 10;
+      above it, anywhere up to 10, exactly 10, or a frictionless contact
+      ``mu_s = mu_k = 0`` (force and length scales then taken at ``mu_s = 0.01``);
     * forcing: 0, or ``1e-3..100`` times the rolling limit
       ``mu_s m g/(1-gamma)`` (or of ``m g``), either sign;
     * frequency: 0, across a decade either side of, near (``1e-8..1e-2``
@@ -151,9 +224,13 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
         mu_k = 0.0
     else:
         mu_k = draw(_logu(1e-3, 0.5))
-    ms_kind = draw(st.sampled_from(["equal", "near", "range", "range", "range", "ten"]))
+    ms_kind = draw(st.sampled_from(["equal", "near", "range", "range", "range", "ten", "zero", "zero"]))
+    if ms_kind == "zero" and "mu_s_zero" in PENDING_CORNERS:
+        ms_kind = "range"
     label.append(f"mu_s:{ms_kind}")
-    if ms_kind == "equal":
+    if ms_kind == "zero":   # frictionless contact: mu_s = mu_k = 0, rolling only at P_r = 0
+        mu_s = mu_k = 0.0
+    elif ms_kind == "equal":
         mu_s = mu_k
     elif ms_kind == "near":
         mu_s = mu_k * (1.0 + draw(_logu(1e-6, 1e-2)))
@@ -162,10 +239,11 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
     else:
         lo = max(mu_k, 1e-3)
         mu_s = min(10.0, max(mu_k, draw(_logu(lo, 10.0))))
-    if mu_s == 0.0:   # frictionless contact: never roll; keep mu_s > 0 so the tie band is meaningful
+    if mu_s == 0.0 and ms_kind != "zero":   # mu_k = 0 drawn: keep the tie band meaningful
         mu_s = 1e-3
     gamma = m * R * R / ((0.5 * m * R * R if I is None else I) + m * R * R)
-    ref = (mu_s * m * g) / (1.0 - gamma)
+    mu_ref = mu_s if mu_s > 0.0 else _MU_REF   # the force scale of a frictionless contact
+    ref = (mu_ref * m * g) / (1.0 - gamma)
     f_kind = draw(st.sampled_from(["zero", "weak", "moderate", "moderate", "strong"]))
     label.append(f"F:{f_kind}")
     if f_kind == "zero":
@@ -198,7 +276,7 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
         else:
             omega = w_roll if w_kind == "at_roll" else w_slip
     # spring rest length, relative to the natural length scale of the motion
-    y_nat = max(abs(F), mu_s * m * g) / k
+    y_nat = max(abs(F), mu_ref * m * g) / k
     L = draw(_logu(*L_ratio)) * y_nat
     p = DiskParams(m=m, R=R, k=k, c=c, L=L, F=F, omega=omega, mu_s=mu_s, mu_k=mu_k, I=I, g=g)
     return p, "/".join(label)
@@ -206,11 +284,16 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
 @_composite
 def initial_states(draw, params: DiskParams, t0: float = 0.0):
     """Initial states: rest (``None``), rolling (``theta' = x'/R``), slipping
-    (``vc != 0``), or rolling on the friction threshold (``|P_r|`` at
-    ``mu_s m g`` within ``0..1e-6`` relative, the tie rule's domain)."""
+    (``vc != 0``), slipping with a contact velocity just beyond the rulebook's zero
+    (``vc_tiny``: ``|vc|`` between ``VC_ZERO_ULPS`` ulps and ``1e-12`` of its terms), or
+    rolling on the friction threshold (``|P_r|`` at ``mu_s m g`` within ``0..1e-6``
+    relative, the tie rule's domain).  Returns ``(y0, kind)``."""
     p = params
-    kind = draw(st.sampled_from(["rest", "rolling", "rolling", "slipping", "slipping", "tie"]))
-    y_nat = max(abs(p.F), p.static_limit) / p.k
+    kind = draw(st.sampled_from(["rest", "rolling", "rolling", "slipping", "slipping", "tie",
+                                 "vc_tiny", "vc_tiny"]))
+    if kind == "vc_tiny" and "vc_tiny" in PENDING_CORNERS:
+        kind = "slipping"
+    y_nat = _y_nat(p)
     w = max(p.omega, p.w_roll)
     th0 = draw(st.floats(-math.pi, math.pi))
     if kind == "rest":
@@ -222,6 +305,10 @@ def initial_states(draw, params: DiskParams, t0: float = 0.0):
     if kind == "slipping":
         dvc = draw(_signed(_logu(1e-3, 3.0))) * w * y_nat
         return (x0, v0, th0, (v0 - dvc) / p.R), kind
+    if kind == "vc_tiny":
+        v = v0 if v0 != 0.0 else w * y_nat
+        r = draw(_signed(_logu(2.0 * VC_ZERO_ULPS * EPS, 1e-12)))
+        return _tiny_vc_state(p, x0, v, th0, r), kind
     s = draw(st.sampled_from((1.0, -1.0)))
     eps = draw(st.one_of(st.just(0.0), _signed(_logu(1e-12, 1e-6))))
     target = s * p.static_limit * (1.0 + eps) / p.one_minus_gamma   # required Q
@@ -237,9 +324,22 @@ def cases(draw, max_periods: float = 20.0, max_natural_periods: float = 60.0,
     ``omega = 0``), capped at ``max_natural_periods`` periods of the fastest
     time scale ``2 pi/max(omega, sqrt(k/m))`` to bound the cost.  The start time
     is 0, a fraction of a period, or up to ``1e4`` s (segment-local time).
-    ``L_ratio`` is passed to :func:`disk_params`.
+    ``L_ratio`` is passed to :func:`disk_params`.  One example in six is a
+    release from rest exactly on the friction limit (:func:`release_on_limit`),
+    with ``c = 0``, ``F = 0`` and ``mu_k = mu_s`` each imposed half of the time.
     """
     p, label = draw(disk_params(structure, L_ratio))
+    corner = draw(st.sampled_from(["none"] * 5 + ["limit"]))
+    if corner == "limit":
+        changes = {}
+        if draw(st.booleans()):
+            changes["c"] = 0.0
+        if draw(st.booleans()):
+            changes["F"] = 0.0
+        if draw(st.booleans()):
+            changes["mu_k"] = p.mu_s
+        p = p.replace(**changes)
+        label += "/limit:" + (",".join(sorted(changes)) or "-")
     t_kind = draw(st.sampled_from(["zero", "zero", "small", "large"]))
     T_f = p.period if p.omega > 0 else 2.0 * math.pi / p.w_roll
     if t_kind == "zero":
@@ -249,6 +349,8 @@ def cases(draw, max_periods: float = 20.0, max_natural_periods: float = 60.0,
     else:
         t0 = draw(_logu(1.0, 1e4))
     y0, y_kind = draw(initial_states(p, t0))
+    if corner == "limit":
+        y0, y_kind = release_on_limit(p, t0, draw(st.sampled_from((1.0, -1.0)))), "limit"
     n = draw(st.floats(1.0, max_periods))
     T_fast = 2.0 * math.pi / max(p.omega, math.sqrt(p.k / p.m))
     span = min(n * T_f, max_natural_periods * T_fast)
