@@ -49,33 +49,61 @@ def band_scale(p: DiskParams, regime: Regime, S) -> float:
     return p.static_limit if regime is Regime.ROLL else float(S[1])
 
 
+def _climb(hp, t0, a: float, b: float, h):
+    """Newton on ``f'`` from ``t0``, kept inside ``[a, b]``: the nearby local maximum
+    of the exit function, ``(t, f)`` in mpmath."""
+    t = mpmath.mpf(t0)
+    for _ in range(40):
+        d1 = hp.exit_function(t)[1]
+        eps = h * mpmath.mpf(10) ** -12
+        d2 = (hp.exit_function(t + eps)[1] - hp.exit_function(t - eps)[1]) / (2 * eps)
+        if d2 == 0:
+            break
+        step = d1 / d2
+        t_new = t - step
+        if not (a <= t_new <= b):
+            break
+        t = t_new
+        if abs(step) < h * mpmath.mpf(10) ** -25:
+            break
+    return t, hp.exit_function(t)[0]
+
+
 def mp_sup(hp, a: float, b: float, n: int = 24):
-    """Largest value of the mp exit function on ``[a, b]`` (sampled, then refined at
-    the best sample by Newton on ``f'``); returns ``(t, f)`` as floats."""
+    """Largest value of the mpmath exit function on ``[a, b]``.
+
+    Sampled at ``n + 1`` points, then refined by Newton on ``f'`` from the best
+    interior sample and from each end whose slope points into the interval (an
+    excursion narrower than the sampling, next to an end, is found that way: e.g.
+    a crossing one solver reports at ``a`` and the other misses).
+
+    Parameters
+    ----------
+    hp : HPSegment
+    a, b : float
+        The interval (either order).
+    n : int
+        Sampling intervals.
+
+    Returns
+    -------
+    (t, f) : tuple of float
+    """
     if b < a:
         a, b = b, a
     ts = [a + (b - a) * i / n for i in range(n + 1)]
     vals = [hp.exit_function(t)[0] for t in ts]
     i = max(range(len(ts)), key=lambda j: vals[j])
     t_best, f_best = ts[i], vals[i]
-    if 0 < i < n:
-        with mpmath.workdps(hp.work_dps):
-            t = mpmath.mpf(t_best)
-            h = mpmath.mpf(b - a) / n
-            for _ in range(40):
-                d1 = hp.exit_function(t)[1]
-                eps = h * mpmath.mpf(10) ** -12
-                d2 = (hp.exit_function(t + eps)[1] - hp.exit_function(t - eps)[1]) / (2 * eps)
-                if d2 == 0:
-                    break
-                step = d1 / d2
-                t_new = t - step
-                if not (a <= t_new <= b):
-                    break
-                t = t_new
-                if abs(step) < h * mpmath.mpf(10) ** -25:
-                    break
-            f = hp.exit_function(t)[0]
+    with mpmath.workdps(hp.work_dps):
+        starts = [t_best] if 0 < i < n else []
+        if b > a and hp.exit_function(a)[1] > 0:
+            starts.append(a)
+        if b > a and hp.exit_function(b)[1] < 0:
+            starts.append(b)
+        h = mpmath.mpf(b - a) / n
+        for t0 in starts:
+            t, f = _climb(hp, t0, a, b, h)
             if f > f_best:
                 t_best, f_best = float(t), f
     return float(t_best), float(f_best)
