@@ -127,6 +127,16 @@ def hp_coefficients(params: DiskParams, regime, dps: int = DEFAULT_DPS) -> _HPCo
     Formed from the float64 parameter fields taken as exact (``docs/model.md``, section 3):
     rolling ``(c, k, F, 0)/m_eff`` with ``m_eff = m + I/R^2``, ``theta_acc = 0``;
     slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I``.
+
+    Parameters
+    ----------
+    params : DiskParams
+    regime : Regime or str
+    dps : int
+
+    Returns
+    -------
+    namedtuple ``(p, q, A, C, w, theta_acc)`` of mpf
     """
     regime = Regime(regime)
     dps = _check_dps(dps)

@@ -18,7 +18,16 @@ __all__ = ["time_scale", "state_scales"]
 
 def time_scale(params: DiskParams) -> float:
     """``2 pi / max(omega, sqrt(k/m_eff))`` [s]: the shortest forcing/natural period
-    of rolling (the time unit of every relative time error in this package)."""
+    of rolling (the time unit of every relative time error in this package).
+
+    Parameters
+    ----------
+    params : DiskParams
+
+    Returns
+    -------
+    float
+    """
     return 2.0 * math.pi / max(params.omega, params.w_roll)
 
 

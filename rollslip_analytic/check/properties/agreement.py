@@ -28,14 +28,31 @@ __all__ = ["check_segment_agreement", "check_trajectory_agreement"]
 
 
 def check_segment_agreement(case: Case, method: Method) -> Outcome:
-    """Every exact segment versus :func:`~rollslip_analytic.numeric.integrate_segment`
+    """Every exact segment versus :func:`~rollslip_analytic.check.numeric.integrate_segment`
     started from the same state in the same regime (DOP853, rtol 1e-12, steps of at
     most ``NUMERIC_MAX_STEP / rate_max``): same exit
     time (``TOL_NUMERIC`` over ``max(|t|, T_c)``), same end state (``TOL_NUMERIC``
     component-wise over the segment's state scales) and the same continuation
     (stick / reversal / slip direction).  Where the exit times differ, the mpmath
-    referee (:func:`_adjudicate_event`) decides; an ill-conditioned event is then
-    compared through the mpmath state at the numerical end time."""
+    referee (:func:`.referee.adjudicate_event`) decides; an ill-conditioned event is then
+    compared through the mpmath state at the numerical end time.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "segment_agreement"
     p = case.params
     sol = method.run(case)
@@ -86,11 +103,28 @@ def check_segment_agreement(case: Case, method: Method) -> Outcome:
 
 def check_trajectory_agreement(case: Case, method: Method) -> Outcome:
     """Whole runs of :func:`~rollslip_analytic.solve` and
-    :func:`~rollslip_analytic.numeric.solve_ode` (DOP853, rtol 1e-12, capped steps) over the
+    :func:`~rollslip_analytic.check.numeric.solve_ode` (DOP853, rtol 1e-12, capped steps) over the
     reproducible prefix (:func:`reproducible_prefix`): the same regime sequence, the
     same switch times and states (``TOL_NUMERIC``).  A mismatch ends the comparison
     only if both solutions put it within the tie band (or the mpmath referee accepts
-    the event, see :func:`compare_runs`); otherwise the property fails."""
+    the event, see :func:`compare_runs`); otherwise the property fails.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "trajectory_agreement"
     p = case.params
     sol = method.run(case)

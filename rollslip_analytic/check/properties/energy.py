@@ -70,7 +70,24 @@ def check_energy_segment(case: Case, method: Method) -> Outcome:
     """Energy ledger per segment: ``dE = W_F - D_c - D_f`` (kinetic
     ``m x'^2/2 + I theta'^2/2`` plus spring ``k (x-L)^2/2``; forcing work, viscous and
     contact dissipation by Gauss-Legendre quadrature of the dense output, see
-    :func:`ledger`) to ``TOL_ENERGY`` relative to the largest term of the ledger."""
+    :func:`ledger`) to ``TOL_ENERGY`` relative to the largest term of the ledger.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "energy_segment"
     p = case.params
     sol = method.run(case)
@@ -93,7 +110,24 @@ def check_energy_run(case: Case, method: Method) -> Outcome:
     """Energy ledger over the whole run: ``E(t_end) - E(t0)`` equals the summed forcing
     work minus viscous and contact dissipation of all segments, to ``TOL_ENERGY``
     relative to the largest term (energies at the breakpoints, gross flows); the
-    switches must not create or destroy energy."""
+    switches must not create or destroy energy.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "energy_run"
     p = case.params
     sol = method.run(case)

@@ -26,12 +26,29 @@ __all__ = ["check_exact_events", "check_exact_ode"]
 
 def check_exact_events(case: Case, method: Method) -> Outcome:
     """Float64 event times and end states confirmed in mpmath
-    (:func:`~rollslip_analytic.highprec.confirm_segment`, 40 digits) for up to
+    (:func:`~rollslip_analytic.check.highprec.confirm_segment`, 40 digits) for up to
     ``MP_SEGMENTS`` segments: event time within ``TOL_EVENT_TIME`` (relative to
     ``max(|t|, T_c)``) of the mpmath root, or, for an ill-conditioned near-tangent
     event, a backward error (exact exit function at the float64 time over the size of
     its terms) below ``TOL_EVENT_RESIDUAL``; end state (at the float64 time) within
-    ``TOL_STATE_MP`` of the mpmath state."""
+    ``TOL_STATE_MP`` of the mpmath state.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "exact_events"
     p = case.params
     sol = method.run(case)
@@ -72,13 +89,30 @@ def check_exact_events(case: Case, method: Method) -> Outcome:
 def check_exact_ode(case: Case, method: Method) -> Outcome:
     """Each segment's float64 dense output satisfies its ODE (up to ``MP_SEGMENTS``
     segments).  The residual is checked in integral form, in mpmath, on every
-    Gauss-Legendre panel ``[a, b]`` of the segment (:func:`_panels`):
+    Gauss-Legendre panel ``[a, b]`` of the segment (:func:`.measures.panels`):
     ``x(b) - x(a) - int x'``, ``x'(b) - x'(a) - int x''(t, x, x')``,
     ``theta(b) - theta(a) - int theta'`` and ``theta'(b) - theta'(a) - int theta''``,
     with ``x''``, ``theta''`` from the regime's ODE evaluated exactly on the float64
     samples and the sums in mpmath; each relative to the segment's state scales,
     tolerance ``TOL_ODE_RESIDUAL``.  Interior points are also compared with the
-    mpmath twin (``TOL_STATE_MP``)."""
+    mpmath twin (``TOL_STATE_MP``).
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "exact_ode"
     p = case.params
     sol = method.run(case)

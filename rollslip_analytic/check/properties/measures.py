@@ -204,7 +204,12 @@ def panels(p: DiskParams, t_a: float, t_b: float):
 
 def acc(p: DiskParams, regime: Regime, t, x, v):
     """``x''`` of a regime (``docs/model.md``, section 3), elementwise: ``Q/m_eff``
-    rolling, ``(Q - s mu_k m g)/m`` slipping in direction ``s``."""
+    rolling, ``(Q - s mu_k m g)/m`` slipping in direction ``s``.
+
+    Returns
+    -------
+    ndarray or float
+    """
     Q = forces.applied_force_array(p, t, x, v)
     if regime is Regime.ROLL:
         return Q / p.m_eff
@@ -213,7 +218,12 @@ def acc(p: DiskParams, regime: Regime, t, x, v):
 
 def theta_acc(p: DiskParams, regime: Regime, xdd):
     """``theta''`` of a regime given its ``x''`` (``x''/R`` rolling, ``s mu_k m g R/I``
-    slipping)."""
+    slipping).
+
+    Returns
+    -------
+    ndarray or float
+    """
     if regime is Regime.ROLL:
         return xdd / p.R
     return np.full(np.shape(xdd), regime.sign * p.kinetic_force * p.R / p.I)
@@ -242,6 +252,11 @@ def shift_state(p: DiskParams, regime: Regime, t_from: float, y, t_to: float) ->
 
 def energy(p: DiskParams, Y) -> np.ndarray:
     """Kinetic plus spring energy of states ``Y`` (rows ``x, x', theta, theta'``),
-    :func:`rollslip_analytic.model.forces.mechanical_energy_array`."""
+    :func:`rollslip_analytic.model.forces.mechanical_energy_array`.
+
+    Returns
+    -------
+    ndarray or float
+    """
     Y = np.asarray(Y, dtype=float)
     return forces.mechanical_energy_array(p, Y[0], Y[1], Y[3])

@@ -31,7 +31,13 @@ class PropertyFailure(AssertionError):
 
 
 def fail(prop: str, message: str, error: float = float("nan"), tol: float = float("nan")):
-    """Raise :class:`PropertyFailure` (parameters as its constructor's)."""
+    """Raise :class:`PropertyFailure` (parameters as its constructor's).
+
+    Raises
+    ------
+    PropertyFailure
+        Always.
+    """
     raise PropertyFailure(prop, message, error, tol)
 
 

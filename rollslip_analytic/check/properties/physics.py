@@ -52,7 +52,24 @@ def check_continuity(case: Case, method: Method) -> Outcome:
     (``theta'`` may change by the located ``vc`` residue only), each segment's dense
     output reproduces its recorded end points, the first segment starts from ``y0``
     (``theta'`` aside for a rolling start, where the solver sets ``x'/R``) at ``t0``,
-    and the last ends at ``t_end``."""
+    and the last ends at ``t_end``.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "continuity"
     p = case.params
     sol = method.run(case)
@@ -96,7 +113,24 @@ def check_rolling_constraint(case: Case, method: Method) -> Outcome:
     """On every rolling segment, at its Gauss-Legendre nodes and ends:
     ``|vc| = |x' - R theta'| <= TOL_PHYSICS S_v`` and
     ``|theta - theta_s - (x - x_s)/R| <= TOL_PHYSICS S_theta`` (after discounting
-    ``ULP_DISCOUNT`` ulps of the stored numbers)."""
+    ``ULP_DISCOUNT`` ulps of the stored numbers).
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "rolling_constraint"
     p = case.params
     sol = method.run(case)
@@ -130,7 +164,24 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
     local maximum of ``|P_r|`` (located with brentq on ``dP_r/dt`` from the dense
     output), ``|P_r| <= mu_s m g (1 + TIE_BAND) + TOL_PHYSICS S_P``, ``S_P`` the size
     of the force terms.  A skipped grazing slip onset shows up here.  The reported
-    error is ``max(0, |P_r|/(mu_s m g) - 1)``."""
+    error is ``max(0, |P_r|/(mu_s m g) - 1)``.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "friction_bound"
     p = case.params
     sol = method.run(case)
@@ -173,7 +224,24 @@ def check_slip_sign(case: Case, method: Method) -> Outcome:
     """While slipping in direction ``s``, ``s vc >= 0``: at every Gauss-Legendre node and
     every local minimum of ``s vc`` (brentq on ``vc' = x'' - R theta''``),
     ``s vc >= -(TOL_PHYSICS S_v + ULP_DISCOUNT ulps)``.  The reported error is the
-    most negative ``s vc`` over ``S_v``."""
+    most negative ``s vc`` over ``S_v``.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     prop = "slip_sign"
     p = case.params
     sol = method.run(case)

@@ -45,7 +45,18 @@ __all__ = ["band_scale", "mp_sup", "EventVerdict", "adjudicate_event", "switch_i
 
 def band_scale(p: DiskParams, regime: Regime, S) -> float:
     """What the tie band is relative to: ``mu_s m g`` for rolling (the documented
-    TIE_BAND), the velocity scale for the ``vc = 0`` threshold of a slip."""
+    TIE_BAND), the velocity scale for the ``vc = 0`` threshold of a slip.
+
+    Parameters
+    ----------
+    p : DiskParams
+    regime : Regime
+    S : array_like, shape (4,)
+
+    Returns
+    -------
+    float
+    """
     return p.static_limit if regime is Regime.ROLL else float(S[1])
 
 
@@ -111,6 +122,21 @@ def mp_sup(hp, a: float, b: float, n: int = 24):
 
 @dataclass
 class EventVerdict:
+    """The referee's verdict on two exits of one regime.
+
+    Attributes
+    ----------
+    ok : bool
+        Whether the difference is excused.
+    kind : str
+        ``"match"``, ``"ill-conditioned"``, ``"tie"``, ``"numeric-arming"`` (excused),
+        ``"false-event"``, ``"horizon"`` or ``"missed-crossing"`` (not).
+    message : str
+        What was found, for a failure.
+    time_error : float
+        ``|t_a - t_b| / max(|t|, T_c)``.
+    """
+
     ok: bool
     kind: str      # "match", "ill-conditioned", "tie", "numeric-arming", or a failure kind
     message: str = ""
@@ -132,8 +158,30 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start, t_a
     entry ``"numeric"``) missed a real crossing whose whole excursion began at the
     segment start with the exit function at 0 and lasted less than one of its scan
     sub-intervals, which its documented arming rule cannot see (module docstring of
-    :mod:`rollslip_analytic.numeric`, "No event may fire at the start").
+    :mod:`rollslip_analytic.check.numeric`, "No event may fire at the start").
     Anything else (a missed real crossing or an event that is not a root) fails.
+
+    Parameters
+    ----------
+    p : DiskParams
+    regime : Regime
+        The regime both solvers ran.
+    t_start, y_start : float, sequence of 4 floats
+        Where both started it.
+    t_a, t_b : float
+        The two end times.
+    a_is_event, b_is_event : bool
+        Whether each end is an exit event (else the horizon).
+    S : array_like, shape (4,)
+        State scales (``S[1]`` sets the band of a slip's ``vc = 0``).
+    names : tuple of 2 str
+        The solvers, in the order of ``a`` and ``b``; ``"numeric"`` has the arming excuse.
+    tol_t : float
+        Time tolerance of a plain match.
+
+    Returns
+    -------
+    EventVerdict
     """
     terr = time_err(p, t_a, t_b)
     if terr <= tol_t and a_is_event == b_is_event:
@@ -171,7 +219,18 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start, t_a
 
 def switch_is_tie(p: DiskParams, t: float, y) -> bool:
     """Whether the stick/reversal decision at a slip end at ``(t, y)`` is a tie:
-    ``| |P_r| - mu_s m g | <= TIE_BAND mu_s m g`` (the documented tie band)."""
+    ``| |P_r| - mu_s m g | <= TIE_BAND mu_s m g`` (the documented tie band).
+
+    Parameters
+    ----------
+    p : DiskParams
+    t : float
+    y : sequence of 4 floats
+
+    Returns
+    -------
+    bool
+    """
     apr = abs(float(forces.rolling_force_array(p, t, y[0], y[1])))
     lim = p.static_limit
     return abs(apr - lim) <= TIE_BAND * lim * (1.0 + 1e-6)
@@ -185,7 +244,18 @@ def slip_end_is_tie(p: DiskParams, seg) -> bool:
     The second reading removes the solver's integration error inside the segment
     (for the numerical solver it can exceed the tie band, e.g. ``|P_r|`` formed
     from a displacement much smaller than ``x``) while keeping its own view of the
-    motion up to the segment start."""
+    motion up to the segment start.
+
+    Parameters
+    ----------
+    p : DiskParams
+    seg : Segment
+        A slip segment (``regime``, ``t_start``, ``y_start``, ``t_end``, ``y_end``).
+
+    Returns
+    -------
+    bool
+    """
     if switch_is_tie(p, seg.t_end, seg.y_end):
         return True
     hp = HPSegment(p, seg.regime, seg.t_start, seg.y_start)
@@ -213,7 +283,7 @@ def compare_runs(prop: str, ref: Solution, other: Solution, n_prefix: int, frame
     ``other`` is read through ``frame`` (regime, time and state maps into the frame of
     ``ref``).  Regimes must agree; switch times must agree to ``tol_time``
     (``|dt| / max(|t|, T_c)``) and end states to ``tol_state`` (component-wise over
-    the run's state scales, :func:`rollslip_analytic.highprec.state_scales`).  A
+    the run's state scales, :func:`rollslip_analytic.check.scales.state_scales`).  A
     disagreement ends the comparison without failing only if it is a tie of both runs
     (a stick/reversal decision within the tie band at the switch, see
     :func:`switch_is_tie`) or an event the mpmath referee accepts

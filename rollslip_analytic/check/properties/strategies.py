@@ -166,6 +166,18 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
       resonance of either regime, exactly (``structure`` forces one);
     * spring rest length ``L`` = ``L_ratio`` (log-uniform) times the natural
       length scale ``max(|F|, mu_s m g)/k`` of the motion.
+
+    Parameters
+    ----------
+    structure : str or None
+        Force one structure (``"generic"``, ``"exact_crit_roll"``, ...); ``None`` draws it.
+    L_ratio : tuple of 2 floats
+        Range of ``L`` over the natural length scale.
+
+    Returns
+    -------
+    SearchStrategy of (DiskParams, str)
+        The parameters and a label of the corners drawn.
     """
     if structure is None:
         structure = draw(st.sampled_from(
@@ -287,7 +299,18 @@ def initial_states(draw, params: DiskParams, t0: float = 0.0):
     (``vc != 0``), slipping with a contact velocity just beyond the rulebook's zero
     (``vc_tiny``: ``|vc|`` between ``VC_ZERO_ULPS`` ulps and ``1e-12`` of its terms), or
     rolling on the friction threshold (``|P_r|`` at ``mu_s m g`` within ``0..1e-6``
-    relative, the tie rule's domain).  Returns ``(y0, kind)``."""
+    relative, the tie rule's domain).  Returns ``(y0, kind)``.
+
+    Parameters
+    ----------
+    params : DiskParams
+    t0 : float
+        Start time (the friction-threshold states depend on the forcing phase).
+
+    Returns
+    -------
+    SearchStrategy of (tuple or None, str)
+    """
     p = params
     kind = draw(st.sampled_from(["rest", "rolling", "rolling", "slipping", "slipping", "tie",
                                  "vc_tiny", "vc_tiny"]))
@@ -327,6 +350,19 @@ def cases(draw, max_periods: float = 20.0, max_natural_periods: float = 60.0,
     ``L_ratio`` is passed to :func:`disk_params`.  One example in six is a
     release from rest exactly on the friction limit (:func:`release_on_limit`),
     with ``c = 0``, ``F = 0`` and ``mu_k = mu_s`` each imposed half of the time.
+
+    Parameters
+    ----------
+    max_periods, max_natural_periods : float
+        Horizon bounds (see above).
+    structure : str or None
+        Passed to :func:`disk_params`.
+    L_ratio : tuple of 2 floats
+        Passed to :func:`disk_params`.
+
+    Returns
+    -------
+    SearchStrategy of Case
     """
     p, label = draw(disk_params(structure, L_ratio))
     corner = draw(st.sampled_from(["none"] * 5 + ["limit"]))
@@ -363,5 +399,10 @@ def numeric_cases():
     so its error per step is ``rtol |x|`` with ``|x| ~ L``: for ``L`` hundreds of
     times the motion that alone accumulates to ~1e-8 of the motion over a few
     hundred segments (the exact solver is checked at large ``L`` by every other
-    property)."""
+    property).
+
+    Returns
+    -------
+    SearchStrategy of Case
+    """
     return cases(L_ratio=(0.3, 30.0))

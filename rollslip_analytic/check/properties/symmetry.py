@@ -43,7 +43,24 @@ def _symmetry(prop: str, case: Case, method: Method, other_case: Case, frame: Fr
 def check_mirror(case: Case, method: Method) -> Outcome:
     """Mirror symmetry: ``x - L -> -(x - L)``, ``theta -> -theta``, ``F -> -F`` gives the
     mirrored motion with slip+ and slip- swapped: same switch times and mirrored
-    states to ``TOL_SYMMETRY`` over the reproducible prefix."""
+    states to ``TOL_SYMMETRY`` over the reproducible prefix.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     p = case.params
     L = p.L
     q = p.replace(F=-p.F)
@@ -57,7 +74,24 @@ def check_mirror(case: Case, method: Method) -> Outcome:
 def check_time_shift(case: Case, method: Method) -> Outcome:
     """Time-shift symmetry: starting one forcing period later (``t0 + T``, same state,
     ``t_end + T``) gives the same motion shifted by ``T`` (``omega = 0``: any shift,
-    ``T = T_c``), to ``TOL_SYMMETRY`` over the reproducible prefix."""
+    ``T = T_c``), to ``TOL_SYMMETRY`` over the reproducible prefix.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     p = case.params
     T = p.period if p.omega > 0 else time_scale(p)
     other = Case(p, case.t_end + T, case.y0, case.t0 + T, case.label)
@@ -74,7 +108,18 @@ def scaled_case(case: Case, lam_m: float, lam_L: float, lam_T: float) -> Case:
 
     All nondimensional groups (``alpha, beta, gamma, a, d, l, f_m, w_f``, ``mu_s``,
     ``mu_k``) are unchanged, so the nondimensional trajectory ``u = x/L - 1``,
-    ``theta`` versus ``tau = w_n t`` is the same."""
+    ``theta`` versus ``tau = w_n t`` is the same.
+
+    Parameters
+    ----------
+    case : Case
+    lam_m, lam_L, lam_T : float
+        Mass, length and time factors.
+
+    Returns
+    -------
+    Case
+    """
     p = case.params
     lm, lL, lT = lam_m, lam_L, lam_T
     q = DiskParams(m=p.m * lm, R=p.R * lL, I=p.I * lm * lL * lL, k=p.k * lm / (lT * lT),
@@ -89,7 +134,24 @@ def check_scaling(case: Case, method: Method) -> Outcome:
     """Dimensional scaling: the case in other units (:func:`scaled_case`, factors
     :data:`SCALE_FACTORS`) has the same nondimensional trajectory: switch times
     ``t/lam_T`` and states ``(x/lam_L, x' lam_T/lam_L, theta, theta' lam_T)`` equal to
-    ``TOL_SYMMETRY`` over the reproducible prefix."""
+    ``TOL_SYMMETRY`` over the reproducible prefix.
+
+    Parameters
+    ----------
+    case : Case
+        The example.
+    method : Method
+        The solver under test.
+
+    Returns
+    -------
+    Outcome
+
+    Raises
+    ------
+    PropertyFailure
+        When the property does not hold for ``case``.
+    """
     worst = None
     for lm, lL, lT in SCALE_FACTORS:
         other = scaled_case(case, lm, lL, lT)
