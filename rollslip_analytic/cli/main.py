@@ -25,7 +25,7 @@ import sys
 from typing import Callable, Sequence
 
 from .._version import __version__
-from ..check.verify import add_verify_parser
+from .verify import add_verify_parser
 from .bench import add_bench_parser
 from .common import run_command
 from .simulate import add_simulate_parser
