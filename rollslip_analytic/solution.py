@@ -20,6 +20,7 @@ left limit exist; they are used whatever ``side`` says.  Times outside
 from __future__ import annotations
 
 
+import abc
 import json
 import math
 from dataclasses import dataclass, field
@@ -31,7 +32,30 @@ from .model.params import DiskParams
 from .model.switching import EndReason
 from .model.regimes import Regime, contact_velocity as _vc, rolling_force as _rolling_force
 
-__all__ = ["EndReason", "Segment", "Solution"]
+__all__ = ["EndReason", "DenseOutput", "Segment", "Solution"]
+
+
+class DenseOutput(abc.ABC):
+    """The dense output of one segment: the state at any time inside it.
+
+    Both solvers' segment objects implement it (the exact closed form, the ODE
+    solver's wrapper of scipy's dense output), so :class:`Segment` and
+    :class:`Solution` rely on this interface rather than on duck typing.
+
+    Attributes
+    ----------
+    t_start, t_end : float
+        The segment's time span [s]; ``__call__`` accepts times in it.
+    """
+
+    t_start: float
+    t_end: float
+
+    @abc.abstractmethod
+    def __call__(self, t) -> np.ndarray:
+        """State ``(x, x_dot, theta, theta_dot)`` at time(s) ``t`` in
+        ``[t_start, t_end]``: shape ``(4,)`` for a scalar ``t``, ``(4, n)`` for a
+        1-D array of ``n`` times."""
 
 
 def _state_tuple(name: str, value) -> tuple[float, float, float, float]:

@@ -1,26 +1,37 @@
 """The exact piecewise solver: regime -> closed form -> next event -> switching rule.
 
-Switching rules (MODEL.md section 6)
-------------------------------------
-* **Roll -> slip** when ``|P_r|`` reaches ``mu_s m g``; the slip direction is
-  ``s = sign(P_r)``.  The slip starts with ``vc = 0`` exactly.
-* **End of slip ``s``** when ``s vc`` decreases through 0.  With ``P_r`` the
-  rolling force at that instant and ``band = TIE_BAND * mu_s m g``:
-  ``|P_r| <= mu_s m g - band``: roll (``theta' = x'/R`` is set exactly);
-  ``|P_r| >= mu_s m g + band``: reversal, slip ``-s`` starting from ``vc = 0``
-  (``theta' = x'/R``; the change is the located root's residue, a few ulps);
-  otherwise the **tie rule**: slip in direction ``sign(P_r)`` if ``|P_r|`` is
-  moving outward under the rolling dynamics, roll if not.  A tie that points
-  back into slip ``s`` (possible only for ``mu_s ~ mu_k``, where ``vc`` starts
-  quadratically and can touch 0 at rounding level) is no event: the slip goes on
-  and its scan resumes from that point.  So does a located zero of ``vc`` where
-  ``s vc`` is rising (by more than rounding): the event is directional.
-* **Initial state**: ``vc0 != 0`` (beyond ``4 eps max(|x'|, R|theta'|)``)
-  starts a slip in direction ``sign(vc0)``; ``vc0 = 0`` rolls below the band,
-  slips in direction ``sign(P_r)`` above it and uses the tie rule inside it.
+Every regime decision is taken by :mod:`rollslip_analytic.model.switching`
+(the rulebook shared with the numerical cross-check; ``docs/model.md``,
+"Switching rules"); this module only integrates the closed forms and locates
+the events:
+
+* the initial regime is ``initial_regime``; a segment that starts at
+  ``vc = 0`` (every switch, and an initial ``vc0`` that counts as zero) starts
+  with ``theta' = x'/R`` exactly (``start_state``);
+* at every located exit event ``next_regime`` says what follows.  It may say
+  the event is no end, and the same regime goes on, its scan resumed from the
+  event point:
+
+  - **tangential touch** while rolling: ``|P_r|`` reaches ``mu_s m g`` with a
+    rate at rounding level and its curvature pointing inward (e.g. released at
+    rest exactly on the friction limit with ``c = F = 0``, where ``|P_r|``
+    touches the limit at every turning point): a tangential touch rolls on.  A
+    real overshoot, however thin (tested down to ``1e-10`` of the threshold),
+    still starts a slip;
+  - a slip end whose tie points back into the same slip (``mu_k`` within the
+    tie band of ``mu_s``, where ``vc`` starts quadratically and can touch 0 at
+    rounding level).  So does a located zero of ``vc`` where ``s vc`` is
+    rising (by more than rounding): the event is directional.
+
+  A no-end event the scan cannot leave at once is taken as a real end (a slip
+  sticks; a touch slips in direction ``sign(P_r)``), so no segment has zero
+  length.
 * ``mu_s == mu_k`` is allowed; ``mu_s < mu_k`` is rejected by :class:`DiskParams`.
-* A guard on the number of segments raises :class:`SegmentLimitError` with the
-  time and state, instead of looping forever.
+* Guards: more than ``max_segments`` segments raise :class:`SegmentLimitError`;
+  more than :data:`_MAX_RESUME` no-end events in one segment, or more than
+  :data:`_MAX_ZERO_RUN` zero-length segments in a row, raise
+  :class:`EventSearchError`; a non-finite state raises ``FloatingPointError``.
+  Each message gives the time, regime and state.
 """
 
 from __future__ import annotations
@@ -28,89 +39,23 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
-
 from .closed_form import ClosedForm
 from .events import ScanStats, find_exit
 from ..model.errors import EventSearchError, SegmentLimitError
-from ..model.inputs import check_max_segments, default_max_segments, check_params, check_state, check_time_span
+from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
+                            default_max_segments)
 from ..model.params import DiskParams
-from ..model.switching import TIE_BAND
+from ..model.forces import rolling_force_rates
 from ..model.regimes import Regime
-from ..solution import EndReason, Segment, Solution
+from ..model.switching import (EPS, MAX_RESUME, MAX_ZERO_RUN, initial_regime, next_regime,
+                               resume_window, slip_onset_regime, start_state, vc_is_zero)
+from ..solution import DenseOutput, EndReason, Segment, Solution
 
-__all__ = ["solve", "advance_segment", "initial_regime", "next_regime", "SegmentLimitError"]
+__all__ = ["solve", "advance_segment"]
 
-_EPS = 2.220446049250313e-16
-
-
-# ---------------------------------------------------------------------- switching
-def _rolling_force_and_rate(params: DiskParams, t: float, x: float, xd: float):
-    """``P_r`` and ``dP_r/dt`` under the rolling dynamics at a state."""
-    w = params.omega
-    wt = w * t
-    Q = params.F * math.sin(wt) - params.c * xd - params.k * (x - params.L)
-    xdd = Q / params.m_eff
-    Qd = params.F * w * math.cos(wt) - params.c * xdd - params.k * xd
-    omg = params.one_minus_gamma
-    return omg * Q, omg * Qd
-
-
-def _tie_decision(P: float, dP: float) -> Regime:
-    if (P > 0.0 and dP > 0.0) or (P < 0.0 and dP < 0.0):
-        return Regime.slip(1 if P > 0.0 else -1)
-    return Regime.ROLL
-
-
-def _vc_is_zero(params: DiskParams, y) -> bool:
-    """``vc0 = x' - R theta'`` is zero to within 4 ulps of its terms."""
-    xd, thd = y[1], y[3]
-    return abs(xd - params.R * thd) <= 4.0 * _EPS * max(abs(xd), abs(params.R * thd))
-
-
-def initial_regime(params: DiskParams, t: float, y) -> Regime:
-    """The regime a run starting at state ``y`` and time ``t`` begins in."""
-    x, xd, th, thd = y
-    vc = xd - params.R * thd
-    if not _vc_is_zero(params, y):
-        return Regime.slip(1 if vc > 0.0 else -1)
-    P, dP = _rolling_force_and_rate(params, t, x, xd)
-    thr = params.static_limit
-    band = TIE_BAND * thr
-    aP = abs(P)
-    if aP <= thr - band:
-        return Regime.ROLL
-    if aP >= thr + band:
-        return Regime.slip(1 if P > 0.0 else -1)
-    return _tie_decision(P, dP)
-
-
-def next_regime(params: DiskParams, regime: Regime, t: float, y
-                ) -> tuple[Regime, EndReason | None]:
-    """Regime after an exit event of ``regime`` at time ``t`` and state ``y``.
-
-    Returns ``(regime, None)`` when the event was not a real end: a slip whose
-    ``vc`` touched 0 at rounding level (``mu_s ~ mu_k``) while ``|P_r|`` sits in
-    the tie band moving outward.  Rolling is then inconsistent (``|P_r|`` would
-    leave the friction cone at once) and the tie rule continues the same slip."""
-    x, xd = y[0], y[1]
-    P, dP = _rolling_force_and_rate(params, t, x, xd)
-    if regime is Regime.ROLL:
-        return Regime.slip(1 if P >= 0.0 else -1), EndReason.SLIP_ONSET
-    thr = params.static_limit
-    band = TIE_BAND * thr
-    aP = abs(P)
-    if aP <= thr - band:
-        return Regime.ROLL, EndReason.STICK
-    if aP >= thr + band:
-        return Regime.slip(-regime.sign), EndReason.REVERSAL
-    new = _tie_decision(P, dP)
-    if new is Regime.ROLL:
-        return Regime.ROLL, EndReason.STICK
-    if new is regime:
-        return regime, None
-    return new, EndReason.REVERSAL
-
+# the closed form is the exact method's dense output (closed_form.py cannot import
+# solution.py's ABC without changing its owner's file: registered here)
+DenseOutput.register(ClosedForm)
 
 # ---------------------------------------------------------------------- one segment
 def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start, t_max: float,
@@ -123,7 +68,9 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
                     vc_start, refine, stats)[0]
 
 
-_MAX_RESUME = 64   # rounding-level zeros of vc that one slip segment may pass through
+#: The rulebook's progress guards (module globals, so tests can lower them).
+_MAX_RESUME = MAX_RESUME
+_MAX_ZERO_RUN = MAX_ZERO_RUN
 
 
 def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
@@ -137,15 +84,17 @@ def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
     if dv <= 0.0:
         return False
     y, yd = y_end[0] - cf.params.L, y_end[1]
-    noise = 16.0 * _EPS * (abs(rc.A) + abs(rc.p * yd) + abs(rc.q * y) + abs(rc.C) + abs(rc.taR))
+    noise = 16.0 * EPS * (abs(rc.A) + abs(rc.p * yd) + abs(rc.q * y) + abs(rc.C) + abs(rc.taR))
     return dv > noise
 
 
 def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
     span = t_max - t_start
-    sig_from = 0.0
-    for _ in range(_MAX_RESUME):
+    sig_from = sig_last = 0.0
+    resumes = 0
+    window = resume_window(params)
+    while True:
         sig = find_exit(cf, span, params.static_limit, refine=refine, stats=stats,
                         sigma_from=sig_from)
         if sig is None:
@@ -168,24 +117,44 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
         if sig is None:
             break
         # the scan moved on from where it started (or resumed): a zero of vc that is
-        # no slip end may be passed over; one it cannot leave at once is a stick
+        # no slip end may be passed over; a no-end event it cannot leave at once ends it
         moved = sig > sig_from
         if not (regime.is_slip and moved and _rising_through_zero(cf, sig, y_end)):
             new, reason = next_regime(params, regime, t_end, y_end)
             if reason is not None:
                 break
             if not moved:
-                # a tie pointing back into slip s, but slip s leaves at once (s vc
-                # falls by more than rounding): roll; its own scan leaves at once in
-                # turn if |P_r| is outside the friction cone
-                new, reason = Regime.ROLL, EndReason.STICK
+                new, reason = _forced_end(params, regime, t_end, y_end)
                 break
-        sig_from = sig        # a rounding-level zero of vc inside the slip: scan on from it
-    else:
-        raise EventSearchError(
-            f"a {regime.value} segment that started at t={t_start!r} from {tuple(y_start)!r} "
-            f"met more than {_MAX_RESUME} rounding-level zeros of vc; last at t={t_end!r}")
+        if sig - sig_last > window:
+            resumes = 0
+        resumes += 1
+        if resumes > _MAX_RESUME:
+            raise EventSearchError(
+                f"a {regime.value} segment that started at t={t_start!r} from "
+                f"{tuple(y_start)!r} met more than {_MAX_RESUME} rounding-level zeros of vc "
+                f"or tangential touches in a row; last at t={t_end!r}")
+        sig_last = sig
+        # a no-end event inside the segment: scan on from it; past a tangential touch,
+        # from its mirror point, where |P_r| is back at its level and moving inward
+        sig_from = sig if regime.is_slip else sig + _touch_skip(params, t_end, y_end)
     return Segment._trusted(regime, t_start, t_end, y_start, y_end, reason, cf), new
+
+
+def _touch_skip(params: DiskParams, t: float, y) -> float:
+    """Time from a tangential touch to its mirror point, ``2 |dP_r/dt| / |d2P_r/dt2|``
+    (the stretch where ``|P_r|`` stays within its rounding of ``mu_s m g``)."""
+    _, dP, d2P = rolling_force_rates(params, t, y[0], y[1])
+    return 2.0 * abs(dP) / abs(d2P)
+
+
+def _forced_end(params: DiskParams, regime: Regime, t: float, y):
+    """The end taken when a no-end event cannot be passed (the scan cannot leave it):
+    a slip sticks (the rolling scan leaves at once in turn if ``|P_r|`` is outside the
+    friction cone); a rolling touch slips in direction ``sign(P_r)``."""
+    if regime.is_slip:
+        return Regime.ROLL, EndReason.STICK
+    return slip_onset_regime(params, t, y[0], y[1]), EndReason.SLIP_ONSET
 
 
 # ---------------------------------------------------------------------- the run
@@ -204,24 +173,29 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     t0 : float
         Start time [s].  The forcing is ``F sin(omega t)`` in absolute time.
     max_segments : int, optional
-        Guard against runaway switching; default ``10000`` plus 100 per period
-        of the fastest time scale in the span.
+        Guard against runaway switching; default
+        :func:`~rollslip_analytic.model.inputs.default_max_segments` (``10000``
+        plus 100 per period of the fastest time scale in the span).
     refine : {"newton", "brentq"}
-        Root refinement of event brackets (see :mod:`rollslip_analytic.events`).
+        Root refinement of event brackets (see :mod:`rollslip_analytic.exact.events`).
 
     Returns
     -------
     Solution
-        ``segments`` hold :class:`~rollslip_analytic.closed_form.ClosedForm`
-        objects as their dense output.
+        ``segments`` hold :class:`~rollslip_analytic.exact.closed_form.ClosedForm`
+        objects (a :class:`~rollslip_analytic.solution.DenseOutput`) as their dense output.
 
     Raises
     ------
     ValueError
         For a bad ``t0``, ``t_end``, ``y0``, ``max_segments`` or ``refine``,
         before any work.
-    SegmentLimitError, EventSearchError, FloatingPointError
-        When the run cannot continue, with the time and state.
+    SegmentLimitError
+        More than ``max_segments`` segments (time, regime and state in the message).
+    EventSearchError
+        The event search or the switching rules cannot make progress.
+    FloatingPointError
+        A non-finite state (time, regime and state in the message).
     """
     check_params(params)
     t0f, tef = check_time_span(t0, t_end)
@@ -237,13 +211,12 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     stats = ScanStats()
     regime = initial_regime(params, t0f, y)
     vc_start = None
-    if regime.is_slip and _vc_is_zero(params, y):
-        # a slip started by the tie rule from vc0 = 0: make vc0 exactly 0, as at a switch
-        vc_start = 0.0
-        y = (y[0], y[1], y[2], y[1] / params.R)
+    if vc_is_zero(params, y[1], y[3]):
+        # vc0 counts as zero: start from vc0 = 0 exactly, as at a switch
+        y = start_state(params, y)
+        vc_start = 0.0 if regime.is_slip else None
     segments = []
     t = t0f
-    R = params.R
     zero_run = 0
     while True:
         if len(segments) >= max_segments:
@@ -255,14 +228,12 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         if new is None:
             break
         zero_run = zero_run + 1 if seg.t_end == seg.t_start else 0
-        if zero_run > 8:
+        if zero_run > _MAX_ZERO_RUN:
             raise EventSearchError(
                 f"the switching rules chatter: {zero_run} zero-length segments in a row at "
                 f"t={t!r}, last regime {regime.value}, state {seg.y_end!r}")
         t = seg.t_end
-        x, xd, th, thd = seg.y_end
-        thd = xd / R          # every switch happens at vc = 0: make it exact
-        y = (x, xd, th, thd)
+        y = start_state(params, seg.y_end)    # every switch happens at vc = 0: make it exact
         vc_start = 0.0 if new.is_slip else None
         regime = new
     wall = time.perf_counter() - wall

@@ -7,7 +7,7 @@ Each message says where (time, regime, state) and why.
 
 from __future__ import annotations
 
-__all__ = ["SolverError", "SegmentLimitError", "EventSearchError"]
+__all__ = ["SolverError", "SegmentLimitError", "EventSearchError", "IntegrationError"]
 
 
 class SolverError(RuntimeError):
@@ -20,3 +20,7 @@ class SegmentLimitError(SolverError):
 
 class EventSearchError(SolverError):
     """The event search could not make progress (reported with time and state)."""
+
+
+class IntegrationError(SolverError):
+    """The numerical integrator of the cross-check failed (reported with time and regime)."""

@@ -33,7 +33,8 @@ import numpy as np
 
 from .params import DiskParams
 
-__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rate",
+__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
+           "rolling_force_rate",
            "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
            "applied_force_array", "rolling_force_array", "rolling_force_rate_array",
            "contact_velocity_array", "slip_velocity_rate_array", "mechanical_energy_array"]
@@ -58,6 +59,19 @@ def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
         - params.k * x_dot
     omg = params.one_minus_gamma
     return omg * Q, omg * Qd
+
+
+def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
+    """``(P_r, dP_r/dt, d2P_r/dt2)`` at one instant under the rolling dynamics,
+    with ``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` (rolling has
+    ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
+    Q = applied_force(params, t, x, x_dot, lib)
+    wt = params.omega * t
+    me = params.m_eff
+    Qd = params.F * params.omega * lib.cos(wt) - params.c * (Q / me) - params.k * x_dot
+    Qdd = -params.F * params.omega ** 2 * lib.sin(wt) - params.c * (Qd / me) - params.k * (Q / me)
+    omg = params.one_minus_gamma
+    return omg * Q, omg * Qd, omg * Qdd
 
 
 def rolling_force_rate(params: DiskParams, t, x, x_dot, lib=math):

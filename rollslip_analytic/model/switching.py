@@ -5,30 +5,52 @@ the property suite's referee decide regimes through these functions; they
 differ in how they integrate and locate events, never in the rules.  The rules
 (``docs/model.md``, "Switching rules"):
 
+* **Contact at rest** (``vc = 0``; :func:`contact_decision`).  With
+  ``band = TIE_BAND * mu_s m g``: inside the band
+  (``| |P_r| - mu_s m g | <= band``, tested first, so that ``mu_s = 0`` with
+  ``P_r = 0`` is a tie) the **tie rule** decides; below it rolls; above it
+  slips in direction ``sign(P_r)``.
+* **Tie rule** (:func:`tie_decision`): slip in direction ``sign(P_r)`` if
+  ``|P_r|`` is moving outward under the rolling dynamics
+  (``sign(P_r) dP_r/dt > 0``; for ``P_r = 0`` the direction is
+  ``sign(dP_r/dt)``), roll otherwise (inward or stationary).
+* **Initial state** (:func:`initial_regime`): ``vc0`` not zero (beyond
+  :data:`VC_ZERO_ULPS` ulps of its terms, :func:`vc_is_zero`) starts a slip in
+  direction ``sign(vc0)``; ``vc0 = 0`` is a contact at rest.  A segment that
+  starts at ``vc = 0`` starts with ``theta' = x'/R`` exactly
+  (:func:`start_state`).
 * **Roll -> slip** when ``|P_r|`` reaches ``mu_s m g``; the slip direction is
-  ``s = sign(P_r)``; the slip starts with ``vc = 0`` exactly.
-* **End of slip ``s``** when ``s vc`` decreases through 0.  With ``P_r`` the
-  rolling force at that instant and ``band = TIE_BAND * mu_s m g``:
-  ``|P_r| <= mu_s m g - band`` rolls (stick); ``|P_r| >= mu_s m g + band``
-  reverses (slip ``-s``); in between the **tie rule** decides.
-* **Tie rule** (at ``vc = 0`` inside the band): slip in direction
-  ``sign(P_r)`` if ``|P_r|`` is moving outward under the rolling dynamics
-  (``sign(P_r) dP_r/dt > 0``), roll otherwise.
-* **Initial state**: ``vc0`` not zero (beyond :data:`VC_ZERO_ULPS` ulps of its
-  terms) starts a slip in direction ``sign(vc0)``; ``vc0 = 0`` rolls below the
-  band, slips in direction ``sign(P_r)`` above it and uses the tie rule inside.
+  ``s = sign(P_r)``; the slip starts with ``vc = 0`` exactly.  Except a
+  **tangential touch** (:func:`is_tangential_touch`): ``|P_r|`` arrives with a
+  rate at rounding level and an inward curvature, i.e. the largest excursion
+  beyond ``mu_s m g`` that rate and curvature allow is below the evaluation
+  error of ``P_r``.  Such a touch is a tie in the friction cone and rolls on:
+  the event is no end (``next_regime`` returns ``(ROLL, None)``).
+* **End of slip ``s``** when ``s vc`` decreases through 0: a contact at rest.
+  Rolling is a stick, a slip ``-s`` a reversal.  A tie that points back into
+  the same slip ``s`` (possible only for ``mu_k`` within the band of
+  ``mu_s``) is no end: the slip goes on (``next_regime`` returns
+  ``(regime, None)``).
+
+End reasons are used only as documented on :class:`EndReason`: ``SLIP_ONSET``
+ends a rolling segment, ``STICK`` and ``REVERSAL`` end a slip, ``T_END`` the
+last segment.
 """
 
 from __future__ import annotations
 
 import enum
+import math
 
-from .forces import rolling_force_and_rate
+from .forces import rolling_force_and_rate, rolling_force_rates
 from .params import DiskParams
 from .regimes import Regime
 
-__all__ = ["TIE_BAND", "VC_ZERO_ULPS", "EPS", "EndReason", "vc_is_zero", "tie_decision",
-           "initial_regime", "next_regime"]
+__all__ = ["TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "EPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
+           "MAX_ZERO_RUN", "touch_rel", "resume_window", "EndReason", "vc_is_zero",
+           "tie_decision", "contact_decision", "is_tangential_touch", "slip_onset_regime",
+           "initial_regime",
+           "start_state", "next_regime", "after_event"]
 
 #: float64 machine epsilon, the unit of every rounding-level tolerance of the package.
 EPS = 2.220446049250313e-16
@@ -40,17 +62,41 @@ EPS = 2.220446049250313e-16
 TIE_BAND = 1e-9
 
 #: ``vc = x' - R theta'`` counts as zero within this many ulps of its terms,
-#: ``|vc| <= VC_ZERO_ULPS * EPS * max(|x'|, R |theta'|)``.
+#: ``|vc| <= VC_ZERO_ULPS * EPS * max(|x'|, R |theta'|)``: the rounding of the
+#: subtraction ``x' - R (x'/R)`` is at most ~2 ulps, so 4 ulps is zero, and any
+#: larger ``vc0`` is a real (if tiny) slip velocity.
 VC_ZERO_ULPS = 4.0
+
+#: Evaluation error of ``P_r`` in exact arithmetic, in ulps of the sum of its
+#: terms' magnitudes (:func:`is_tangential_touch`): the same 16 ulps the exact
+#: event scan allows for the exit function next to a segment start.  A real
+#: overshoot of relative size ``d`` is at least ``d`` above this (the grazing
+#: guarantee is tested down to ``d = 1e-10``).
+TOUCH_ULPS = 16.0
+
+#: Evaluation error of ``P_r`` for a numerical integration with relative tolerance
+#: ``rtol`` (:func:`touch_rel`), in units of ``rtol``: the global error of the state
+#: after the many steps of a segment is a modest multiple of the local tolerance.
+TOUCH_RTOL_FACTOR = 100.0
+
+#: Guards of both solvers (not rules, but where the rules could fail to make progress):
+#: no-end events (rounding-level zeros of ``vc``, ties back into the slip, tangential
+#: touches) one segment may pass in a row, each within :func:`resume_window` of the
+#: previous one, before the event search gives up; far more than a real segment meets
+#: (a few zeros of ``vc`` next to a slip start; touches come half a period apart) ...
+MAX_RESUME = 64
+#: ... and zero-length segments in a row before the switching counts as chattering
+#: (a legitimate zero-length switch chain, e.g. stick -> onset at once, has at most 2).
+MAX_ZERO_RUN = 8
 
 
 class EndReason(str, enum.Enum):
     """Why a segment ended."""
 
-    SLIP_ONSET = "slip_onset"  #: rolling force reached mu_s m g: rolling -> slip
-    STICK = "stick"            #: vc returned to 0 with |P_r| <= mu_s m g: slip -> rolling
-    REVERSAL = "reversal"      #: vc returned to 0 with |P_r| > mu_s m g: slip s -> slip -s
-    T_END = "t_end"            #: the end of the requested time span
+    SLIP_ONSET = "slip_onset"  #: ends a rolling segment: |P_r| reached mu_s m g (roll -> slip)
+    STICK = "stick"            #: ends a slip: vc returned to 0 and rolling follows
+    REVERSAL = "reversal"      #: ends a slip s: vc returned to 0 and slip -s follows
+    T_END = "t_end"            #: the last segment: the end of the requested time span
 
     def __str__(self) -> str:
         return self.value
@@ -63,11 +109,82 @@ def vc_is_zero(params: DiskParams, x_dot: float, theta_dot: float) -> bool:
 
 
 def tie_decision(P: float, dP: float) -> Regime:
-    """The tie rule from ``P_r`` and ``dP_r/dt``: slip ``sign(P_r)`` when moving
-    outward, roll otherwise (signs compared, never products)."""
+    """The tie rule from ``P_r`` and ``dP_r/dt``: slip ``sign(P_r)`` when ``|P_r|``
+    moves outward (``sign(dP_r/dt)`` when ``P_r = 0``), roll otherwise (signs
+    compared, never products)."""
+    if P == 0.0:
+        if dP == 0.0:
+            return Regime.ROLL
+        return Regime.slip(1 if dP > 0.0 else -1)
     if (P > 0.0 and dP > 0.0) or (P < 0.0 and dP < 0.0):
         return Regime.slip(1 if P > 0.0 else -1)
     return Regime.ROLL
+
+
+def contact_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
+    """The regime at an instant with ``vc = 0``: the tie rule inside the band
+    (tested first), rolling below it, slip ``sign(P_r)`` above it."""
+    P, dP = rolling_force_and_rate(params, t, x, x_dot)
+    thr = params.static_limit
+    aP = abs(P)
+    if abs(aP - thr) <= TIE_BAND * thr:
+        return tie_decision(P, dP)
+    if aP < thr:
+        return Regime.ROLL
+    return Regime.slip(1 if P > 0.0 else -1)
+
+
+def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
+                        rel: float = TOUCH_ULPS * EPS) -> bool:
+    """Whether ``|P_r|`` reaching ``mu_s m g`` at ``(t, x, x')`` is a tangential touch.
+
+    The touch is tangential when the curvature of ``|P_r|`` points inward
+    (``sign(P_r) d2P_r/dt2 < 0``) and the excursion beyond the event point that
+    the rate allows, ``(dP_r/dt)^2 / (2 |d2P_r/dt2|)`` (zero when ``|P_r|`` is
+    already moving inward), is at most the evaluation error of ``P_r``,
+    ``rel * (1 - gamma) (|F| + |c x'| + k (|x| + |L|))`` (the terms of ``P_r``
+    as computed from the state: ``x - L`` carries the rounding of ``x``).
+
+    Parameters
+    ----------
+    params : DiskParams
+    t, x, x_dot : float
+        The instant and the state at the event.
+    rel : float
+        Relative evaluation error of ``P_r`` (default :data:`TOUCH_ULPS` ulps,
+        exact arithmetic; a numerical integration passes its own accuracy).
+    """
+    P, dP, d2P = rolling_force_rates(params, t, x, x_dot)
+    if P == 0.0 or not ((P > 0.0 and d2P < 0.0) or (P < 0.0 and d2P > 0.0)):
+        return False
+    if (P > 0.0 and dP <= 0.0) or (P < 0.0 and dP >= 0.0):
+        return True
+    p = params
+    noise = rel * p.one_minus_gamma * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L)))
+    return dP * dP <= 2.0 * abs(d2P) * noise
+
+
+def slip_onset_regime(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
+    """The slip that a roll -> slip switch starts: direction ``sign(P_r)``
+    (``sign(dP_r/dt)`` when ``P_r = 0``, i.e. ``mu_s = 0``; ``+1`` if both vanish)."""
+    P, dP = rolling_force_and_rate(params, t, x, x_dot)
+    if P == 0.0:
+        return Regime.slip(-1 if dP < 0.0 else 1)
+    return Regime.slip(1 if P > 0.0 else -1)
+
+
+def resume_window(params: DiskParams) -> float:
+    """``1/16`` of the shortest period ``2 pi / max(omega, sqrt(k/m))`` [s]: no-end
+    events further apart than this do not count as one run for :data:`MAX_RESUME`."""
+    return 2.0 * math.pi / max(params.omega, math.sqrt(params.k / params.m)) / 16.0
+
+
+def touch_rel(rtol: float | None = None) -> float:
+    """The relative evaluation error of ``P_r`` handed to :func:`is_tangential_touch`:
+    :data:`TOUCH_ULPS` ulps in exact arithmetic (``rtol is None``), else
+    ``TOUCH_RTOL_FACTOR * rtol`` (never below the exact value)."""
+    exact = TOUCH_ULPS * EPS
+    return exact if rtol is None else max(exact, TOUCH_RTOL_FACTOR * rtol)
 
 
 def initial_regime(params: DiskParams, t: float, y) -> Regime:
@@ -76,39 +193,45 @@ def initial_regime(params: DiskParams, t: float, y) -> Regime:
     x, xd, _, thd = y
     if not vc_is_zero(params, xd, thd):
         return Regime.slip(1 if xd - params.R * thd > 0.0 else -1)
-    P, dP = rolling_force_and_rate(params, t, x, xd)
-    thr = params.static_limit
-    band = TIE_BAND * thr
-    aP = abs(P)
-    if aP <= thr - band:
-        return Regime.ROLL
-    if aP >= thr + band:
-        return Regime.slip(1 if P > 0.0 else -1)
-    return tie_decision(P, dP)
+    return contact_decision(params, t, x, xd)
 
 
-def next_regime(params: DiskParams, regime: Regime, t: float, y
-                ) -> tuple[Regime, EndReason | None]:
+def start_state(params: DiskParams, y) -> tuple[float, float, float, float]:
+    """The start state of a segment that begins at ``vc = 0`` (a switch, or an
+    initial state whose ``vc0`` counts as zero): ``theta' = x'/R`` exactly."""
+    return (float(y[0]), float(y[1]), float(y[2]), float(y[1]) / params.R)
+
+
+def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
+                rel: float = TOUCH_ULPS * EPS) -> tuple[Regime, EndReason | None]:
     """The regime after an exit event of ``regime`` at time ``t`` and state ``y``,
     and the segment's end reason.
 
-    Returns ``(regime, None)`` when the event is no real end: a slip whose ``vc``
-    touched 0 at rounding level while ``|P_r|`` sits in the tie band moving
-    outward (rolling would leave the friction cone at once), so the same slip
-    goes on."""
-    P, dP = rolling_force_and_rate(params, t, y[0], y[1])
+    Returns ``(regime, None)`` when the event is no real end: a tangential touch
+    of the friction limit while rolling (:func:`is_tangential_touch`, with
+    evaluation error ``rel``), or a slip end whose tie points back into the
+    same slip.  The caller then continues the same regime from the event."""
+    x, xd = y[0], y[1]
     if regime is Regime.ROLL:
-        return Regime.slip(1 if P >= 0.0 else -1), EndReason.SLIP_ONSET
-    thr = params.static_limit
-    band = TIE_BAND * thr
-    aP = abs(P)
-    if aP <= thr - band:
-        return Regime.ROLL, EndReason.STICK
-    if aP >= thr + band:
-        return Regime.slip(-regime.sign), EndReason.REVERSAL
-    new = tie_decision(P, dP)
+        if is_tangential_touch(params, t, x, xd, rel):
+            return Regime.ROLL, None
+        return slip_onset_regime(params, t, x, xd), EndReason.SLIP_ONSET
+    new = contact_decision(params, t, x, xd)
     if new is Regime.ROLL:
         return Regime.ROLL, EndReason.STICK
     if new is regime:
         return regime, None
     return new, EndReason.REVERSAL
+
+
+def after_event(params: DiskParams, regime: Regime, t: float, y, *,
+                rel: float = TOUCH_ULPS * EPS):
+    """:func:`next_regime` plus the start state of what follows.
+
+    Returns ``(regime, end_reason, y_next)``: ``y_next`` is :func:`start_state`
+    of ``y`` after a real switch (every switch happens at ``vc = 0``), ``y``
+    itself when the event is no end (``end_reason is None``)."""
+    new, reason = next_regime(params, regime, t, y, rel=rel)
+    if reason is None:
+        return new, None, tuple(float(v) for v in y)
+    return new, reason, start_state(params, y)

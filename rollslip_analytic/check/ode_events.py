@@ -1,0 +1,206 @@
+"""Exit events of the ODE cross-check and the grazing scan that finds hidden crossings.
+
+Exit events (each written as a function ``h`` whose *upward* crossing of 0 ends
+the segment):
+
+* rolling: ``h = P_r - mu_s m g`` and ``h = -P_r - mu_s m g``, with the rolling
+  force ``P_r`` of :mod:`rollslip_analytic.model.forces`;
+* slip ``s``: ``h = -s vc`` with ``vc = x_dot - R theta_dot`` (``s vc``
+  decreasing through 0).
+
+No event may fire at the start of its own segment.  An event function is
+*armed* at the start only if it is strictly on its pre-crossing side there
+(``h < 0``; for a slip, ``s vc0 > 0`` with ``vc0`` not zero by
+:func:`~rollslip_analytic.model.switching.vc_is_zero`).  An unarmed event
+function becomes armed the first time it is negative later on, and only an
+armed function can cross.  This makes a reversal, which starts a slip at
+``vc = 0``, and ``mu_s == mu_k``, whose slip starts with ``vc' = 0``, safe.
+
+Grazing (hidden crossings)
+--------------------------
+``solve_ivp`` only compares the signs of the event functions at step ends.  With
+``detect_grazing=True`` every accepted step ``[a, b]`` of the segment is also
+cut into ``n = max(SUBSTEPS_MIN, ceil((b - a) / dt_cap))`` equal sub-intervals,
+``dt_cap = 2 pi / max(omega, sqrt(k/m)) / SUBSTEPS_PER_PERIOD``.  On that grid
+the event function ``h`` and its exact time derivative (computed from the state
+with :func:`~rollslip_analytic.model.forces.rolling_force_rate` and
+:func:`~rollslip_analytic.model.forces.slip_velocity_rate`) are evaluated from
+the dense output.  Wherever the derivative changes sign from + to - between two
+consecutive grid points (a maximum of ``h``), the maximum is located with
+``brentq`` on the derivative and inserted in the grid.  The first armed sign
+change ``h < 0 -> h >= 0`` on this refined grid is then located with ``brentq``
+on ``h``; if it is earlier than the step-end event of ``solve_ivp`` (or there
+was none), the segment is truncated there and counted as a hidden crossing.
+
+**Guarantee** (with ``detect_grazing=True``).  Let ``h`` be evaluated on the dense
+output.  Every armed upward crossing of 0 by ``h`` is found (and the segment
+ends at the first one) if its overshoot (the stretch where ``h >= 0``) either
+contains a grid point, or has its maximum bracketed by the *only* sign change
+(+ to -) of the derivative between two consecutive grid points.  The size of
+the overshoot does not matter, down to the accuracy of the dense output (about
+``rtol`` relative to the state), which is the only meaning an overshoot can
+have.  What can be missed: an overshoot lying entirely between two grid points
+whose derivatives have the same sign (rise and fall in one sub-interval), or
+whose sub-interval holds three or more derivative sign changes.  With grid
+spacing at most ``1/SUBSTEPS_PER_PERIOD`` of the shortest forcing or natural
+period that requires a derivative oscillating ~8 times faster than any
+time scale of the model.  For slips the same applies to minima of ``s vc``.
+
+With ``detect_grazing=False`` only the step-end sign changes of ``solve_ivp``
+are used: a naive event loop, kept for benchmarks and for demonstrating that
+grazing matters.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, NamedTuple
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..model.forces import rolling_force, rolling_force_rate, slip_velocity_rate
+from ..model.params import DiskParams
+from ..model.regimes import Regime
+from ..model.switching import EPS, vc_is_zero
+
+__all__ = ["SUBSTEPS_MIN", "SUBSTEPS_PER_PERIOD", "exit_events", "scan_for_crossing"]
+
+#: Minimum number of grazing-scan sub-intervals per accepted step.
+SUBSTEPS_MIN = 4
+
+#: Grazing-scan sub-intervals per shortest period ``2 pi / max(omega, sqrt(k/m))``.
+SUBSTEPS_PER_PERIOD = 16
+
+_BRENT_XTOL = 4.0 * EPS
+_BRENT_RTOL = 4.0 * EPS
+#: Value returned by an unarmed event function at its start point: positive, so
+#: that ``solve_ivp`` (which fires an upward event when ``g_old <= 0 <= g_new``)
+#: cannot fire in the first step.
+_UNARMED = 1e-300
+
+
+class _Event(NamedTuple):
+    """One exit condition: ``h`` crosses 0 upward.  ``h_vec``/``dh_vec`` take (t, Y)."""
+
+    scalar: Callable      # scipy event function (t, y) -> float, masked at t_start
+    h_vec: Callable       # (t_array, Y (4, n)) -> h
+    dh_vec: Callable      # (t_array, Y (4, n)) -> dh/dt
+    armed: bool           # armed at t_start
+
+
+def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: tuple,
+                unarmed: bool = False) -> list:
+    """The exit events of a segment of ``regime`` that starts at ``(t_start, y_start)``;
+    ``unarmed=True`` starts them all unarmed (resuming after a no-end event, which
+    must not fire again before its function has been strictly negative)."""
+    p = params
+    lim = p.static_limit
+    events = []
+    if regime is Regime.ROLL:
+        pr0 = rolling_force(p, t_start, y_start[0], y_start[1])
+        for sgn in (1.0, -1.0):
+            armed = (sgn * pr0 - lim) < 0.0 and not unarmed
+
+            def ev(t, y, sgn=sgn, armed=armed):
+                if t == t_start and not armed:
+                    return _UNARMED
+                return sgn * rolling_force(p, t, y[0], y[1]) - lim
+
+            ev.terminal = True
+            ev.direction = 1.0
+            events.append(_Event(
+                ev,
+                lambda t, Y, sgn=sgn: sgn * rolling_force(p, t, Y[0], Y[1], np) - lim,
+                lambda t, Y, sgn=sgn: sgn * rolling_force_rate(p, t, Y[0], Y[1], np),
+                armed))
+        return events
+
+    s = float(regime.sign)
+    R = p.R
+    vc0 = y_start[1] - R * y_start[3]
+    armed = s * vc0 > 0.0 and not vc_is_zero(p, y_start[1], y_start[3]) and not unarmed
+
+    def ev(t, y):
+        if t == t_start and not armed:
+            return _UNARMED
+        return -s * (y[1] - R * y[3])
+
+    ev.terminal = True
+    ev.direction = 1.0
+    events.append(_Event(ev, lambda t, Y: -s * (Y[1] - R * Y[3]),
+                         lambda t, Y: -s * slip_velocity_rate(p, regime.sign, t, Y[0], Y[1], np),
+                         armed))
+    return events
+
+
+def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap: float):
+    """Earliest armed upward crossing over the refined grid of every step.
+
+    ``t_stop`` is the end of the last step (solve_ivp's event root when
+    ``has_event``).  Returns ``(t_cross, event_index, bracket_hi)`` or ``None``;
+    when ``has_event`` and ``bracket_hi == t_stop`` the crossing is solve_ivp's
+    own event and ``t_cross = t_stop``.
+
+    Raises
+    ------
+    FloatingPointError
+        If the dense output is not finite on the grid (the time is named).
+    """
+    ts = np.asarray(sol.ts, dtype=float)
+    a = ts[:-1]
+    hstep = ts[1:] - a
+    n = np.maximum(SUBSTEPS_MIN, np.ceil(hstep / dt_cap)).astype(np.int64)
+    total = int(n.sum())
+    step_of = np.repeat(np.arange(n.size), n)
+    first = np.cumsum(n) - n
+    j = np.arange(total) - np.repeat(first, n)
+    tau = np.empty(total + 1)
+    tau[:-1] = a[step_of] + hstep[step_of] * (j / n[step_of])
+    tau[-1] = t_stop
+    Y = sol(tau)
+    if not np.all(np.isfinite(Y)):
+        bad = int(np.argmax(~np.all(np.isfinite(Y), axis=0)))
+        raise FloatingPointError(f"non-finite dense output at t={tau[bad]!r}: "
+                                 f"{tuple(Y[:, bad].tolist())!r}")
+
+    best = None   # (t_cross, event_index, bracket_hi)
+    for ie, ev in enumerate(events):
+        h = ev.h_vec(tau, Y)
+        if not ev.armed:
+            h[0] = _UNARMED
+        dh = ev.dh_vec(tau, Y)
+        neg = h < 0.0
+        direct = np.nonzero(neg[:-1] & ~neg[1:])[0]
+        j0 = int(direct[0]) if direct.size else tau.size   # first direct transition
+        lim_idx = j0 if best is None else min(j0, int(np.searchsorted(tau, best[0])))
+        cand = np.nonzero((dh[:-1] > 0.0) & (dh[1:] < 0.0) & neg[:-1] & neg[1:])[0]
+        cand = cand[cand < lim_idx]
+        lo = hi = None
+
+        def hfun(t, ev=ev):
+            return float(ev.h_vec(t, sol(t)))
+
+        def dhfun(t, ev=ev):
+            return float(ev.dh_vec(t, sol(t)))
+
+        for i in cand:
+            t_star = brentq(dhfun, tau[i], tau[i + 1], xtol=_BRENT_XTOL, rtol=_BRENT_RTOL)
+            if hfun(t_star) >= 0.0:
+                lo, hi = float(tau[i]), float(t_star)
+                break
+        if lo is None and direct.size:
+            lo, hi = float(tau[j0]), float(tau[j0 + 1])
+        if lo is None:
+            continue
+        if best is not None and lo >= best[0]:
+            continue
+        if has_event and hi == t_stop:
+            # the step-end event located by solve_ivp: its root is t_stop
+            t_c = t_stop
+        else:
+            h_hi = hfun(hi)
+            t_c = hi if h_hi == 0.0 else brentq(hfun, lo, hi, xtol=_BRENT_XTOL, rtol=_BRENT_RTOL)
+        if best is None or t_c < best[0]:
+            best = (t_c, ie, hi)
+    return best
