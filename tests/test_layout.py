@@ -44,7 +44,7 @@ MAX_LINES = 520
 #: ``xfail(strict=True)``: an entry that already passes fails the suite, so the list
 #: cannot go stale.
 PENDING_IMPORTS = {"check/properties.py"}
-PENDING_SIZE = {"bench/core.py", "check/highprec.py", "check/numeric.py", "check/properties.py",
+PENDING_SIZE = {"bench/core.py", "check/highprec.py", "check/properties.py",
                 "exact/closed_form.py", "studies/analysis.py"}
 
 

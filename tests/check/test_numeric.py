@@ -19,14 +19,11 @@ from rollslip_analytic.model.params import DiskParams
 from rollslip_analytic.model.switching import TIE_BAND
 from rollslip_analytic.model.regimes import Regime, linear_coefficients, rolling_force
 from rollslip_analytic.solution import EndReason, Solution
-from rollslip_analytic.check import numeric
-from rollslip_analytic.check.numeric import (
-    initial_regime,
-    integrate_segment,
-    rolling_force_rate,
-    slip_end_transition,
-    solve_ode,
-)
+from rollslip_analytic.check import ode_segment
+from rollslip_analytic.check.numeric import integrate_segment, solve_ode
+from rollslip_analytic.model.errors import IntegrationError, SegmentLimitError
+from rollslip_analytic.model.forces import rolling_force_rate
+from rollslip_analytic.model.switching import after_event, initial_regime
 
 
 
@@ -99,7 +96,8 @@ def test_validation_happens_before_any_work():
 
 
 def test_solve_ode_rejects_non_params():
-    with pytest.raises(TypeError, match="params"):
+    # the one contract of both solvers (model.inputs.check_params): ValueError
+    with pytest.raises(ValueError, match="params"):
         solve_ode({"m": 1.0}, 10.0)
 
 
@@ -122,10 +120,10 @@ def test_rhs_agrees_with_shared_linear_coefficients():
     # cross-check regimes.linear_coefficients (shared with the exact solver) against our own
     # dimensional equations: both must give the same x'' and theta''
     p = DiskParams.thesis(omega=0.815, mu_s=0.004, c=0.07)
-    C = numeric._const(p)
+    C = ode_segment._const(p)
     rng = np.random.default_rng(1)
     for regime in Regime:
-        f = numeric._rhs(C, regime)
+        f = ode_segment._rhs(C, regime)
         lc = linear_coefficients(p, regime)
         for _ in range(5):
             t = rng.uniform(0, 100)
@@ -314,9 +312,12 @@ def test_initial_regime_rules():
     assert initial_regime(p, 0.0, (p.L, 0.0, 0.0, 0.0)) is Regime.ROLL
     assert initial_regime(p, 0.0, (p.L, 0.1, 0.0, 0.0)) is Regime.SLIP_POS    # vc0 > 0
     assert initial_regime(p, 0.0, (p.L, 0.0, 0.0, 0.1)) is Regime.SLIP_NEG    # vc0 < 0
-    # vc0 within the documented relative tolerance counts as zero
+    # vc0 within VC_ZERO_ULPS = 4 ulps of its terms counts as zero; 1e-14 relative (~45
+    # ulps) is a real, tiny slip velocity (the one rule, model.switching.vc_is_zero)
     v = 0.3
-    assert initial_regime(p, 0.0, (p.L, v, 0.0, v / p.R * (1 + 1e-14))) is Regime.ROLL
+    eps = np.finfo(float).eps
+    assert initial_regime(p, 0.0, (p.L, v, 0.0, v / p.R * (1 + 2 * eps))) is Regime.ROLL
+    assert initial_regime(p, 0.0, (p.L, v, 0.0, v / p.R * (1 + 1e-14))) is Regime.SLIP_NEG
     assert initial_regime(p, 0.0, (p.L, v, 0.0, v / p.R * (1 + 1e-9))) is Regime.SLIP_NEG
     # clearly beyond the static limit at vc = 0: slip in direction sign(P_r)
     assert initial_regime(p, 0.0, _boundary_state(p, 0.0, 0.0, +1, 1e-6)) is Regime.SLIP_POS
@@ -348,27 +349,31 @@ def test_start_exactly_on_the_boundary(sign):
             assert np.max(np.abs(pr_of(p, t, first(t)))) <= lim * (1 + TIE_BAND)
 
 
-def test_slip_end_transition_rules():
+def test_slip_end_rules_of_the_rulebook():
+    # what follows a slip end (model.switching.after_event, used by solve_ode)
     p = DiskParams.thesis(omega=0.815, mu_s=0.004)
     lim = p.static_limit
     # below the band: stick, theta_dot reset to x_dot/R exactly
     y = _boundary_state(p, 0.0, 0.02, +1, -0.5)
     y = (y[0], y[1], 1.0, y[1] / p.R + 1e-17)
-    reason, nxt, yn = slip_end_transition(p, +1, 0.0, y)
+    nxt, reason, yn = after_event(p, Regime.SLIP_POS, 0.0, y)
     assert reason is EndReason.STICK and nxt is Regime.ROLL and yn[3] == yn[1] / p.R
     # above the band: reversal, slip -s
     y = _boundary_state(p, 0.0, 0.02, -1, 1e-6)
-    reason, nxt, _ = slip_end_transition(p, +1, 0.0, y)
+    nxt, reason, _ = after_event(p, Regime.SLIP_POS, 0.0, y)
     assert reason is EndReason.REVERSAL and nxt is Regime.SLIP_NEG
     # inside the band: outward -> slip sign(P_r); inward -> stick
     y_out = _boundary_state(p, 0.0, +0.02, -1)      # P_r = -lim, x_dot > 0: |P_r| growing
     assert np.sign(float(rolling_force_rate(p, 0.0, y_out[0], y_out[1]))) < 0
-    reason, nxt, _ = slip_end_transition(p, +1, 0.0, y_out)
+    nxt, reason, _ = after_event(p, Regime.SLIP_POS, 0.0, y_out)
     assert reason is EndReason.REVERSAL and nxt is Regime.SLIP_NEG
     y_in = _boundary_state(p, 0.0, -0.02, -1)
-    reason, nxt, _ = slip_end_transition(p, +1, 0.0, y_in)
+    nxt, reason, _ = after_event(p, Regime.SLIP_POS, 0.0, y_in)
     assert reason is EndReason.STICK and nxt is Regime.ROLL
     assert abs(float(rolling_force(p, 0.0, y_in[0], y_in[1]))) > lim * (1 - TIE_BAND)
+    # inside the band, outward in the slip's own direction: no end (the slip goes on)
+    nxt, reason, y_same = after_event(p, Regime.SLIP_NEG, 0.0, y_out)
+    assert reason is None and nxt is Regime.SLIP_NEG and y_same == y_out
 
 
 def test_initial_slip_and_reversal_never_fire_at_start():
@@ -428,10 +433,11 @@ def test_mu_s_equal_mu_k_slip_start_with_rounding_slope(rel):
 @pytest.mark.parametrize("regime, sign, v, dvc", [
     ("roll", +1, 0.02, 0.0), ("roll", -1, -0.02, 0.0),
     ("slip+", -1, 0.0, 0.0), ("slip-", +1, 0.0, 0.0),
-    ("slip+", -1, 0.02, 1e-15), ("slip-", +1, 0.02, -1e-15)])
+    ("slip+", -1, 0.02, 4e-18), ("slip-", +1, 0.02, -4e-18)])
 def test_integrate_segment_never_fires_at_its_start(regime, sign, v, dvc):
     # start states sitting on (or past) the exit threshold: |P_r| = lim (1 + 1e-7) moving
-    # inward for rolling; vc = 0, or s*vc = 1e-15 (inside VC_REL_TOL), with vc' of the wrong
+    # inward for rolling; vc = 0, or s*vc = 4e-18 (~1 ulp of x_dot: zero by
+    # model.switching.vc_is_zero, VC_ZERO_ULPS = 4), with vc' of the wrong
     # sign for a slip.  The documented arming rule: an exit function not strictly before
     # its threshold at the start is armed only once it has been strictly before it, so the
     # segment cannot end at t_start.
@@ -450,7 +456,8 @@ def test_integrate_segment_never_fires_at_its_start(regime, sign, v, dvc):
 
 def test_max_segments_guard():
     p = DiskParams.thesis(omega=0.815, mu_s=0.004)
-    with pytest.raises(RuntimeError, match=r"max_segments=3.*t="):
+    with pytest.raises(SegmentLimitError, match=r"max_segments=3 segments: stopped at t=.* in "
+                                                r"regime .* with state"):
         solve_ode(p, 50 * p.period, max_segments=3, rtol=1e-9)
 
 
@@ -463,8 +470,8 @@ def test_solver_failure_is_reported(monkeypatch):
         res.message = "Required step size is less than spacing between numbers."
         return res
 
-    monkeypatch.setattr(numeric, "solve_ivp", failing)
-    with pytest.raises(RuntimeError, match=r"roll.*t=.*step size"):
+    monkeypatch.setattr(ode_segment, "solve_ivp", failing)
+    with pytest.raises(IntegrationError, match=r"roll segment that started at t=.* near t=.*step size"):
         solve_ode(P_VALID, 5.0)
 
     def nan_state(*args, **kwargs):
@@ -472,8 +479,8 @@ def test_solver_failure_is_reported(monkeypatch):
         res.y[1, -1] = np.nan
         return res
 
-    monkeypatch.setattr(numeric, "solve_ivp", nan_state)
-    with pytest.raises(RuntimeError, match="non-finite"):
+    monkeypatch.setattr(ode_segment, "solve_ivp", nan_state)
+    with pytest.raises(FloatingPointError, match=r"non-finite state .* at t=.* in a roll segment"):
         solve_ode(P_VALID, 5.0)
 
 
