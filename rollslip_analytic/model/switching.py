@@ -75,9 +75,12 @@ VC_ZERO_ULPS = 4.0
 TOUCH_ULPS = 16.0
 
 #: Evaluation error of ``P_r`` for a numerical integration with relative tolerance
-#: ``rtol`` (:func:`touch_rel`), in units of ``rtol``: the global error of the state
-#: after the many steps of a segment is a modest multiple of the local tolerance.
-TOUCH_RTOL_FACTOR = 100.0
+#: ``rtol`` (:func:`touch_rel`), in units of ``rtol``: the state (``x`` included, whose
+#: size is ``L``) is accurate to a few ``rtol``, which is all an overshoot can mean
+#: to such an integration.  4 lets ``solve_ode`` at ``rtol = 1e-12`` see the
+#: tangential touches of the corner cases as touches, and still resolve an overshoot
+#: of ``1e-10`` of ``mu_s m g`` (the grazing tests' thinnest) as a crossing.
+TOUCH_RTOL_FACTOR = 4.0
 
 #: Guards of both solvers (not rules, but where the rules could fail to make progress):
 #: no-end events (rounding-level zeros of ``vc``, ties back into the slip, tangential

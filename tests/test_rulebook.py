@@ -1,0 +1,303 @@
+"""One rulebook, one contract: the corner cases where the two solvers used to disagree.
+
+Both solvers (the exact ``solve`` and the numerical ``solve_ode``) decide regimes only
+through :mod:`rollslip_analytic.model.switching`; their independence lies in the
+integration and event location.  Each corner case below once gave different regime
+sequences (or zero-length segments) in the two solvers; every test runs against both
+and asserts the same regimes, the same end reasons, no zero-length segment and end
+reasons used only as documented.
+
+:data:`CORNER_CASES` is a module-level list of named cases (``RulebookCase``) so that
+other suites (e.g. the property strategies) can draw them as fixed examples.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import NamedTuple
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams, EndReason, Regime, solve
+from rollslip_analytic.check.numeric import solve_ode
+from rollslip_analytic.model import switching
+from rollslip_analytic.model.errors import SegmentLimitError
+from rollslip_analytic.model.forces import rolling_force, rolling_force_and_rate
+from rollslip_analytic.solution import DenseOutput
+
+EPS = float(np.finfo(float).eps)
+SOLVERS = [pytest.param(solve, id="solve"), pytest.param(solve_ode, id="solve_ode")]
+
+
+class RulebookCase(NamedTuple):
+    """A named run: ``solver(params, t_end, y0=y0, t0=t0)``.  ``n_segments`` is the
+    segment count the rulebook gives (both solvers), ``None`` where only the agreement
+    of the two solvers is asserted."""
+
+    name: str
+    params: DiskParams
+    y0: tuple | None
+    t_end: float
+    t0: float = 0.0
+    n_segments: int | None = None
+
+
+def _vc0_case(name: str, rel: float, n: int) -> RulebookCase:
+    # thesis case released rolling at x' = 0.3 with theta' = x'/R (1 + rel): vc0 = -rel x'
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    return RulebookCase(name, p, (p.L, 0.3, 0.0, 0.3 / p.R * (1 + rel)), 30.0, n_segments=n)
+
+
+def _tie_back_case(rel: float, vc0: float) -> RulebookCase:
+    # mu_s == mu_k, at rest (x' = 0) with P_r = mu_s m g (1 - rel) rising (outward) and a
+    # tiny real vc0 > 0: slip+ whose vc falls to 0 inside the tie band with P_r moving
+    # outward in the slip's own direction, a tie that points back into the same slip
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004, mu_k=0.004)
+    x = p.L - p.static_limit * (1 - rel) / (p.one_minus_gamma * p.k)
+    return RulebookCase(f"tie back into slip+ (rel {rel:g}, vc0 {vc0:g})", p,
+                        (x, 0.0, 0.0, -vc0 / p.R), 30.0, n_segments=16)
+
+
+def _touch_case(k: float, m: float, R: float, I: float | None, sign: int,
+                ulps: int) -> RulebookCase:
+    # c = F = 0, mu_s == mu_k, released at rest with |P_r(0)| = mu_s m g (to `ulps` ulps
+    # of x0): |P_r| touches the limit tangentially at every turning point; rolls for ever
+    kw = dict(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004, k=k, m=m, R=R)
+    if I is not None:
+        kw["I"] = I
+    p = DiskParams.thesis(**kw)
+    x0 = p.L - sign * p.static_limit / (p.one_minus_gamma * p.k)
+    x0 += ulps * math.ulp(x0)
+    return RulebookCase(f"tangential touch k={k} m={m} R={R} I={I} P_r0 sign {sign:+d} "
+                        f"x0 {ulps:+d} ulp", p, (x0, 0.0, 0.0, 0.0), 60.0, n_segments=1)
+
+
+#: The corner cases (see the module docstring).  Segment counts before this rulebook
+#: (exact / numeric) are in the comments; after it both solvers give ``n_segments``.
+CORNER_CASES: list[RulebookCase] = [
+    # "vc = 0" tolerance (VC_ZERO_ULPS = 4 ulps of the terms): 1e-14 relative is ~45 ulps,
+    # a real tiny slip (3.4e-14 s) before rolling.  Before: exact 9, numeric 8 (its own
+    # 1e-12 relative tolerance called it zero).
+    _vc0_case("vc0 1e-14 relative (45 ulps)", 1e-14, 9),
+    _vc0_case("vc0 2 ulps", 2 * EPS, 8),               # before: 8 / 8
+    _vc0_case("vc0 4 ulps", 4 * EPS, 9),               # before: 9 / 8
+    _vc0_case("vc0 8 ulps", 8 * EPS, 9),               # before: 9 / 8
+    _vc0_case("vc0 100 ulps", 100 * EPS, 9),           # before: 9 / 8
+    _vc0_case("vc0 1e-13 relative", 1e-13, 9),         # before: 9 / 8
+    _vc0_case("vc0 1e-12 relative", 1e-12, 9),         # before: 9 / 9
+    # mu_s = mu_k = 0 from rest: P_r = 0 is inside the (zero-width) tie band, the tie rule
+    # slips in direction sign(dP_r/dt).  Before: exact 54 with a zero-length roll [0, 0]
+    # first (the band was tested after "below"), numeric 53.
+    RulebookCase("mu_s = mu_k = 0 from rest", DiskParams.thesis(mu_s=0.0, mu_k=0.0), None,
+                 200.0, n_segments=53),
+    # ties pointing back into the same slip.  Before: exact 16, numeric 17 (its slip+
+    # ended after ~1e-12 s with SLIP_ONSET, the roll -> slip reason, and slipped on).
+    _tie_back_case(5e-10, 1e-22),
+    _tie_back_case(5e-10, 1e-20),
+    _tie_back_case(1e-10, 1e-22),
+    _tie_back_case(1e-10, 1e-20),
+] + [
+    # tangential touches.  Before (60 s): e.g. k=1.5 +1: 1 / 2; k=2.7 +1: 45 / 2;
+    # k=1.5 -1: 39 / 2; k=2.7 -1: 45 / 4 (slips of ~1e-7 s with |vc| < 1e-21).
+    _touch_case(k, m, R, I, sign, ulps)
+    for (k, m, R, I) in [(1.5, 1.0, 0.5, None), (2.7, 1.3, 0.31, None), (0.8, 2.0, 0.2, 0.01),
+                         (5.0, 0.7, 0.4, 0.2), (1.0, 1.0, 1.0, 0.5)]
+    for sign in (1, -1)
+    for ulps in (0, 1, -1)
+]
+
+_ALLOWED_END = {
+    Regime.ROLL: {EndReason.SLIP_ONSET, EndReason.T_END},
+    Regime.SLIP_POS: {EndReason.STICK, EndReason.REVERSAL, EndReason.T_END},
+    Regime.SLIP_NEG: {EndReason.STICK, EndReason.REVERSAL, EndReason.T_END},
+}
+
+
+def _check_well_formed(sol):
+    for i, seg in enumerate(sol.segments):
+        assert seg.t_end > seg.t_start, f"zero-length segment {i}: {seg}"
+        assert seg.end_reason in _ALLOWED_END[seg.regime], f"segment {i}: {seg}"
+        assert (seg.end_reason is EndReason.T_END) == (i == sol.n_segments - 1)
+    for a, b in zip(sol.segments[:-1], sol.segments[1:]):
+        assert a.regime is not b.regime       # a switch changes the regime
+
+
+@pytest.fixture(scope="module")
+def runs():
+    """Both solvers' solutions of every corner case, computed once."""
+    return {c.name: (solve(c.params, c.t_end, y0=c.y0, t0=c.t0),
+                     solve_ode(c.params, c.t_end, y0=c.y0, t0=c.t0)) for c in CORNER_CASES}
+
+
+@pytest.mark.parametrize("case", CORNER_CASES, ids=[c.name for c in CORNER_CASES])
+@pytest.mark.parametrize("which", [0, 1], ids=["solve", "solve_ode"])
+def test_corner_case_is_well_formed_and_counted(runs, case, which):
+    sol = runs[case.name][which]
+    _check_well_formed(sol)
+    if case.n_segments is not None:
+        assert sol.n_segments == case.n_segments
+    if case.name.startswith("tangential touch"):
+        assert sol.regimes == (Regime.ROLL,)
+
+
+@pytest.mark.parametrize("case", CORNER_CASES, ids=[c.name for c in CORNER_CASES])
+def test_corner_case_same_sequence_in_both_solvers(runs, case):
+    a, b = runs[case.name]
+    assert a.regimes == b.regimes
+    assert [s.end_reason for s in a.segments] == [s.end_reason for s in b.segments]
+    # the switching times agree too: rtol 1e-12 integration, events located to ~1e-9 s
+    # over these spans (the touch runs have none; the others a few dozen switches)
+    assert np.allclose(a.switch_times, b.switch_times, rtol=0.0, atol=1e-6)
+
+
+def test_vc0_45_ulps_is_a_real_slip_by_the_rule():
+    case = CORNER_CASES[0]
+    p, y = case.params, case.y0
+    ulps = abs(y[1] - p.R * y[3]) / (EPS * max(abs(y[1]), p.R * abs(y[3])))
+    assert 30 < ulps < 60 and not switching.vc_is_zero(p, y[1], y[3])
+    sol = solve(p, case.t_end, y0=y)
+    assert sol.segments[0].regime is Regime.SLIP_NEG and sol.segments[0].duration < 1e-12
+
+
+# ---------------------------------------------------------------------- one contract
+_BAD_INPUT = [
+    ("params", ({"m": 1.0}, 10.0), {}),
+    ("t_end nan", (None, math.nan), {}),
+    ("t_end <= t0", (None, 10.0), dict(t0=20.0)),
+    ("t0 inf", (None, 10.0), dict(t0=math.inf)),
+    ("y0 short", (None, 10.0), dict(y0=(1.0, 0.0, 0.0))),
+    ("y0 nan", (None, 10.0), dict(y0=(1.0, 0.0, math.nan, 0.0))),
+    ("y0 text", (None, 10.0), dict(y0="rest")),
+    ("max_segments 0", (None, 10.0), dict(max_segments=0)),
+    ("max_segments bool", (None, 10.0), dict(max_segments=True)),
+    ("max_segments float", (None, 10.0), dict(max_segments=2.5)),
+]
+
+
+def _call(solver, args, kwargs):
+    params = DiskParams.thesis() if args[0] is None else args[0]
+    return solver(params, *args[1:], **kwargs)
+
+
+@pytest.mark.parametrize("name,args,kwargs", _BAD_INPUT, ids=[b[0] for b in _BAD_INPUT])
+def test_same_fault_same_error_in_both_solvers(name, args, kwargs):
+    errors = []
+    for solver in (solve, solve_ode):
+        with pytest.raises(ValueError) as info:
+            _call(solver, args, kwargs)
+        errors.append((type(info.value), str(info.value)))
+    assert errors[0] == errors[1]
+    assert name.split()[0] in errors[0][1]           # the message names the argument
+
+
+_LIMIT = re.compile(r"more than max_segments=(\d+) segments: stopped at t=(\S+) in regime "
+                    r"(\S+) with state \(")
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_segment_limit_error_same_type_and_message(solver):
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    with pytest.raises(SegmentLimitError) as info:
+        solver(p, 200 * p.period, max_segments=3)
+    m = _LIMIT.match(str(info.value))
+    assert m, str(info.value)
+    assert m.group(1) == "3"
+    ref = solve(p, 200 * p.period)
+    # stopped where the 4th segment would start, in its regime
+    assert float(m.group(2)) == pytest.approx(ref.segments[3].t_start, abs=1e-6)
+    assert m.group(3) == ref.segments[3].regime.value
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_default_max_segments_comes_from_model_inputs(solver, monkeypatch):
+    import rollslip_analytic.check.numeric as numeric_mod
+    import rollslip_analytic.exact.solver as solver_mod
+    for mod in (solver_mod, numeric_mod):
+        monkeypatch.setattr(mod, "default_max_segments", lambda params, span: 2)
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    with pytest.raises(SegmentLimitError, match=r"max_segments=2 segments"):
+        solver(p, 200 * p.period)
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+@pytest.mark.parametrize("y0", [None, (1.2, 0.0, 0.0, 0.0), (1.0, 0.1, 0.0, 0.0),
+                                (1.0, 0.0, 0.0, 0.1), (0.99, -0.02, 0.0, -0.04)])
+def test_initial_regime_is_the_rulebooks(solver, y0):
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    y = (p.L, 0.0, 0.0, 0.0) if y0 is None else y0
+    sol = solver(p, 5.0, y0=y0)
+    assert sol.segments[0].regime is switching.initial_regime(p, 0.0, y)
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_dense_output_is_a_dense_output(solver):
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    sol = solver(p, 30.0)
+    for seg in sol.segments:
+        assert isinstance(seg.dense, DenseOutput)
+        assert seg.dense(seg.t_start).shape == (4,)
+        assert seg.dense(np.array([seg.t_start, seg.t_end])).shape == (4, 2)
+
+
+# ---------------------------------------------------------------------- the rules themselves
+def test_grazing_overshoot_is_no_tangential_touch():
+    # a parabolic peak of |P_r| 1e-10 above the limit (the grazing tests' thinnest), seen
+    # at its crossing: rate sqrt(2 d |P''|) is far above what a touch allows
+    p = DiskParams.thesis(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004)
+    thr = p.static_limit
+    amp = thr * (1 + 1e-10) / (p.one_minus_gamma * p.k)        # amplitude of x - L
+    w = p.w_roll
+    # rolling x - L = -amp cos(w t): P_r = (1-gamma) k amp cos(w t) reaches thr (rising)
+    # at t = -t_c; F = 0, so the state is what matters, not the time
+    t_c = math.acos(1 / (1 + 1e-10)) / w
+    x, v = p.L - amp * math.cos(w * t_c), -amp * w * math.sin(w * t_c)
+    assert abs(rolling_force(p, 0.0, x, v)) == pytest.approx(thr, rel=1e-14)
+    assert not switching.is_tangential_touch(p, 0.0, x, v)
+    assert not switching.is_tangential_touch(p, 0.0, x, v, rel=switching.touch_rel(1e-12))
+    # an overshoot of 1e-14 of the limit is still no touch in exact arithmetic
+    t_c = math.acos(1 / (1 + 1e-12)) / w
+    amp = thr * (1 + 1e-12) / (p.one_minus_gamma * p.k)
+    x, v = p.L - amp * math.cos(w * t_c), -amp * w * math.sin(w * t_c)
+    assert not switching.is_tangential_touch(p, 0.0, x, v)
+    # at the peak itself of a touch (rate 0, curvature inward) it is one
+    x0 = p.L - thr / (p.one_minus_gamma * p.k)
+    assert switching.is_tangential_touch(p, 0.0, x0, 0.0)
+    # curvature outward (|P_r| at a minimum, here P_r = 0 at x = L): never a touch
+    assert not switching.is_tangential_touch(p, 0.0, p.L, 0.0)
+
+
+def test_tie_rule_at_zero_force_and_band_first():
+    assert switching.tie_decision(0.0, 1.0) is Regime.SLIP_POS
+    assert switching.tie_decision(0.0, -1.0) is Regime.SLIP_NEG
+    assert switching.tie_decision(0.0, 0.0) is Regime.ROLL
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0)
+    P, dP = rolling_force_and_rate(p, 0.0, p.L, 0.0)
+    assert P == 0.0 and dP > 0.0
+    assert switching.contact_decision(p, 0.0, p.L, 0.0) is Regime.SLIP_POS
+
+
+def test_next_regime_end_reasons_are_documented_ones():
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
+    thr = p.static_limit
+    x_out = p.L - 2 * thr / (p.one_minus_gamma * p.k)           # P_r = +2 thr
+    assert switching.next_regime(p, Regime.ROLL, 0.0, (x_out, 0.0, 0.0, 0.0)) == \
+        (Regime.SLIP_POS, EndReason.SLIP_ONSET)
+    # a slip s ending above the limit reverses; below it sticks
+    assert switching.next_regime(p, Regime.SLIP_NEG, 0.0, (x_out, 0.0, 0.0, 0.0)) == \
+        (Regime.SLIP_POS, EndReason.REVERSAL)
+    assert switching.next_regime(p, Regime.SLIP_NEG, 0.0, (p.L, 0.0, 0.0, 0.0)) == \
+        (Regime.ROLL, EndReason.STICK)
+    # ... and one ending where slip s itself continues is no end
+    assert switching.next_regime(p, Regime.SLIP_POS, 0.0, (x_out, 0.0, 0.0, 0.0)) == \
+        (Regime.SLIP_POS, None)
+    new, reason, y = switching.after_event(p, Regime.SLIP_NEG, 0.0, (p.L, 0.1, 1.0, 0.3))
+    assert (new, reason) == (Regime.ROLL, EndReason.STICK) and y == (p.L, 0.1, 1.0, 0.1 / p.R)
+
+
+def test_rule_constants_are_named_with_their_values():
+    assert switching.VC_ZERO_ULPS == 4.0 and switching.TIE_BAND == 1e-9
+    assert switching.TOUCH_ULPS == 16.0 and switching.touch_rel() == 16.0 * EPS
+    assert switching.touch_rel(1e-12) == switching.TOUCH_RTOL_FACTOR * 1e-12
+    assert switching.touch_rel(1e-20) == 16.0 * EPS       # never below exact arithmetic
