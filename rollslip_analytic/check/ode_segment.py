@@ -25,6 +25,7 @@ import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 
 from ..model.errors import EventSearchError, IntegrationError
+from ..model.forces import applied_force
 from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..model.switching import EPS, MAX_RESUME, after_event, resume_window, slip_onset_regime, start_state
@@ -42,13 +43,9 @@ CHUNK_PERIODS = 8.0
 
 
 class _Const(NamedTuple):
+    params: DiskParams
     m: float
     R: float
-    k: float
-    c: float
-    L: float
-    F: float
-    om: float
     I: float
     m_eff: float
     fk: float       # mu_k m g
@@ -57,31 +54,30 @@ class _Const(NamedTuple):
 
 
 def _const(p: DiskParams) -> _Const:
-    return _Const(m=p.m, R=p.R, k=p.k, c=p.c, L=p.L, F=p.F, om=p.omega, I=p.I,
-                  m_eff=p.m_eff, fk=p.kinetic_force, w_max=max(p.omega, math.sqrt(p.k / p.m)),
+    return _Const(params=p, m=p.m, R=p.R, I=p.I, m_eff=p.m_eff, fk=p.kinetic_force,
+                  w_max=max(p.omega, math.sqrt(p.k / p.m)),
                   chunk=CHUNK_PERIODS * 2.0 * math.pi / max(p.omega, p.w_roll))
 
 
 def _rhs(C: _Const, regime: Regime):
-    """``f(t, y)`` of ``regime`` for ``solve_ivp`` (the hot path: plain floats)."""
-    F, om, c, k, L = C.F, C.om, C.c, C.k, C.L
-    sin = math.sin
+    """``f(t, y)`` of ``regime`` for ``solve_ivp``, with ``Q`` from
+    :func:`~rollslip_analytic.model.forces.applied_force`."""
+    p = C.params
     if regime is Regime.ROLL:
         m_eff, R = C.m_eff, C.R
 
         def f(t, y):
             x, v, _th, w = y.tolist()
-            a = (F * sin(om * t) - c * v - k * (x - L)) / m_eff
+            a = applied_force(p, t, x, v) / m_eff
             return [v, a, w, a / R]
         return f
-    s = regime.sign
     m = C.m
-    sfk = s * C.fk
+    sfk = regime.sign * C.fk
     th_acc = sfk * C.R / C.I
 
     def f(t, y):
         x, v, _th, w = y.tolist()
-        a = (F * sin(om * t) - c * v - k * (x - L) - sfk) / m
+        a = (applied_force(p, t, x, v) - sfk) / m
         return [v, a, w, th_acc]
     return f
 

@@ -21,7 +21,7 @@ from rollslip_analytic.model.regimes import Regime, linear_coefficients, rolling
 from rollslip_analytic.solution import EndReason, Solution
 from rollslip_analytic.check import ode_segment
 from rollslip_analytic.check.numeric import integrate_segment, solve_ode
-from rollslip_analytic.model.errors import IntegrationError, SegmentLimitError
+from rollslip_analytic.model.errors import EventSearchError, IntegrationError, SegmentLimitError
 from rollslip_analytic.model.forces import rolling_force_rate
 from rollslip_analytic.model.switching import after_event, initial_regime
 
@@ -631,3 +631,42 @@ def test_thesis_case_matches_crude_rk4_event_loop(thesis_run):
     for (t_r, s_r), (t_o, s_o) in zip(log, ours):
         assert s_r == s_o
         assert abs(t_r - t_o) < 3 * h           # step-end detection delays by < 1 step (+ drift)
+
+
+# ============================================================================ guards
+def _touch_release():
+    """c = F = 0, mu_s == mu_k, at rest with |P_r(0)| = mu_s m g: tangential touches of
+    the friction limit at every turning point (each one a no-end event, passed over)."""
+    p = DiskParams.thesis(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004)
+    return p, (p.L - p.static_limit / (p.one_minus_gamma * p.k), 0.0, 0.0, 0.0)
+
+
+def test_resume_cap_raises_with_time_and_regime(monkeypatch):
+    p, y0 = _touch_release()
+    assert solve_ode(p, 20.0, y0=y0).n_segments == 1
+    monkeypatch.setattr(ode_segment, "MAX_RESUME", 0)
+    with pytest.raises(EventSearchError,
+                       match=r"^a roll segment that started at t=0\.0 from \(.*\) met more than 0 "
+                             r"rounding-level zeros of vc or tangential touches in a row; last at "
+                             r"t=\d"):
+        solve_ode(p, 20.0, y0=y0)
+
+
+def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
+    # fault injection: every segment has zero length, alternating roll and slip+
+    from rollslip_analytic.check import numeric as numeric_mod
+    from rollslip_analytic.check.ode_segment import OdeSegmentDense
+    from rollslip_analytic.solution import Segment
+
+    def zero_length(params, regime, t, y, *args, **kwargs):
+        nxt = Regime.SLIP_POS if regime is Regime.ROLL else Regime.ROLL
+        reason = EndReason.SLIP_ONSET if regime is Regime.ROLL else EndReason.STICK
+        dense = OdeSegmentDense(None, t, t, nfev=0, njev=0, nlu=0, n_steps=0,
+                                hidden_crossing=False, next_regime=nxt, y_next=y)
+        return Segment(regime, t, t, y, y, reason, dense)
+
+    monkeypatch.setattr(numeric_mod, "integrate_regime", zero_length)
+    with pytest.raises(EventSearchError,
+                       match=r"^the switching rules chatter: 9 zero-length segments in a row at "
+                             r"t=0\.0, last regime (roll|slip\+), state \("):
+        solve_ode(P_VALID, 10.0)
