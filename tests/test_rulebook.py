@@ -60,6 +60,13 @@ def _tie_back_case(rel: float, vc0: float) -> RulebookCase:
                         (x, 0.0, 0.0, -vc0 / p.R), 30.0, n_segments=16)
 
 
+def _thin_lobe_case(omega: float, t0: float, n: int) -> RulebookCase:
+    p = DiskParams.thesis(omega=omega, mu_s=0.02, mu_k=0.02)
+    x = p.L + (p.F * math.sin(omega * t0) - p.static_limit / p.one_minus_gamma) / p.k
+    return RulebookCase(f"thin first lobe of vc (omega {omega}, t0 {t0})", p, (x, 0.0, 0.0, 0.0),
+                        t0 + 20.0, t0=t0, n_segments=n)
+
+
 def _touch_case(k: float, m: float, R: float, I: float | None, sign: int,
                 ulps: int) -> RulebookCase:
     # c = F = 0, mu_s == mu_k, released at rest with |P_r(0)| = mu_s m g (to `ulps` ulps
@@ -98,6 +105,12 @@ CORNER_CASES: list[RulebookCase] = [
     _tie_back_case(5e-10, 1e-20),
     _tie_back_case(1e-10, 1e-22),
     _tie_back_case(1e-10, 1e-20),
+    # a slip the tie rule starts from rest on the limit (mu_s == mu_k, P_r = mu_s m g to
+    # 1 ulp, rising): s vc has a thin first lobe (~4e-10 m/s over a few ms) before the
+    # stick.  Before: exact 12 / 6, numeric 1 (its slip event was never armed: slip+ with
+    # vc < 0 for the whole run).
+    _thin_lobe_case(0.815, 1.0, 12),
+    _thin_lobe_case(2.0, 2.5, 6),
 ] + [
     # tangential touches.  Before (60 s): e.g. k=1.5 +1: 1 / 2; k=2.7 +1: 45 / 2;
     # k=1.5 -1: 39 / 2; k=2.7 -1: 45 / 4 (slips of ~1e-7 s with |vc| < 1e-21).

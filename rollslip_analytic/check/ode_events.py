@@ -41,7 +41,11 @@ the overshoot does not matter, down to the accuracy of the dense output (about
 ``rtol`` relative to the state), which is the only meaning an overshoot can
 have.  What can be missed: an overshoot lying entirely between two grid points
 whose derivatives have the same sign (rise and fall in one sub-interval), or
-whose sub-interval holds three or more derivative sign changes.  With grid
+whose sub-interval holds three or more derivative sign changes.  An unarmed
+function is armed at its first dip below 0, found the same way: a dip between
+two grid points with ``h >= 0`` is seen when its minimum is bracketed by a
+- to + change of the derivative (e.g. the thin first lobe of ``s vc`` of a
+slip that the tie rule starts from ``vc = 0`` with ``mu_s == mu_k``).  With grid
 spacing at most ``1/SUBSTEPS_PER_PERIOD`` of the shortest forcing or natural
 period that requires a derivative oscillating ~8 times faster than any
 time scale of the model.  For slips the same applies to minima of ``s vc``.
@@ -191,6 +195,18 @@ def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap:
                 break
         if lo is None and direct.size:
             lo, hi = float(tau[j0]), float(tau[j0 + 1])
+        if not ev.armed:
+            # an unarmed function is armed where it first dips below 0: a dip may lie
+            # between two grid points where h >= 0 (a thin first lobe of s vc next to a
+            # slip start); its minimum is bracketed by a - to + change of dh
+            first_neg = int(np.argmax(neg)) if neg.any() else tau.size
+            dip = np.nonzero((dh[:-1] < 0.0) & (dh[1:] > 0.0) & ~neg[:-1] & ~neg[1:])[0]
+            for i in dip[dip < first_neg - 1]:
+                t_min = brentq(dhfun, tau[i], tau[i + 1], xtol=_BRENT_XTOL, rtol=_BRENT_RTOL)
+                if hfun(t_min) < 0.0:
+                    if lo is None or t_min < lo:
+                        lo, hi = float(t_min), float(tau[i + 1])
+                    break
         if lo is None:
             continue
         if best is not None and lo >= best[0]:

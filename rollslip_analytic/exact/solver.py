@@ -93,7 +93,7 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     span = t_max - t_start
     sig_from = sig_last = 0.0
     resumes = 0
-    window = resume_window(params)
+    window = None
     while True:
         sig = find_exit(cf, span, params.static_limit, refine=refine, stats=stats,
                         sigma_from=sig_from)
@@ -126,6 +126,8 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
             if not moved:
                 new, reason = _forced_end(params, regime, t_end, y_end)
                 break
+        if window is None:
+            window = resume_window(params)
         if sig - sig_last > window:
             resumes = 0
         resumes += 1

@@ -65,12 +65,14 @@ def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
     """``(P_r, dP_r/dt, d2P_r/dt2)`` at one instant under the rolling dynamics,
     with ``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` (rolling has
     ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
-    Q = applied_force(params, t, x, x_dot, lib)
-    wt = params.omega * t
-    me = params.m_eff
-    Qd = params.F * params.omega * lib.cos(wt) - params.c * (Q / me) - params.k * x_dot
-    Qdd = -params.F * params.omega ** 2 * lib.sin(wt) - params.c * (Qd / me) - params.k * (Q / me)
-    omg = params.one_minus_gamma
+    p = params
+    wt = p.omega * t
+    fs = p.F * lib.sin(wt)
+    Q = fs - p.c * x_dot - p.k * (x - p.L)        # applied_force, sharing sin(omega t)
+    me = p.m_eff
+    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / me) - p.k * x_dot
+    Qdd = -fs * p.omega ** 2 - p.c * (Qd / me) - p.k * (Q / me)
+    omg = p.one_minus_gamma
     return omg * Q, omg * Qd, omg * Qdd
 
 

@@ -158,6 +158,12 @@ def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
         exact arithmetic; a numerical integration passes its own accuracy).
     """
     P, dP, d2P = rolling_force_rates(params, t, x, x_dot)
+    return _touch(params, P, dP, d2P, x, x_dot, rel)
+
+
+def _touch(params: DiskParams, P: float, dP: float, d2P: float, x: float, x_dot: float,
+           rel: float) -> bool:
+    """:func:`is_tangential_touch` from the rates already computed."""
     if P == 0.0 or not ((P > 0.0 and d2P < 0.0) or (P < 0.0 and d2P > 0.0)):
         return False
     if (P > 0.0 and dP <= 0.0) or (P < 0.0 and dP >= 0.0):
@@ -202,7 +208,7 @@ def initial_regime(params: DiskParams, t: float, y) -> Regime:
 def start_state(params: DiskParams, y) -> tuple[float, float, float, float]:
     """The start state of a segment that begins at ``vc = 0`` (a switch, or an
     initial state whose ``vc0`` counts as zero): ``theta' = x'/R`` exactly."""
-    return (float(y[0]), float(y[1]), float(y[2]), float(y[1]) / params.R)
+    return (y[0], y[1], y[2], y[1] / params.R)
 
 
 def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
@@ -216,9 +222,12 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
     same slip.  The caller then continues the same regime from the event."""
     x, xd = y[0], y[1]
     if regime is Regime.ROLL:
-        if is_tangential_touch(params, t, x, xd, rel):
+        P, dP, d2P = rolling_force_rates(params, t, x, xd)
+        if _touch(params, P, dP, d2P, x, xd, rel):
             return Regime.ROLL, None
-        return slip_onset_regime(params, t, x, xd), EndReason.SLIP_ONSET
+        if P == 0.0:
+            return Regime.slip(-1 if dP < 0.0 else 1), EndReason.SLIP_ONSET
+        return Regime.slip(1 if P > 0.0 else -1), EndReason.SLIP_ONSET
     new = contact_decision(params, t, x, xd)
     if new is Regime.ROLL:
         return Regime.ROLL, EndReason.STICK
