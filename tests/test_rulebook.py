@@ -112,8 +112,9 @@ CORNER_CASES: list[RulebookCase] = [
     _thin_lobe_case(0.815, 1.0, 12),
     _thin_lobe_case(2.0, 2.5, 6),
 ] + [
-    # tangential touches.  Before (60 s): e.g. k=1.5 +1: 1 / 2; k=2.7 +1: 45 / 2;
-    # k=1.5 -1: 39 / 2; k=2.7 -1: 45 / 4 (slips of ~1e-7 s with |vc| < 1e-21).
+    # tangential touches.  Before (60 s): exact 1 to 45 segments depending on the case
+    # (slips of ~1e-7 s with |vc| < 1e-21 at the touches, once 2 zero-length ones),
+    # numeric 2 to 8 (a slip at the first or a later touch).
     _touch_case(k, m, R, I, sign, ulps)
     for (k, m, R, I) in [(1.5, 1.0, 0.5, None), (2.7, 1.3, 0.31, None), (0.8, 2.0, 0.2, 0.01),
                          (5.0, 0.7, 0.4, 0.2), (1.0, 1.0, 1.0, 0.5)]
