@@ -54,10 +54,11 @@ def rolling_force(params: DiskParams, t, x, x_dot, lib=math):
 def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
     """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics,
     ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
-    Q = applied_force(params, t, x, x_dot, lib)
-    Qd = params.F * params.omega * lib.cos(params.omega * t) - params.c * (Q / params.m_eff) \
-        - params.k * x_dot
-    omg = params.one_minus_gamma
+    p = params
+    wt = p.omega * t
+    Q = p.F * lib.sin(wt) - p.c * x_dot - p.k * (x - p.L)     # applied_force, inlined (hot path)
+    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / p.m_eff) - p.k * x_dot
+    omg = p.one_minus_gamma
     return omg * Q, omg * Qd
 
 
