@@ -138,13 +138,14 @@ def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: tup
     return events
 
 
-def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap: float):
+def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap: float,
+                      where: str = "a segment"):
     """Earliest armed upward crossing over the refined grid of every step.
 
     ``t_stop`` is the end of the last step (solve_ivp's event root when
     ``has_event``).  Returns ``(t_cross, event_index, bracket_hi)`` or ``None``;
     when ``has_event`` and ``bracket_hi == t_stop`` the crossing is solve_ivp's
-    own event and ``t_cross = t_stop``.
+    own event and ``t_cross = t_stop``.  ``where`` names the segment in messages.
 
     Raises
     ------
@@ -165,8 +166,8 @@ def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap:
     Y = sol(tau)
     if not np.all(np.isfinite(Y)):
         bad = int(np.argmax(~np.all(np.isfinite(Y), axis=0)))
-        raise FloatingPointError(f"non-finite dense output at t={tau[bad]!r}: "
-                                 f"{tuple(Y[:, bad].tolist())!r}")
+        raise FloatingPointError(f"non-finite state {tuple(Y[:, bad].tolist())!r} at "
+                                 f"t={tau[bad]!r} in {where} (dense output)")
 
     best = None   # (t_cross, event_index, bracket_hi)
     for ie, ev in enumerate(events):

@@ -208,7 +208,9 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
                     y_stop = np.asarray(res.y_events[ie][0], dtype=float)
                     break
         if detect_grazing:
-            found = scan_for_crossing(sol, t_stop, fired is not None, events, dt_cap)
+            found = scan_for_crossing(
+                sol, t_stop, fired is not None, events, dt_cap,
+                f"a {regime.value} segment that started at t={t_start!r} from {tuple(y_start)!r}")
             if found is not None:
                 t_c, ie, hi = found
                 if fired is None or hi != t_stop:

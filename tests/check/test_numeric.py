@@ -670,3 +670,25 @@ def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
                        match=r"^the switching rules chatter: 9 zero-length segments in a row at "
                              r"t=0\.0, last regime (roll|slip\+), state \("):
         solve_ode(P_VALID, 10.0)
+
+
+def test_non_finite_dense_output_names_time_regime_and_state(monkeypatch):
+    from rollslip_analytic.check import ode_events
+
+    real = ode_events.scan_for_crossing
+
+    def poisoned(sol, *args, **kwargs):
+        class Bad:
+            ts = sol.ts
+
+            def __call__(self, t):
+                y = np.array(sol(t), dtype=float)
+                y[1, ...] = np.nan
+                return y
+        return real(Bad(), *args, **kwargs)
+
+    monkeypatch.setattr(ode_segment, "scan_for_crossing", poisoned)
+    with pytest.raises(FloatingPointError,
+                       match=r"^non-finite state \(.*nan.*\) at t=.* in a roll segment that "
+                             r"started at t=0\.0 from \("):
+        solve_ode(P_VALID, 5.0)
