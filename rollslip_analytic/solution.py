@@ -35,12 +35,14 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from .dense import DenseOutput
 from .model.inputs import check_member as _member, check_times as _real_times, state_tuple as _state
 from .model.params import DiskParams, finite_real
 from .model.switching import EndReason
 from .model.regimes import Regime, contact_velocity as _vc, rolling_force as _rolling_force
 
-__all__ = ["EndReason", "Segment", "Solution"]
+__all__ = ["EndReason", "DenseOutput", "Segment", "Solution"]
+
 
 State = tuple[float, float, float, float]          # (x, x_dot, theta, theta_dot)
 Dense = Callable[[np.ndarray], np.ndarray]          # times (n,) -> states (4, n)

@@ -23,13 +23,14 @@ PKG = pathlib.Path(rollslip_analytic.__file__).parent
 #: ``exact`` never imports ``studies`` or ``cli``.
 ALLOWED = {
     "model": set(),
-    "solution": {"model"},
-    "exact": {"model", "solution"},
-    "check": {"model", "solution"},
-    "studies": {"model", "solution", "exact"},
-    "bench": {"model", "solution", "exact", "check", "studies"},
-    "cli": {"model", "solution", "exact", "check", "studies", "bench", "__init__"},
-    "__init__": {"model", "solution", "exact", "check", "studies"},
+    "dense": {"model"},
+    "solution": {"model", "dense"},
+    "exact": {"model", "dense", "solution"},
+    "check": {"model", "dense", "solution"},
+    "studies": {"model", "dense", "solution", "exact"},
+    "bench": {"model", "dense", "solution", "exact", "check", "studies"},
+    "cli": {"model", "dense", "solution", "exact", "check", "studies", "bench", "__init__"},
+    "__init__": {"model", "dense", "solution", "exact", "check", "studies"},
     "__main__": {"cli"},
     "_version": set(),
 }
@@ -44,7 +45,7 @@ MAX_LINES = 520
 #: ``xfail(strict=True)``: an entry that already passes fails the suite, so the list
 #: cannot go stale.
 PENDING_IMPORTS: set = set()
-PENDING_SIZE = {"check/numeric.py"}
+PENDING_SIZE: set = set()
 
 
 def _modules():

@@ -56,6 +56,7 @@ import math
 
 import numpy as np
 
+from ..dense import DenseOutput
 from ..model.forces import contact_velocity
 from ..model.params import DiskParams
 from ..model.regimes import Regime
@@ -360,3 +361,6 @@ def _forward(name: str) -> property:
 for _name in _FORWARDED:
     setattr(ClosedForm, _name, _forward(_name))
 del _name
+
+# the closed form is the exact solver's dense output (registered, so its __slots__ stay lean)
+DenseOutput.register(ClosedForm)

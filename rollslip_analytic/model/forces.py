@@ -33,7 +33,8 @@ import numpy as np
 
 from .params import DiskParams
 
-__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rate",
+__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
+           "rolling_force_rate",
            "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
            "applied_force_array", "rolling_force_array", "rolling_force_rate_array",
            "contact_velocity_array", "slip_velocity_rate_array", "mechanical_energy_array"]
@@ -53,11 +54,27 @@ def rolling_force(params: DiskParams, t, x, x_dot, lib=math):
 def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
     """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics,
     ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
-    Q = applied_force(params, t, x, x_dot, lib)
-    Qd = params.F * params.omega * lib.cos(params.omega * t) - params.c * (Q / params.m_eff) \
-        - params.k * x_dot
-    omg = params.one_minus_gamma
+    p = params
+    wt = p.omega * t
+    Q = p.F * lib.sin(wt) - p.c * x_dot - p.k * (x - p.L)     # applied_force, inlined (hot path)
+    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / p.m_eff) - p.k * x_dot
+    omg = p.one_minus_gamma
     return omg * Q, omg * Qd
+
+
+def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
+    """``(P_r, dP_r/dt, d2P_r/dt2)`` at one instant under the rolling dynamics,
+    with ``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` (rolling has
+    ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
+    p = params
+    wt = p.omega * t
+    fs = p.F * lib.sin(wt)
+    Q = fs - p.c * x_dot - p.k * (x - p.L)        # applied_force, sharing sin(omega t)
+    me = p.m_eff
+    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / me) - p.k * x_dot
+    Qdd = -fs * p.omega ** 2 - p.c * (Qd / me) - p.k * (Q / me)
+    omg = p.one_minus_gamma
+    return omg * Q, omg * Qd, omg * Qdd
 
 
 def rolling_force_rate(params: DiskParams, t, x, x_dot, lib=math):

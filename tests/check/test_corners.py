@@ -67,10 +67,17 @@ def test_tiny_contact_velocity_is_beyond_the_rulebooks_zero():
         assert initial_regime(p, 0.0, y).sign == (1 if r > 0 else -1)
 
 
+def _is_limit(case) -> bool:
+    return case.label.endswith("y0:limit/t0:zero") or "/y0:limit/" in case.label
+
+
 def test_ci_profile_reaches_the_limit_release():
-    seen = _draw_ci(S.cases())
-    limit = [c for c in seen if c.label.endswith("y0:limit/t0:zero") or "/y0:limit/" in c.label]
-    assert len(limit) >= 3, [c.label for c in seen]
+    """The ci profile's 40 derandomized examples include a release on the limit, and
+    200 examples include several, some with c = 0, F = 0 or mu_s == mu_k (1 in 6 of
+    the draws; the first examples hypothesis draws are its simplest, so 40 see few)."""
+    assert any(_is_limit(c) for c in _draw_ci(S.cases()))
+    limit = [c for c in _draw_ci(S.cases(), examples=200) if _is_limit(c)]
+    assert len(limit) >= 3, len(limit)
     assert any(c.params.F == 0.0 or c.params.c == 0.0 or c.params.mu_s == c.params.mu_k
                for c in limit)
 
@@ -126,7 +133,7 @@ def test_frictionless_release_at_rest():
 
 
 #: Found by the vc_tiny corner: vc0 = 1e-12 of its terms; the rulebook and the exact
-#: solver start slip+, solve_ode starts slip-.
+#: solver start slip+, solve_ode started slip- until it used the rulebook.
 TINY_VC = P.Case(DiskParams(m=1.0, R=0.3329830460993666, k=1.2490690577762746,
                             c=17.306989325769475, L=93.03550076438493, F=1.9528447301443566,
                             omega=0.17328582830045633, mu_s=1.0, mu_k=0.035028926857748464,
@@ -139,7 +146,5 @@ def test_tiny_vc_case_is_a_slip_by_the_rulebook():
     assert METHOD.run(TINY_VC).segments[0].regime.sign == 1
 
 
-@pytest.mark.xfail(strict=True, raises=P.PropertyFailure,
-                   reason="solve_ode's initial regime differs from the rulebook at tiny vc0")
 def test_tiny_contact_velocity_agrees_with_the_numerical_solver():
     P.check_trajectory_agreement(TINY_VC, METHOD)

@@ -85,10 +85,8 @@ def _signed(strategy):
 #:   when a run starts rolling with ``P_r = 0``: the band ``TIE_BAND mu_s m g`` is 0 and
 #:   ``|P_r| <= mu_s m g - band`` holds with equality, so rolling is chosen with a zero
 #:   friction cone.
-#: * ``vc_tiny``: ``solve_ode`` reads a contact velocity of 2e-15..1e-12 of its terms as
-#:   zero (or with the other sign) where the rulebook's ``vc_is_zero`` does not.
 PENDING_CORNERS = frozenset() if os.environ.get("ROLLSLIP_ALL_CORNERS") == "1" else \
-    frozenset({"mu_s_zero", "vc_tiny"})
+    frozenset({"mu_s_zero"})
 
 #: Friction coefficient that sets the force and length scales when ``mu_s = 0``.
 _MU_REF = 0.01
