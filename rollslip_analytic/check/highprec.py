@@ -66,6 +66,7 @@ import numpy as np
 from ..model import forces
 from ..model.params import DiskParams
 from ..model.regimes import Regime
+from ..model.switching import EPS
 from .scales import state_scales, time_scale
 
 __all__ = ["DEFAULT_DPS", "MIN_DPS", "HPSegment", "MPFields", "mp_fields", "hp_coefficients",
@@ -78,7 +79,6 @@ DEFAULT_DPS = 40
 MIN_DPS = 30
 
 mpf = mpmath.mpf
-_EPS = float(np.finfo(float).eps)
 
 
 def _check_dps(dps) -> int:
@@ -478,7 +478,7 @@ def confirm_segment(params: DiskParams, segment, dps: int = DEFAULT_DPS,
     S = np.asarray(scales, dtype=float) if scales is not None else state_scales(params, ends)
     y_mp = hp.state(segment.t_end)
     # discount 16 ulps of the stored float64 values (their representation limit)
-    errs = np.array([max(0.0, abs(float(mpf(a) - b)) - 16 * _EPS * abs(a)) for a, b in
+    errs = np.array([max(0.0, abs(float(mpf(a) - b)) - 16 * EPS * abs(a)) for a, b in
                      zip(segment.y_end, y_mp)], dtype=float)
     errs = errs / S
     event = None

@@ -87,6 +87,9 @@ __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
+#: Halley steps before the refinement falls back to bisection (a well-conditioned
+#: root meets the stopping rule in 2-5; only a (near-)double root takes more).
+_HALLEY_ITERS = 12
 #: Largest scale of a segment's exit function (see :func:`_scale`): the scan squares
 #: slopes and multiplies bounds by values (``d1^2 + 2 M2 |f|``), so products of two
 #: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``; a factor ~10 is
@@ -162,7 +165,12 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
         If the exit function is NaN in the bracket.
     EventSearchError
         If the bracket has not shrunk to ``tol`` after ``_MAX_REFINE`` iterations
-        (or brentq does not converge).
+        (or brentq does not converge).  After ``_HALLEY_ITERS`` Halley steps
+        without meeting the stopping rule (a near-double root, a tangential
+        touch, where the exit function is rounding noise and Halley stalls)
+        the iteration bisects, which halves the bracket every step; the
+        switching rulebook then decides whether the root is a tangential touch
+        (``docs/model.md``, section 6).
     """
     t_start = cf.t_start
     tol = 4.0 * EPS * max(abs(t_start + hi), abs(hi), 1e-300)
@@ -189,7 +197,12 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     xn = x + h
     if not (a <= xn <= b):
         xn = 0.5 * (a + b)
-    for _ in range(_MAX_REFINE):
+    for it in range(_MAX_REFINE):
+        if it >= _HALLEY_ITERS:
+            # Halley has not met its stopping rule: the root is a (near-)double one,
+            # where the exit function is rounding noise; bisect, which halves the
+            # bracket every step (~50 halvings reach tol from any scan step)
+            xn = 0.5 * (a + b)
         x = xn
         f, d1, d2 = fun(x)
         stats.n_refine += 1

@@ -52,6 +52,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.regimes import Regime
+from ..model.switching import EPS
 from ..solution import Solution
 from .thesis import THESIS_DISCARD, THESIS_PERIODS
 
@@ -133,7 +134,7 @@ def _window(solution: Solution, t_start: float | None, t_end: float | None,
     a = float(solution.t0 + float(p0) * T) if t_start is None else float(t_start)
     b = float(solution.t0 + float(p1) * T) if t_end is None else float(t_end)
     # Forgive the rounding of t0 + n T against the solver's own t_end.
-    slack = 8 * np.finfo(float).eps * max(abs(solution.t0), abs(solution.t_end), 1.0)
+    slack = 8 * EPS * max(abs(solution.t0), abs(solution.t_end), 1.0)
     if solution.t0 - slack <= a < solution.t0:
         a = solution.t0
     if solution.t_end < b <= solution.t_end + slack:

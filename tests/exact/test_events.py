@@ -351,3 +351,18 @@ def test_nan_local_time_in_scan(monkeypatch):
     msg = str(info.value)
     assert "reached a non-finite local time nan (a NaN exit function or bound)" in msg
     _assert_names_segment(msg, "slip+", 7.0, y0)
+
+
+def test_touch_in_rounding_noise_is_refined_by_bisection():
+    """Found by the property suite (release on the limit, c = 0, F = 0): |P_r| returns
+    to mu_s m g tangentially at t = 2T, where the exit function is rounding noise over
+    a 1.6e-9 s band and Halley stalled (EventSearchError after 100 iterations).  The
+    refinement bisects after ``_HALLEY_ITERS`` steps; the rulebook then calls the root a
+    tangential touch and the disk rolls through the whole span, in both solvers."""
+    from rollslip_analytic import solve_ode
+    p = DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=4367.799272388829, F=0.0,
+                   omega=0.8165336498151514, mu_s=1.0, mu_k=0.0, I=0.5, g=9.81)
+    y0 = (4338.369272388829, 0.0, 0.0, 0.0)
+    for method in (solve, solve_ode):
+        sol = method(p, 23.084848892395264, y0)
+        assert [s.regime for s in sol.segments] == [Regime.ROLL], method.__name__

@@ -21,7 +21,7 @@ def test_thesis_values_and_groups():
     assert p.I == pytest.approx(0.125, rel=0, abs=0)          # uniform disk m R^2 / 2, exact
     assert p.gamma == pytest.approx(2 / 3, rel=1e-15)          # m R^2 / (I + m R^2)
     assert p.gamma + p.one_minus_gamma == pytest.approx(1.0, rel=1e-15)
-    # rolling natural frequency of MODEL.md section 1: sqrt(2/3) = 0.8165 rad/s
+    # rolling natural frequency (docs/model.md section 1): sqrt(2/3) = 0.8165 rad/s
     assert p.w_roll == pytest.approx(math.sqrt(2 / 3), rel=1e-15)
     assert p.m_eff == pytest.approx(1.5, rel=1e-15)
     g = p.nondimensional()
