@@ -11,9 +11,10 @@ uses 21 frequencies instead (105 points).  Each worker count runs the whole
 sweep once through a ``ProcessPoolExecutor(max_workers=N)`` (pool start-up
 included, no store), and the results of every run are checked to be identical.
 The table reports points, wall time, points per second and the speedup over
-the first worker count; the JSON (stating the commit and the command) goes to
-``benchmarks/out/bench_sweep.json`` by default: ``benchmarks/out`` is this
-script's output folder and is created if missing, while the folder of an
+the first worker count; the JSON (stating the commit, the modified files and
+the command) goes to ``benchmarks/out/bench_sweep.json`` by default:
+``benchmarks/out`` is this script's output folder and is created if missing,
+while the folder of an
 explicit ``--json PATH`` must exist (checked before any work; exit 2
 otherwise).  The issue's target is under 60 s on 2 cores.
 """
@@ -37,7 +38,8 @@ except ImportError:   # run from a source checkout without installing
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from rollslip_analytic import DiskParams
-from rollslip_analytic.bench.provenance import check_out_file, git_commit, make_out_dir
+from rollslip_analytic.bench.provenance import check_out_file, make_out_dir
+from rollslip_analytic.studies.provenance import git_commit, modified_files
 from rollslip_analytic.studies.metrics import METRIC_NAMES
 from rollslip_analytic.studies.sweep import sweep
 from rollslip_analytic.studies.thesis import THESIS_MU_S
@@ -119,8 +121,8 @@ def main(argv=None) -> int:
         return 2
     argv = sys.argv[1:] if argv is None else list(argv)
     doc = run(21 if args.quick else 201, args.workers)
-    doc = {"commit": git_commit(), "command": "python benchmarks/bench_sweep.py " + shlex.join(argv),
-           **doc}
+    doc = {"commit": git_commit(), "modified": modified_files(),
+           "command": "python benchmarks/bench_sweep.py " + shlex.join(argv), **doc}
     print(table(doc))
     with open(args.json, "w") as fh:
         json.dump(doc, fh, indent=1)

@@ -17,17 +17,17 @@ from __future__ import annotations
 import datetime
 import os
 import platform
-import subprocess
 import time
 from typing import Any, Callable
 
 import numpy as np
 
-__all__ = ["loadavg", "timed", "git_commit", "modified_files", "machine_info",
-           "check_out_dir", "make_out_dir", "check_out_file", "json_default"]
+# the generic provenance helpers live in studies/ (which may not import bench/); they
+# are re-exported here for the benchmark's modules and scripts
+from ..studies.provenance import command_line, git_commit, modified_files
 
-#: The checkout the package sits in (its parent folder).
-_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+__all__ = ["loadavg", "timed", "git_commit", "modified_files", "command_line", "machine_info",
+           "check_out_dir", "make_out_dir", "check_out_file", "json_default"]
 
 
 def loadavg() -> list[float] | None:
@@ -77,40 +77,6 @@ def timed(fn: Callable[[], Any], repeats: int, budget: float,
         if not force and sum(walls) > budget:
             break
     return out, walls, cpus
-
-
-def _git(*args: str) -> str | None:
-    try:
-        return subprocess.run(["git", "-C", _ROOT, *args], capture_output=True, text=True,
-                              timeout=10, check=True).stdout
-    except (OSError, subprocess.SubprocessError):
-        return None
-
-
-def git_commit() -> str:
-    """The commit of the package's checkout.
-
-    Returns
-    -------
-    str
-        ``git rev-parse HEAD`` in the folder above the package, or
-        ``"unknown"`` when that is no git checkout or git is not installed.
-    """
-    out = _git("rev-parse", "HEAD")
-    return out.strip() if out and out.strip() else "unknown"
-
-
-def modified_files() -> list[str] | None:
-    """Files of the package and of ``benchmarks/`` that differ from the commit.
-
-    Returns
-    -------
-    list of str or None
-        ``git status --porcelain`` lines (empty: a clean checkout), ``None``
-        when git cannot tell.
-    """
-    out = _git("status", "--porcelain", "--", "rollslip_analytic", "benchmarks/*.py")
-    return None if out is None else [ln.strip() for ln in out.splitlines() if ln.strip()]
 
 
 def machine_info() -> dict:

@@ -18,6 +18,16 @@ fig3_6    RMS contact power ``P vc`` against omega                          ``fi
 sweep     every metric of every point of the sweep                           ``sweep.csv``
 ========  ==============================================================  ==================
 
+Provenance: every file states the package version, the commit of the
+checkout (``"unknown"`` outside one; "dirty" with the modified tracked files
+when they differ from it), the command that made it and the date (UTC): the
+PNGs in their metadata (``Software``, ``Source``, ``Description``,
+``Comment``) and in a footer line under the plot, the CSVs in a first line
+beginning with ``#`` (skipped by :func:`~rollslip_analytic.studies.points_csv.read_points_csv`;
+other readers skip one line, e.g. pandas ``skiprows=1``), and
+``PROVENANCE.md`` lists every file with what it shows
+(:mod:`rollslip_analytic.studies.provenance`).
+
 Time series cover the retained window, forcing periods 1000 to 1400 of a
 1400-period run from rest.  Their CSV columns are ``t, x, x_dot, theta,
 theta_dot, vc, P, power, slip_sign``, sampled at ``samples_per_period`` points
@@ -34,6 +44,7 @@ import os
 
 import numpy as np
 
+from . import provenance as prov_mod
 from .result import SweepResult
 from .sweep import sweep
 from .thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
@@ -42,13 +53,26 @@ from ..model.params import DiskParams
 from ..solution import Solution
 
 __all__ = ["make_figures", "time_series_data", "plot_time_series", "plot_response",
-           "slip_cap", "TIME_SERIES_CASES", "require_matplotlib"]
+           "slip_cap", "TIME_SERIES_CASES", "FIGURE_FILES", "require_matplotlib"]
 
 #: (name, omega, mu_s, title) of the two time-series figures.
 TIME_SERIES_CASES = (
     ("fig3_1", 0.83, 0.01, "Fig. 3-1: rolling response, omega = 0.83 rad/s, mu_s = 0.01"),
     ("fig3_2", 0.815, 0.01, "Fig. 3-2: roll-slip response, omega = 0.815 rad/s, mu_s = 0.01"),
 )
+
+#: What each file of :func:`make_figures` shows (also the PNGs' ``Description``).
+FIGURE_FILES = {
+    "fig3_1": "thesis Fig. 3-1: rolling time series (theta, vc, x), omega = 0.83 rad/s, "
+              "mu_s = 0.01, forcing periods 1000-1400",
+    "fig3_2": "thesis Fig. 3-2: roll-slip time series (theta, vc, x), omega = 0.815 rad/s, "
+              "mu_s = 0.01, forcing periods 1000-1400, slips shaded",
+    "fig3_3": "thesis Fig. 3-3: steady-state RMS of x - L against omega, one curve per mu_s",
+    "fig3_4": "thesis Fig. 3-4: the RMS of x - L near the rolling resonance, with the slip caps",
+    "fig3_5": "thesis Fig. 3-5: RMS contact (slip) velocity vc against omega",
+    "fig3_6": "thesis Fig. 3-6: RMS contact power P vc against omega",
+    "sweep": "every metric of every (mu_s, omega) point of the sweep behind Figs. 3-3 to 3-6",
+}
 
 _METRIC_LABELS = {
     "rms_displacement": "RMS of x - L [m]",
@@ -167,10 +191,12 @@ def time_series_data(solution: Solution, t_start: float, t_end: float,
     return out
 
 
-def _write_columns(path: str, columns: dict) -> str:
+def _write_columns(path: str, columns: dict, comment: str | None = None) -> str:
     names = list(columns)
     arrays = [np.asarray(columns[k]) for k in names]
     with open(path, "w", newline="", encoding="utf-8") as fh:
+        if comment is not None:
+            fh.write(comment + "\n")
         w = csv.writer(fh)
         w.writerow(names)
         for row in zip(*arrays):
@@ -179,8 +205,34 @@ def _write_columns(path: str, columns: dict) -> str:
     return path
 
 
+def _save(fig, png_path: str, provenance: dict | None, title: str, description: str) -> None:
+    """Footer line, layout above it, PNG metadata; then write ``png_path``."""
+    if provenance is None:
+        fig.tight_layout()
+        fig.savefig(png_path)
+        return
+    import matplotlib
+
+    foot = fig.text(0.5, 0.004, prov_mod.stamp_line(provenance), ha="center", va="bottom",
+                    fontsize=6.5, color="0.35")
+    # keep the axes (and their tick labels) above the footer: reserve its height
+    fig.canvas.draw()
+    h = foot.get_window_extent().height / fig.bbox.height
+    fig.tight_layout(rect=(0, min(0.1, h + 0.012), 1, 1))
+    commit = provenance["commit"] + (" (dirty: " + ", ".join(provenance["modified"]) + ")"
+                                     if provenance["dirty"] else "")
+    meta = {"Title": title.replace("\n", "; ") or os.path.basename(png_path),
+            "Software": f"rollslip_analytic {provenance['version']} "
+                        f"(matplotlib {matplotlib.__version__})",
+            "Source": f"commit {commit}",
+            "Description": description,
+            "Comment": prov_mod.csv_comment(provenance).lstrip("# ")}
+    fig.savefig(png_path, metadata=meta)
+
+
 def plot_time_series(data: dict, png_path: str, title: str = "",
-                     params: DiskParams | None = None) -> str:
+                     params: DiskParams | None = None, *, provenance: dict | None = None,
+                     description: str = "") -> str:
     """Three stacked panels, ``theta``, ``vc`` and ``x`` against ``t``, saved as PNG.
 
     Parameters
@@ -191,6 +243,11 @@ def plot_time_series(data: dict, png_path: str, title: str = "",
     title : str
     params : DiskParams, optional
         When given, the ``vc`` panel notes the number of slip onsets.
+    provenance : dict, optional
+        From :func:`rollslip_analytic.studies.provenance.provenance`: written
+        as a footer line and into the PNG metadata.
+    description : str
+        The PNG's ``Description`` (with ``provenance``).
 
     Returns
     -------
@@ -219,13 +276,13 @@ def plot_time_series(data: dict, png_path: str, title: str = "",
         axes[1].text(0.01, 0.95, f"shaded: slipping ({n_slip} slip onsets sampled)"
                      if n_slip else "no slipping: vc = 0", transform=axes[1].transAxes,
                      va="top", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(png_path)
+    _save(fig, png_path, provenance, title, description)
     return png_path
 
 
 def plot_response(result: SweepResult, metric: str, png_path: str, title: str = "", *,
-                  omega_range=None, y_max=None, caps: bool = False, logy: bool = False) -> str:
+                  omega_range=None, y_max=None, caps: bool = False, logy: bool = False,
+                  provenance: dict | None = None, description: str = "") -> str:
     """One metric of a sweep against ``omega``, one line per ``mu_s``, saved as PNG.
 
     Parameters
@@ -243,6 +300,10 @@ def plot_response(result: SweepResult, metric: str, png_path: str, title: str = 
         Also draw :func:`slip_cap` for every finite-slip ``mu_s`` (dotted).
     logy : bool
         Logarithmic vertical axis.
+    provenance : dict, optional
+        Footer line and PNG metadata, as in :func:`plot_time_series`.
+    description : str
+        The PNG's ``Description`` (with ``provenance``).
 
     Returns
     -------
@@ -276,8 +337,7 @@ def plot_response(result: SweepResult, metric: str, png_path: str, title: str = 
     ax.legend(fontsize=8)
     if title:
         ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(png_path)
+    _save(fig, png_path, provenance, title, description)
     return png_path
 
 
@@ -306,7 +366,8 @@ def _make_out_dir(out_dir: str) -> None:
 def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=None,
                  progress: bool | None = None, *, omega_range=THESIS_OMEGA_RANGE,
                  mu_s_values=THESIS_MU_S, periods: int = THESIS_PERIODS,
-                 discard: int = THESIS_DISCARD, base_params: DiskParams | None = None) -> list:
+                 discard: int = THESIS_DISCARD, base_params: DiskParams | None = None,
+                 command: str | None = None) -> list:
     """Reproduce the thesis's Figs. 3-1 to 3-6 in ``out_dir``.
 
     Parameters
@@ -322,12 +383,16 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
         Passed to :func:`rollslip_analytic.studies.sweep.sweep`.
     omega_range, mu_s_values, periods, discard, base_params
         The sweep (defaults: the thesis's, ``DiskParams.thesis()``).
+    command : str, optional
+        The command recorded in every file (module docstring, "Provenance").
+        Default: this process's command line when it is the ``rollslip``
+        command, otherwise the call with its non-default arguments.
 
     Returns
     -------
     list of str
         The paths written: for each figure its PNG then its CSV, then
-        ``sweep.csv``.
+        ``sweep.csv``, then ``PROVENANCE.md``.
 
     Raises
     ------
@@ -345,6 +410,12 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
         raise ValueError(f"n_omega must be >= 2, got {n_omega!r}")
     out_dir = os.fspath(out_dir)
     _make_out_dir(out_dir)
+    if command is None:
+        command = _call_text(out_dir, n_omega, omega_range, mu_s_values, periods, discard,
+                             base_params)
+    # the output folder itself is left out of the dirty check: it is being rewritten
+    prov = prov_mod.provenance(command, exclude=[out_dir])
+    comment = prov_mod.csv_comment(prov)
     base = DiskParams.thesis() if base_params is None else base_params
     paths = []
 
@@ -352,10 +423,11 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
         p = base.replace(omega=omega, mu_s=mu_s)
         sol = solve(p, periods * p.period)
         data = time_series_data(sol, discard * p.period, sol.t_end)
-        png = plot_time_series(data, os.path.join(out_dir, f"{name}.png"), title, params=p)
+        png = plot_time_series(data, os.path.join(out_dir, f"{name}.png"), title, params=p,
+                               provenance=prov, description=FIGURE_FILES[name])
         cols = {k: data[k] for k in ("t", "x", "x_dot", "theta", "theta_dot", "vc", "P", "power",
                                      "slip_sign")}
-        paths += [png, _write_columns(os.path.join(out_dir, f"{name}.csv"), cols)]
+        paths += [png, _write_columns(os.path.join(out_dir, f"{name}.csv"), cols, comment)]
 
     omegas = np.linspace(omega_range[0], omega_range[1], int(n_omega))
     result = sweep(base, omegas, mu_s_values, periods=periods, discard=discard,
@@ -365,13 +437,14 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
 
     def response(name, metric, title, **kw):
         png = plot_response(result, metric, os.path.join(out_dir, f"{name}.png"),
-                            f"{title}\n{sub}", **kw)
+                            f"{title}\n{sub}", provenance=prov, description=FIGURE_FILES[name],
+                            **kw)
         mask = None
         if kw.get("omega_range") is not None:
             lo, hi = kw["omega_range"]
             mask = (result.omegas >= lo) & (result.omegas <= hi)
         csv_path = _write_columns(os.path.join(out_dir, f"{name}.csv"),
-                                  _response_columns(result, metric, mask))
+                                  _response_columns(result, metric, mask), comment)
         paths.extend([png, csv_path])
 
     response("fig3_3", "rms_displacement", "Fig. 3-3: steady-state RMS response")
@@ -386,5 +459,51 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
              omega_range=zoom, y_max=y_max, caps=True)
     response("fig3_5", "rms_slip_velocity", "Fig. 3-5: RMS slip velocity")
     response("fig3_6", "rms_power", "Fig. 3-6: RMS contact power")
-    paths.append(result.to_csv(os.path.join(out_dir, "sweep.csv")))
+    paths.append(prov_mod.prepend_line(result.to_csv(os.path.join(out_dir, "sweep.csv")), comment))
+    paths.append(_write_provenance_md(out_dir, prov, paths, result))
     return paths
+
+
+def _call_text(out_dir, n_omega, omega_range, mu_s_values, periods, discard, base_params) -> str:
+    """The command of a run: the ``rollslip`` command line, or the Python call."""
+    if prov_mod.is_rollslip_command():
+        return prov_mod.command_line()
+    args = [repr(out_dir), f"n_omega={int(n_omega)}"]
+    for name, value, default in (("omega_range", omega_range, THESIS_OMEGA_RANGE),
+                                 ("mu_s_values", mu_s_values, THESIS_MU_S),
+                                 ("periods", periods, THESIS_PERIODS),
+                                 ("discard", discard, THESIS_DISCARD)):
+        if tuple(np.atleast_1d(value)) != tuple(np.atleast_1d(default)):
+            args.append(f"{name}={value!r}")
+    if base_params is not None:
+        args.append(f"base_params={base_params!r}")
+    return f"make_figures({', '.join(args)}) in: {prov_mod.command_line()}"
+
+
+def _write_provenance_md(out_dir: str, prov: dict, paths: list, result: SweepResult) -> str:
+    """``PROVENANCE.md``: every file written, what it shows, the command, commit and date."""
+    commit = prov["commit"]
+    if prov["dirty"]:
+        commit += " — dirty, modified tracked files: " + ", ".join(
+            f"`{f}`" for f in prov["modified"])
+    lines = ["# Provenance of these files", "",
+             "Written by `rollslip_analytic.studies.figures.make_figures`; regenerate with the "
+             "command below from a clean checkout of the commit.", "",
+             f"- command: `{prov['command']}`", f"- commit: {commit}",
+             f"- package: rollslip_analytic {prov['version']}", f"- date (UTC): {prov['date']}",
+             f"- sweep: {len(result.mu_s_values)} mu_s "
+             f"({', '.join(f'{m:g}' for m in result.mu_s_values)}) x {result.omegas.size} omega "
+             f"on {result.omegas.min():g}..{result.omegas.max():g} rad/s, {result.periods} "
+             f"forcing periods from rest, RMS over periods {result.discard}-{result.periods}; "
+             f"{len(result.errors)} failed points", "",
+             "Each PNG carries the same in its metadata (`Software`, `Source`, `Description`, "
+             "`Comment`) and in a footer line; each CSV in its first line, which begins with "
+             "`#`.", "", "| file | shows |", "|---|---|"]
+    for path in paths:
+        name = os.path.basename(path)
+        lines.append(f"| `{name}` | {FIGURE_FILES[os.path.splitext(name)[0]]}"
+                     f"{' (data)' if name.endswith('.csv') and name != 'sweep.csv' else ''} |")
+    path = os.path.join(out_dir, "PROVENANCE.md")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return path

@@ -2,7 +2,10 @@
 
 Columns: the eleven :class:`~rollslip_analytic.DiskParams` fields, ``periods``,
 ``discard``, ``status`` (``ok``/``error``), the metrics of
-:data:`~rollslip_analytic.studies.metrics.METRIC_NAMES` and ``error``.  Used by
+:data:`~rollslip_analytic.studies.metrics.METRIC_NAMES` and ``error``.  Lines before
+the header that begin with ``#`` are comments (the provenance line of
+:mod:`rollslip_analytic.studies.provenance`); :func:`read_points_csv` skips
+them.  Used by
 :meth:`~rollslip_analytic.studies.result.SweepResult.to_csv` and
 :meth:`~rollslip_analytic.studies.store.SweepStore.to_csv`.
 """
@@ -10,6 +13,7 @@ Columns: the eleven :class:`~rollslip_analytic.DiskParams` fields, ``periods``,
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 import os
 from typing import Iterable, Mapping
@@ -17,7 +21,8 @@ from typing import Iterable, Mapping
 from ..model.params import PARAM_FIELDS
 from .metrics import METRIC_NAMES
 
-__all__ = ["PARAM_NAMES", "CSV_COLUMNS", "write_points_csv", "read_points_csv"]
+__all__ = ["PARAM_NAMES", "CSV_COLUMNS", "write_points_csv", "read_points_csv",
+           "skip_comment_lines"]
 
 #: The :class:`~rollslip_analytic.model.params.DiskParams` fields, in column order
 #: (:data:`~rollslip_analytic.model.params.PARAM_FIELDS`, never listed twice).
@@ -36,7 +41,24 @@ def _fmt(value) -> str:
     return str(value)
 
 
-def write_points_csv(path, rows: Iterable[Mapping]) -> str:
+def skip_comment_lines(lines: Iterable[str]) -> Iterable[str]:
+    """The lines of a CSV file from its header on: leading ``#`` lines dropped.
+
+    Parameters
+    ----------
+    lines : iterable of str
+        E.g. an open text file.
+
+    Returns
+    -------
+    iterator of str
+        For :func:`csv.reader`; only comment lines *before* the header are
+        dropped, so a quoted field spanning lines is never cut.
+    """
+    return itertools.dropwhile(lambda line: line.startswith("#"), lines)
+
+
+def write_points_csv(path, rows: Iterable[Mapping], comment: str | None = None) -> str:
     """Write sweep points as CSV, one row per point.
 
     Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
@@ -50,6 +72,9 @@ def write_points_csv(path, rows: Iterable[Mapping]) -> str:
         The file (its directory must exist; nothing is created above it).
     rows : iterable of mapping
         One mapping per point with the keys above (missing ones are empty).
+    comment : str, optional
+        A first line before the header (e.g. the provenance), written with a
+        leading ``"# "`` unless it already begins with ``#``; one line only.
 
     Returns
     -------
@@ -57,7 +82,11 @@ def write_points_csv(path, rows: Iterable[Mapping]) -> str:
         The path.
     """
     path = os.fspath(path)
+    if comment is not None and ("\n" in comment or "\r" in comment):
+        raise ValueError(f"comment must be one line, got {comment!r}")
     with open(path, "w", newline="", encoding="utf-8") as fh:
+        if comment is not None:
+            fh.write((comment if comment.startswith("#") else "# " + comment) + "\n")
         writer = csv.writer(fh)
         writer.writerow(CSV_COLUMNS)
         for row in rows:
@@ -67,6 +96,9 @@ def write_points_csv(path, rows: Iterable[Mapping]) -> str:
 
 def read_points_csv(path) -> list:
     """Read a file written by :func:`write_points_csv`.
+
+    Lines before the header that begin with ``#`` (provenance comments) are
+    skipped.
 
     Parameters
     ----------
@@ -86,7 +118,7 @@ def read_points_csv(path) -> list:
     """
     out = []
     with open(os.fspath(path), newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
+        reader = csv.DictReader(skip_comment_lines(fh))
         missing = [c for c in CSV_COLUMNS if c not in (reader.fieldnames or ())]
         if missing:
             raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
