@@ -498,10 +498,11 @@ def _write_provenance_md(out_dir: str, prov: dict, paths: list, result: SweepRes
              f"{len(result.errors)} failed points", "",
              "Each PNG carries the same in its metadata (`Software`, `Source`, `Description`, "
              "`Comment`) and in a footer line; each CSV in its first line, which begins with "
-             "`#`.", "", "| file | shows |", "|---|---|"]
+             "`#`.", "", "| file | size | shows |", "|---|---:|---|"]
     for path in paths:
         name = os.path.basename(path)
-        lines.append(f"| `{name}` | {FIGURE_FILES[os.path.splitext(name)[0]]}"
+        lines.append(f"| `{name}` | {os.path.getsize(path) / 1e3:.0f} kB | "
+                     f"{FIGURE_FILES[os.path.splitext(name)[0]]}"
                      f"{' (data)' if name.endswith('.csv') and name != 'sweep.csv' else ''} |")
     path = os.path.join(out_dir, "PROVENANCE.md")
     with open(path, "w", encoding="utf-8") as fh:

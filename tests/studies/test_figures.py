@@ -91,7 +91,7 @@ def test_make_figures_quick_grid(tmp_path):
     md = (out / "PROVENANCE.md").read_text()
     assert "`rollslip figures --test`" in md and commit in md
     for name in names[:-1]:
-        assert f"| `{name}` |" in md
+        assert f"| `{name}` | " in md
     assert "Fig. 3-4" in md
 
 
