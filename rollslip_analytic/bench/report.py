@@ -67,6 +67,19 @@ def _f(v, fmt="{:.1e}", none="-"):
     return none if v is None else fmt.format(v)
 
 
+def _text_format(head: list, rows: list, n_left: int) -> str:
+    """A ``str.format`` pattern for aligned text columns: each as wide as its widest
+    cell (header included), the first ``n_left`` left-aligned, the others right-aligned."""
+    widths = [max([len(h)] + [len(r[i]) for r in rows]) for i, h in enumerate(head)]
+    return "  ".join(("{:<%d}" if i < n_left else "{:>%d}") % w for i, w in enumerate(widths))
+
+
+def _text_table(title: str, head: list, rows: list, n_left: int) -> str:
+    """``title``, the header line and one line per row, aligned by :func:`_text_format`."""
+    fmt = _text_format(head, rows, n_left)
+    return "\n".join([title, fmt.format(*head)] + [fmt.format(*r) for r in rows])
+
+
 def _rows(out) -> list:
     """One list of cells per (scenario, solver) for the tables (columns :data:`_HEAD`)."""
     table = []
@@ -145,8 +158,7 @@ def format_tables(out: dict) -> str:
              f"{out['meta']['cpu_count']} cores; total {out['meta'].get('total_wall_s', 0):.0f} s",
              _NOTES, ""]
     rows = _rows(out)
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(_HEAD)]
-    fmt = "  ".join("{:<%d}" % w if i < 2 else "{:>%d}" % w for i, w in enumerate(widths))
+    fmt = _text_format(_HEAD, rows, 2)
     lines.append(fmt.format(*_HEAD))
     prev = None
     for r in rows:
@@ -189,11 +201,9 @@ def _confirmation_lines(out):
 
 def _confirmation_text(out) -> str:
     head, rows = _confirmation_lines(out)
-    w = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
-    fmt = "  ".join(("{:<%d}" if i == 0 else "{:>%d}") % x for i, x in enumerate(w))
-    return "\n".join(["reference confirmation (hp: highprec.confirm_segment on every segment, "
-                      "local; chain: the whole run followed in mpmath; errors [m], times [s]):",
-                      fmt.format(*head)] + [fmt.format(*r) for r in rows])
+    return _text_table("reference confirmation (hp: highprec.confirm_segment on every segment, "
+                       "local; chain: the whole run followed in mpmath; errors [m], times [s]):",
+                       head, rows, 1)
 
 
 def _summary_lines(out):
@@ -219,10 +229,7 @@ def _summary_text(out) -> str:
     head, rows = _summary_lines(out)
     if not rows:
         return ""
-    w = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
-    fmt = "  ".join("{:>%d}" % x for x in w)
-    return "\n".join(["analytic vs DOP853 rtol=1e-10 (with grazing detection):",
-                      fmt.format(*head)] + [fmt.format(*r) for r in rows])
+    return _text_table("analytic vs DOP853 rtol=1e-10 (with grazing detection):", head, rows, 0)
 
 
 def _missed_matrix(out):
@@ -251,11 +258,8 @@ def _missed_matrix(out):
 
 def _missed_text(out) -> str:
     head, rows = _missed_matrix(out)
-    w = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h) for i, h in enumerate(head)]
-    fmt = "  ".join(("{:<%d}" if i == 0 else "{:>%d}") % x for i, x in enumerate(w))
-    return "\n".join(["missed/spurious switches per ODE configuration: per segment (full run in "
-                      "parentheses; 'run': full run only):", fmt.format(*head)]
-                     + [fmt.format(*r) for r in rows])
+    return _text_table("missed/spurious switches per ODE configuration: per segment (full run in "
+                       "parentheses; 'run': full run only):", head, rows, 1)
 
 
 def _scaling_text(s) -> str:
