@@ -29,21 +29,12 @@ import sys
 
 from ..bench.provenance import check_out_dir
 from ..bench.run import run_benchmark
+from .common import positive_int
 
 __all__ = ["add_bench_parser", "cmd_bench", "main"]
 
 #: The command the stand-alone script records in its outputs.
 SCRIPT_COMMAND = "python benchmarks/bench_vs_ode.py"
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
-    return value
 
 
 def add_bench_parser(subparsers) -> argparse.ArgumentParser:
@@ -73,7 +64,7 @@ def _add_options(ap: argparse.ArgumentParser) -> None:
     """The options shared by ``rollslip bench`` and ``benchmarks/bench_vs_ode.py``."""
     ap.add_argument("--full", action="store_true",
                     help="the full matrix: 1400 periods, every competitor (1-2 hours)")
-    ap.add_argument("--repeats", type=_positive_int, default=3, metavar="N",
+    ap.add_argument("--repeats", type=positive_int, default=3, metavar="N",
                     help="runs per configuration, best wall time kept (default 3)")
     ap.add_argument("--out", metavar="DIR", default="benchmarks/out",
                     help="output folder for JSON, markdown and PNG, created if missing "

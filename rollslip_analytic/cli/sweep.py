@@ -53,6 +53,15 @@ def _executor_for(workers: int | None):
     return process_pool(workers)
 
 
+def _release(store: SweepStore | None, executor) -> None:
+    """Close the store and shut down a pool made by :func:`_executor_for` (the command's
+    own resources: ``None`` and ``"serial"`` hold none)."""
+    if store is not None:
+        store.close()
+    if executor not in (None, "serial"):
+        executor.shutdown(wait=True, cancel_futures=True)
+
+
 def _add_common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--workers", type=positive_int, default=None,
                     help="worker processes, >= 1 (default: all cores; 1 = in this process)")
@@ -243,10 +252,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 130
     finally:
-        if store is not None:
-            store.close()
-        if executor not in (None, "serial"):
-            executor.shutdown(wait=True, cancel_futures=True)
+        _release(store, executor)
     wall = time.perf_counter() - t0
     _report(args, result, wall)
     if args.csv:
@@ -306,10 +312,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
         paths = make_figures(args.out, n_omega=args.n_omega, executor=executor, store=store,
                              progress=args.progress)
     finally:
-        if store is not None:
-            store.close()
-        if executor not in (None, "serial"):
-            executor.shutdown(wait=True, cancel_futures=True)
+        _release(store, executor)
     for path in paths:
         print(path)
     print(f"{len(paths)} files in {time.perf_counter() - t0:.1f} s", file=sys.stderr)
