@@ -24,17 +24,7 @@ from rollslip_analytic.cli.main import build_parser, main
 from rollslip_analytic.model.errors import EventSearchError, SegmentLimitError
 from rollslip_analytic.studies.store import StoreError
 
-
-def _one_line_fault(capsys, command: str, *needles: str) -> str:
-    """The captured stderr is exactly one error line of ``command`` holding ``needles``."""
-    cap = capsys.readouterr()
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1, cap.err
-    assert lines[0].startswith(f"rollslip {command}: error: "), lines[0]
-    assert "Traceback" not in cap.err
-    for needle in needles:
-        assert needle in lines[0], lines[0]
-    return lines[0]
+from cli_helpers import one_line_fault
 
 
 # ====================================================================== the old behaviour kept
@@ -61,7 +51,7 @@ def test_simulate_csv_to_stdout_is_quiet(capsys):
 
 def test_bad_parameter_exits_2(capsys):
     assert main(["simulate", "--m", "-1"]) == 2
-    _one_line_fault(capsys, "simulate", "m must be > 0")
+    one_line_fault(capsys, "simulate", "m must be > 0")
 
 
 def test_python_dash_m_entry_point():
@@ -121,14 +111,14 @@ def test_json_into_a_missing_directory_is_refused_before_solving(capsys, monkeyp
     monkeypatch.setattr(sim, "solve", _must_not_run)
     target = tmp_path / "no" / "such" / "x.json"
     assert main(["simulate", "--json", str(target)]) == 2
-    _one_line_fault(capsys, "simulate", "--json", "does not exist")
+    one_line_fault(capsys, "simulate", "--json", "does not exist")
     assert not (tmp_path / "no").exists()
     assert main(["simulate", "--csv", str(tmp_path)]) == 2       # a directory
-    _one_line_fault(capsys, "simulate", "is a directory")
+    one_line_fault(capsys, "simulate", "is a directory")
     assert main(["simulate", "--csv", ""]) == 2
-    _one_line_fault(capsys, "simulate", "empty path")
+    one_line_fault(capsys, "simulate", "empty path")
     assert main(["simulate", "--csv", "-", "--json", "-"]) == 2
-    _one_line_fault(capsys, "simulate", "stdout")
+    one_line_fault(capsys, "simulate", "stdout")
 
 
 def _must_not_run(*args, **kwargs):
@@ -161,12 +151,12 @@ def test_huge_forcing_is_one_line(capsys):
     # F = 1e300 N: the event search cannot resolve the motion and says so; whatever the
     # library raises (ValueError or a SolverError), the CLI gives one line and exit 2.
     assert main(["simulate", "--F", "1e300", "--periods", "1"]) == 2
-    _one_line_fault(capsys, "simulate")
+    one_line_fault(capsys, "simulate")
 
 
 def test_omega_zero_needs_t_end(capsys):
     assert main(["simulate", "--omega", "0"]) == 2
-    _one_line_fault(capsys, "simulate", "--t-end")
+    one_line_fault(capsys, "simulate", "--t-end")
 
 
 # ====================================================================== the handler itself
@@ -184,7 +174,7 @@ def test_every_fault_is_one_line_exit_2(exc, needle, capsys):
     def func(args):
         raise exc
     assert common.run_command("demo", func, argparse.Namespace()) == 2
-    _one_line_fault(capsys, "demo", needle)
+    one_line_fault(capsys, "demo", needle)
 
 
 def test_debug_shows_the_traceback(capsys):

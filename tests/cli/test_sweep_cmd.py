@@ -17,16 +17,9 @@ import rollslip_analytic.studies.figures as figures
 from rollslip_analytic.cli.main import build_parser, main
 from rollslip_analytic.studies.store import SweepStore
 
+from cli_helpers import one_line_fault
+
 QUICK = ["--n-omega", "2", "--mu-s", "10", "--periods", "20", "--discard", "10", "--workers", "1"]
-
-
-def _one_line_fault(capsys, command: str, *needles: str) -> str:
-    cap = capsys.readouterr()
-    lines = cap.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"rollslip {command}: error: "), cap.err
-    for needle in needles:
-        assert needle in lines[0], lines[0]
-    return lines[0]
 
 
 def _no_sweep(monkeypatch):
@@ -57,7 +50,7 @@ def test_sweep_with_a_pool_and_a_store(tmp_path, capsys):
     assert main(argv) == 0
     assert "3 computed, 0 from the store" in capsys.readouterr().out
     assert main(argv) == 2                                  # refused without --resume
-    _one_line_fault(capsys, "sweep", "already holds 3 points", "--resume")
+    one_line_fault(capsys, "sweep", "already holds 3 points", "--resume")
     assert main(argv + ["--resume"]) == 0
     assert "0 computed, 3 from the store" in capsys.readouterr().out
 
@@ -71,15 +64,15 @@ def test_sweep_with_a_pool_and_a_store(tmp_path, capsys):
 def test_sweep_command_argument_errors(argv, message, capsys, monkeypatch):
     _no_sweep(monkeypatch)
     assert main(argv) == 2
-    _one_line_fault(capsys, "sweep", message)
+    one_line_fault(capsys, "sweep", message)
 
 
 def test_sweep_csv_into_a_missing_directory_is_refused_first(tmp_path, capsys, monkeypatch):
     _no_sweep(monkeypatch)
     assert main(["sweep", *QUICK, "--csv", str(tmp_path / "no" / "such" / "a.csv")]) == 2
-    _one_line_fault(capsys, "sweep", "--csv", "does not exist")
+    one_line_fault(capsys, "sweep", "--csv", "does not exist")
     assert main(["sweep", *QUICK, "--store", str(tmp_path / "no" / "s.sqlite")]) == 2
-    _one_line_fault(capsys, "sweep", "--store", "does not exist")
+    one_line_fault(capsys, "sweep", "--store", "does not exist")
     assert not (tmp_path / "no").exists()
 
 
@@ -88,7 +81,7 @@ def test_store_that_is_not_a_database(tmp_path, capsys, monkeypatch):
     path = tmp_path / "notes.sqlite"
     path.write_text("just some text, not a database\n" * 20)
     assert main(["sweep", *QUICK, "--store", str(path)]) == 2
-    _one_line_fault(capsys, "sweep", str(path), "not an SQLite database")
+    one_line_fault(capsys, "sweep", str(path), "not an SQLite database")
     assert path.read_text().startswith("just some text")          # untouched
 
 
@@ -98,7 +91,7 @@ def test_store_with_a_foreign_schema(tmp_path, capsys, monkeypatch):
     with sqlite3.connect(path) as conn:
         conn.execute("CREATE TABLE users (name TEXT)")
     assert main(["sweep", *QUICK, "--store", str(path)]) == 2
-    _one_line_fault(capsys, "sweep", str(path), "not a sweep store", "users")
+    one_line_fault(capsys, "sweep", str(path), "not a sweep store", "users")
     with sqlite3.connect(path) as conn:                             # nothing added
         tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
     assert tables == {"users"}
@@ -177,11 +170,11 @@ def test_figures_out_creates_only_the_folder_itself(tmp_path, capsys, fake_plots
     assert isinstance(fake_plots["store"], SweepStore)
     capsys.readouterr()
     assert main(["figures", "--out", str(tmp_path / "no" / "figs")]) == 2
-    _one_line_fault(capsys, "figures", "--out", "does not exist")
+    one_line_fault(capsys, "figures", "--out", "does not exist")
     assert not (tmp_path / "no").exists()
     (tmp_path / "file").write_text("")
     assert main(["figures", "--out", str(tmp_path / "file")]) == 2
-    _one_line_fault(capsys, "figures", "not a directory")
+    one_line_fault(capsys, "figures", "not a directory")
 
 
 def test_figures_without_matplotlib_is_one_line(monkeypatch, capsys, tmp_path):
@@ -189,5 +182,5 @@ def test_figures_without_matplotlib_is_one_line(monkeypatch, capsys, tmp_path):
         raise ImportError("the figures need matplotlib, an optional dependency")
     monkeypatch.setattr(figures, "require_matplotlib", missing)
     assert main(["figures", "--out", str(tmp_path / "f")]) == 2
-    _one_line_fault(capsys, "figures", "matplotlib")
+    one_line_fault(capsys, "figures", "matplotlib")
     assert not (tmp_path / "f").exists()

@@ -14,16 +14,7 @@ import pytest
 from rollslip_analytic import DiskParams, Regime, solve
 from rollslip_analytic.studies.metrics import METRIC_NAMES, SteadyStateMetrics, steady_state_metrics
 
-SQRT2 = math.sqrt(2.0)
-
-
-def _run(params, periods=1400):
-    return solve(params, periods * params.period)
-
-
-def _rolling_amplitude(p):
-    """Steady amplitude of m_eff y'' + c y' + k y = F sin(omega t)."""
-    return p.F / math.hypot(p.k - p.m_eff * p.omega ** 2, p.c * p.omega)
+from studies_helpers import SQRT2, rolling_amplitude, run
 
 
 def _slip_amplitude(p):
@@ -38,13 +29,13 @@ def test_pure_rolling_rms_is_linear_amplitude_over_sqrt2(omega):
     # exp(-0.1 t), i.e. by exp(-600) or more before period 1000, so the window holds a pure
     # sinusoid and its RMS over a whole number of periods is exactly X / sqrt(2).
     p = DiskParams.thesis(omega=omega, mu_s=100.0, c=0.3)
-    sol = _run(p)
+    sol = run(p)
     assert sol.n_segments == 1 and sol.segments[0].regime is Regime.ROLL
     m = steady_state_metrics(sol)
     # 1e-12: the closed form and the window ends carry ~1e-16 relative rounding; the
     # quadrature nodes sit at absolute times ~1e4 s whose ulp (2e-12 s) shifts the samples,
     # a ~1e-14 relative effect on the mean of a smooth integrand.
-    assert m.rms_displacement == pytest.approx(_rolling_amplitude(p) / SQRT2, rel=1e-12)
+    assert m.rms_displacement == pytest.approx(rolling_amplitude(p) / SQRT2, rel=1e-12)
     assert m.slip_fraction == 0.0
     assert m.slips_per_period == 0.0
     assert m.rms_slip_velocity == 0.0
@@ -60,7 +51,7 @@ def test_frictionless_slip_known_answers(omega):
     # (|P_r| > 0 = mu_s m g) and every zero of x' is a reversal, two per period.  x is the
     # linear oscillator m y'' + c y' + k y = F sin, settled (c = 0.05: exp(-0.025 t), t > 4800 s).
     p = DiskParams.thesis(omega=omega, mu_s=0.0, mu_k=0.0, c=0.05)
-    m = steady_state_metrics(_run(p))
+    m = steady_state_metrics(run(p))
     X = _slip_amplitude(p)
     # 1e-11: ~2800 events located to a few ulps of t ~ 1e4 s each (~1e-12 s) and the node
     # rounding above; observed deviations are ~1e-13.
@@ -98,7 +89,7 @@ def _energy_balance(sol, a, b, per_period=4000):
 @pytest.mark.parametrize("omega,mu_s", [(0.815, 0.004), (0.815, 0.01), (0.82, 0.006)])
 def test_mean_power_matches_energy_balance_and_sampling(omega, mu_s):
     p = DiskParams.thesis(omega=omega, mu_s=mu_s)
-    sol = _run(p)
+    sol = run(p)
     m = steady_state_metrics(sol)
     assert m.mean_power > 0 and m.slip_fraction > 0
     balance, (x, xd, th, thd, t) = _energy_balance(sol, m.t_start, m.t_end)
@@ -121,7 +112,7 @@ def test_mean_power_matches_energy_balance_and_sampling(omega, mu_s):
 
 @pytest.mark.parametrize("omega,mu_s", [(0.815, 0.004), (0.815, 0.01), (0.8165, 10.0)])
 def test_quadrature_is_converged(omega, mu_s):
-    sol = _run(DiskParams.thesis(omega=omega, mu_s=mu_s))
+    sol = run(DiskParams.thesis(omega=omega, mu_s=mu_s))
     ref = steady_state_metrics(sol)
     for kwargs in ({"nodes": 24}, {"max_piece": 0.0625}, {"nodes": 24, "max_piece": 0.0625}):
         alt = steady_state_metrics(sol, **kwargs)
@@ -140,7 +131,7 @@ def test_periodic_roll_slip_counts_one_slip_per_period():
     # omega = 0.815, mu_s = 0.004 settles on a periodic orbit with one slip- per forcing
     # period (no slip+: the orbit is offset by the kinetic friction; the numerical ODE
     # cross-check gives the same segment counts).
-    sol = _run(DiskParams.thesis(omega=0.815, mu_s=0.004))
+    sol = run(DiskParams.thesis(omega=0.815, mu_s=0.004))
     m = steady_state_metrics(sol)
     assert m.slips_per_period == pytest.approx(1.0, rel=1e-12)   # rounding of 400 T / T
     in_window = [s for s in sol.segments if s.regime.is_slip and m.t_start <= s.t_start < m.t_end]
@@ -154,7 +145,7 @@ def test_periodic_roll_slip_counts_one_slip_per_period():
 
 def test_window_arguments():
     p = DiskParams.thesis(omega=0.815, mu_s=0.01)
-    sol = _run(p)
+    sol = run(p)
     default = steady_state_metrics(sol)
     assert default.t_start == 1000 * p.period and default.t_end == sol.t_end
     explicit = steady_state_metrics(sol, 1000 * p.period, 1400 * p.period)
@@ -195,13 +186,13 @@ def test_unforced_omega_zero_needs_explicit_window():
 
 def test_thesis_time_series_cases():
     # Fig. 3-1: omega = 0.83 rolls for all 1400 periods; Fig. 3-2: 0.815 roll-slips.
-    roll = _run(DiskParams.thesis(omega=0.83, mu_s=0.01))
+    roll = run(DiskParams.thesis(omega=0.83, mu_s=0.01))
     assert roll.n_segments == 1 and roll.segments[0].regime is Regime.ROLL
     m_roll = steady_state_metrics(roll)
     assert m_roll.slip_fraction == 0.0 and m_roll.rms_slip_velocity == 0.0
-    rs = _run(DiskParams.thesis(omega=0.815, mu_s=0.01))
+    rs = run(DiskParams.thesis(omega=0.815, mu_s=0.01))
     m_rs = steady_state_metrics(rs)
     assert 0 < m_rs.slip_fraction < 0.5 and m_rs.slips_per_period > 0
     assert m_rs.rms_slip_velocity > 0 and m_rs.mean_power > 0
     # erratum 7: the text's 0.8315 rad/s would roll
-    assert _run(DiskParams.thesis(omega=0.8315, mu_s=0.01)).n_segments == 1
+    assert run(DiskParams.thesis(omega=0.8315, mu_s=0.01)).n_segments == 1

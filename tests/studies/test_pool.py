@@ -15,18 +15,11 @@ import time
 
 import pytest
 
-import rollslip_analytic
 from rollslip_analytic.studies.pool import WATCH_INTERVAL, is_executor, make_executor, process_pool
 
+from studies_helpers import subprocess_env
+
 pytestmark = pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs Linux /proc")
-
-_PKG_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(rollslip_analytic.__file__)))
-
-
-def _env() -> dict:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = _PKG_ROOT + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    return env
 
 
 def _stat(pid: int):
@@ -86,7 +79,7 @@ def test_sigkill_of_the_parent_leaves_no_worker(how, tmp_path):
         argv = [sys.executable, str(script)]
     else:
         argv = [sys.executable, *_CLI_ARGS]
-    proc = subprocess.Popen(argv, env=_env(), stdout=subprocess.DEVNULL,
+    proc = subprocess.Popen(argv, env=subprocess_env(), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     workers: dict = {}
     try:

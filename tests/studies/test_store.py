@@ -20,7 +20,6 @@ import time
 import numpy as np
 import pytest
 
-import rollslip_analytic
 from rollslip_analytic import DiskParams
 from rollslip_analytic.studies.metrics import METRIC_NAMES
 from rollslip_analytic.studies.result import SweepResult
@@ -28,15 +27,9 @@ from rollslip_analytic.studies.sweep import sweep, sweep_point
 from rollslip_analytic.studies.points_csv import PARAM_NAMES, read_points_csv, write_points_csv
 from rollslip_analytic.studies.store import StoreError, SweepStore, point_key
 
+from studies_helpers import subprocess_env
+
 BASE = DiskParams.thesis()
-_PKG_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(rollslip_analytic.__file__)))
-
-
-def _env():
-    """The subprocess imports the very package under test (installed or from the tree)."""
-    env = dict(os.environ)
-    env["PYTHONPATH"] = _PKG_ROOT + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
-    return env
 
 
 def _count_rows(path) -> int:
@@ -95,7 +88,7 @@ def test_point_key_is_the_same_in_another_process():
     code = ("from rollslip_analytic import DiskParams; from rollslip_analytic.studies.store import point_key;"
             "print(point_key(DiskParams.thesis(omega=0.8165, mu_s=0.004).to_dict(), 1400, 1000))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=_env(), check=True).stdout.strip()
+                         env=subprocess_env(), check=True).stdout.strip()
     assert out == point_key(DiskParams.thesis(omega=0.8165, mu_s=0.004).to_dict(), 1400, 1000)
 
 
@@ -232,7 +225,7 @@ def test_sigkilled_sweep_resumes_to_identical_results(tmp_path):
     script = tmp_path / "run_sweep.py"
     script.write_text(_KILL_SCRIPT)
     total = len(KILL_OMEGAS) * len(KILL_MUS)
-    proc = subprocess.Popen([sys.executable, str(script), path], env=_env(),
+    proc = subprocess.Popen([sys.executable, str(script), path], env=subprocess_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         _wait_for_rows(path, 24 + 5, proc)           # the errors and a few real points
@@ -263,7 +256,7 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
             "--omega-max", "0.83", "--n-omega", "24", "--mu-s", "0.004", "0.006",
             "--periods", "600", "--discard", "300", "--workers", "2", "--store", store,
             "--no-progress"]
-    proc = subprocess.Popen(args + ["--csv", str(tmp_path / "first.csv")], env=_env(),
+    proc = subprocess.Popen(args + ["--csv", str(tmp_path / "first.csv")], env=subprocess_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         _wait_for_rows(store, 5, proc)
@@ -283,11 +276,11 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     assert resume[:2] == ["rollslip", "sweep"] and "--resume" in resume
     assert resume[resume.index("--store") + 1] == store
     # without --resume an existing store is refused
-    refused = subprocess.run(args, env=_env(), capture_output=True, text=True)
+    refused = subprocess.run(args, env=subprocess_env(), capture_output=True, text=True)
     assert refused.returncode == 2 and "--resume" in refused.stderr
     csv_path = tmp_path / "resumed.csv"
     resume[resume.index("--csv") + 1] = str(csv_path)
-    ok = subprocess.run([sys.executable, "-m", "rollslip_analytic", *resume[1:]], env=_env(),
+    ok = subprocess.run([sys.executable, "-m", "rollslip_analytic", *resume[1:]], env=subprocess_env(),
                         capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0, ok.stderr
     assert f"{done} from the store" in ok.stdout

@@ -20,16 +20,7 @@ from rollslip_analytic.studies.sweep import sweep, sweep_point
 from rollslip_analytic.studies.thesis import THESIS_MU_S
 from rollslip_analytic.studies.figures import slip_cap
 
-SQRT2 = math.sqrt(2.0)
-
-
-def _run(params, periods=1400):
-    return solve(params, periods * params.period)
-
-
-def _rolling_amplitude(p):
-    """Steady amplitude of m_eff y'' + c y' + k y = F sin(omega t)."""
-    return p.F / math.hypot(p.k - p.m_eff * p.omega ** 2, p.c * p.omega)
+from studies_helpers import SQRT2, rolling_amplitude, run
 
 
 # ====================================================================== the thesis's conclusions
@@ -53,7 +44,7 @@ def test_sweep_result_shape_and_metadata(thesis_grid):
     assert r.stats["n_computed"] == r.stats["n_points"] == 5 * len(FID_OMEGAS)
     # a grid point equals a direct computation
     i, j = 3, 6
-    direct = steady_state_metrics(_run(r.point_params(i, j))).to_dict()
+    direct = steady_state_metrics(run(r.point_params(i, j))).to_dict()
     assert {k: r.metric(k)[i, j] for k in METRIC_NAMES} == direct
 
 
@@ -61,7 +52,7 @@ def test_mu_s_10_never_slips_and_is_the_linear_rolling_response(thesis_grid):
     r = thesis_grid
     i = list(r.mu_s_values).index(10.0)
     assert (r.slip_fraction[i] == 0).all() and (r.rms_power[i] == 0).all()
-    expected = np.array([_rolling_amplitude(r.point_params(i, j)) / SQRT2
+    expected = np.array([rolling_amplitude(r.point_params(i, j)) / SQRT2
                          for j in range(len(r.omegas))])
     # Not exactly X/sqrt(2): at the thesis's c = 0.003 the transient from rest has decayed by
     # exp(-c t/(2 m_eff)) ~ exp(-7.6) ~ 5e-4 at period 1000, and its beat with the forced
