@@ -18,7 +18,7 @@ from ..highprec import HPSegment
 from ..numeric import integrate_segment, solve_ode
 from . import referee as _ref
 from .cases import Case, Method
-from .horizon import reproducible_prefix
+from .horizon import compare_over_prefix
 from .measures import segment_scales, shift_state, state_err, t_allow, time_scale
 from .outcomes import Outcome, fail
 from .referee import Frame
@@ -104,10 +104,10 @@ def check_segment_agreement(case: Case, method: Method) -> Outcome:
 def check_trajectory_agreement(case: Case, method: Method) -> Outcome:
     """Whole runs of :func:`~rollslip_analytic.solve` and
     :func:`~rollslip_analytic.check.numeric.solve_ode` (DOP853, rtol 1e-12, capped steps) over the
-    reproducible prefix (:func:`reproducible_prefix`): the same regime sequence, the
+    reproducible prefix (:func:`.horizon.reproducible_prefix`): the same regime sequence, the
     same switch times and states (``TOL_NUMERIC``).  A mismatch ends the comparison
     only if both solutions put it within the tie band (or the mpmath referee accepts
-    the event, see :func:`compare_runs`); otherwise the property fails.
+    the event, see :func:`.referee.compare_runs`); otherwise the property fails.
 
     Parameters
     ----------
@@ -125,19 +125,12 @@ def check_trajectory_agreement(case: Case, method: Method) -> Outcome:
     PropertyFailure
         When the property does not hold for ``case``.
     """
-    prop = "trajectory_agreement"
     p = case.params
-    sol = method.run(case)
-    n, amps = reproducible_prefix(case, method, sol)
-    notes = {"prefix": n, "segments": len(sol.segments)}
-    if n == 0:
-        return Outcome(0.0, TOL_NUMERIC, notes)
-    t_stop = min(case.t_end, sol.segments[n - 1].t_end + 0.25 * time_scale(p))
-    num = solve_ode(p, t_stop, y0=case.y0, t0=case.t0, rtol=1e-12, max_step=numeric_max_step(p))
-    res = _ref.compare_runs(prop, sol, num, n, Frame(p), TOL_NUMERIC, TOL_NUMERIC,
-                       names=("analytic", "numeric"))
-    notes["compared"] = res["compared"]
-    if res["stop"]:
-        notes["stop:" + res["stop"].split(" ")[0]] = 1
-    return Outcome(max(res["state_error"], res["time_error"]), TOL_NUMERIC, notes,
-                   {"time": res["time_error"], "state": res["state_error"]})
+
+    def numeric_run(sol, n):
+        t_stop = min(case.t_end, sol.segments[n - 1].t_end + 0.25 * time_scale(p))
+        return solve_ode(p, t_stop, y0=case.y0, t0=case.t0, rtol=1e-12,
+                         max_step=numeric_max_step(p))
+
+    return compare_over_prefix("trajectory_agreement", case, method, numeric_run, Frame(p),
+                               TOL_NUMERIC, ("analytic", "numeric"), with_maxima=True)

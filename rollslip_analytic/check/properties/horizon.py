@@ -13,14 +13,18 @@ the tolerances.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from ...solution import EndReason, Solution
 from . import tolerances as _tol
 from .cases import Case, Method, as_method
 from .measures import shift_state, sol_scales, state_err, time_err
+from .outcomes import Outcome
+from .referee import Frame, compare_runs
 
-__all__ = ["perturbed_y0", "reproducible_prefix"]
+__all__ = ["perturbed_y0", "reproducible_prefix", "compare_over_prefix"]
 
 
 def perturbed_y0(case: Case, sol: Solution, delta: float) -> tuple:
@@ -104,3 +108,58 @@ def reproducible_prefix(case: Case, method: Method, sol: Solution | None = None,
             k += 1
         n = k
     return n, amps[:n]
+
+
+def compare_over_prefix(prop: str, case: Case, method: Method,
+                        other_run: Callable[[Solution, int], Solution], frame: Frame, tol: float,
+                        names: tuple[str, str], with_maxima: bool = False) -> Outcome:
+    """Compare the method's run of ``case`` with a second run over its reproducible prefix.
+
+    The method runs ``case``; :func:`reproducible_prefix` gives the ``n`` segments
+    that can be compared; ``other_run(sol, n)`` makes the second run, which
+    :func:`~.referee.compare_runs` reads through ``frame`` and compares segment by
+    segment (switch times and end states to ``tol``).  With an empty prefix nothing
+    is compared and the error is 0.
+
+    Parameters
+    ----------
+    prop : str
+        The property's name (for failure messages).
+    case : Case
+    method : Method
+        The solver under test.
+    other_run : callable
+        ``other_run(sol, n) -> Solution``: the run to compare with, from the method's
+        run ``sol`` of ``case`` and the prefix length ``n >= 1``.
+    frame : Frame
+        How to read the other run in the frame of ``sol``.
+    tol : float
+        Tolerance of the switch times and of the end states.
+    names : (str, str)
+        What the two runs are called in messages.
+    with_maxima : bool
+        Also report the worst time and state errors as :attr:`Outcome.maxima`.
+
+    Returns
+    -------
+    Outcome
+        Error: the larger of the worst time and state errors; notes: the prefix,
+        the segments of ``sol``, the segments compared and why the comparison
+        stopped early, if it did.
+
+    Raises
+    ------
+    PropertyFailure
+        From :func:`~.referee.compare_runs`, when the runs disagree beyond a tie.
+    """
+    sol = method.run(case)
+    n, _amps = reproducible_prefix(case, method, sol)
+    notes = {"prefix": n, "segments": len(sol.segments)}
+    if n == 0:
+        return Outcome(0.0, tol, notes)
+    res = compare_runs(prop, sol, other_run(sol, n), n, frame, tol, tol, names=names)
+    notes["compared"] = res["compared"]
+    if res["stop"]:
+        notes["stop:" + res["stop"].split(" ")[0]] = 1
+    maxima = {"time": res["time_error"], "state": res["state_error"]} if with_maxima else {}
+    return Outcome(max(res["state_error"], res["time_error"]), tol, notes, maxima)

@@ -9,9 +9,8 @@ import numpy as np
 
 from ...model.params import DiskParams
 from ...model.regimes import Regime
-from . import referee as _ref
 from .cases import Case, Method
-from .horizon import reproducible_prefix
+from .horizon import compare_over_prefix
 from .measures import time_scale
 from .outcomes import Outcome
 from .referee import Frame
@@ -26,18 +25,8 @@ _MIRROR = {Regime.ROLL: Regime.ROLL, Regime.SLIP_POS: Regime.SLIP_NEG,
 
 def _symmetry(prop: str, case: Case, method: Method, other_case: Case, frame: Frame,
               name: str) -> Outcome:
-    sol = method.run(case)
-    n, _amps = reproducible_prefix(case, method, sol)
-    notes = {"prefix": n, "segments": len(sol.segments)}
-    if n == 0:
-        return Outcome(0.0, TOL_SYMMETRY, notes)
-    other = method.run(other_case)
-    res = _ref.compare_runs(prop, sol, other, n, frame, TOL_SYMMETRY, TOL_SYMMETRY,
-                       names=("original", name))
-    notes["compared"] = res["compared"]
-    if res["stop"]:
-        notes["stop:" + res["stop"].split(" ")[0]] = 1
-    return Outcome(max(res["state_error"], res["time_error"]), TOL_SYMMETRY, notes)
+    return compare_over_prefix(prop, case, method, lambda _sol, _n: method.run(other_case), frame,
+                               TOL_SYMMETRY, ("original", name))
 
 
 def check_mirror(case: Case, method: Method) -> Outcome:
