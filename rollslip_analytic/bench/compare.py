@@ -210,8 +210,7 @@ def compare_switches(ref: Solution, run: Solution, tol: float, agree_tol: float)
     return {
         "n_ref": int(tr.size), "n_run": int(tu.size), "n_matched": len(pairs),
         "missed": int(tr.size - len(pairs)), "spurious": int(tu.size - len(pairs)),
-        "dt_max": float(dts.max()) if dts.size else None,
-        "dt_median": float(np.median(dts)) if dts.size else None,
+        **_dt_summary(dts),
         "seq_missed": seq_m, "seq_spurious": seq_s,
         "n_agree": n_agree,
         "t_diverge": float(tr[n_agree]) if n_agree < tr.size else None,
@@ -239,11 +238,15 @@ def rms_displacement(sol: Solution, periods: float, window: float) -> float:
     return m.rms_displacement
 
 
-def _summary(dts, errs) -> dict:
+def _dt_summary(dts) -> dict:
+    """``dt_max`` and ``dt_median`` of event-time errors (``None`` for none)."""
     dts = np.asarray(dts, dtype=float)
     return {"dt_max": float(dts.max()) if dts.size else None,
-            "dt_median": float(np.median(dts)) if dts.size else None,
-            "err_max": float(max(errs)), "err_median": float(np.median(errs))}
+            "dt_median": float(np.median(dts)) if dts.size else None}
+
+
+def _summary(dts, errs) -> dict:
+    return {**_dt_summary(dts), "err_max": float(max(errs)), "err_median": float(np.median(errs))}
 
 
 def segmentwise_ode(ref: Solution, cfg: Config, tol: float) -> dict:
@@ -276,8 +279,7 @@ def segmentwise_ode(ref: Solution, cfg: Config, tol: float) -> dict:
     for i, s in enumerate(segs):
         last = i == len(segs) - 1
         t_max = ref.t_end if last else s.t_end + 0.5 * T
-        o = integrate_segment(p, s.regime, s.t_start, s.y_start, t_max, method=cfg.method,
-                              rtol=cfg.rtol, atol=cfg.atol, detect_grazing=cfg.detect_grazing)
+        o = integrate_segment(p, s.regime, s.t_start, s.y_start, t_max, **cfg.solver_options())
         tc = min(o.t_end, s.t_end)
         errs.append(state_error(p, s(tc), o.dense(tc))["state"])
         if last:

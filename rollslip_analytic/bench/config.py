@@ -137,6 +137,19 @@ class Config:
         tol = "default" if self.atol is not None else f"{self.rtol:.0e}"
         return ("naive " if not self.detect_grazing else "") + f"{self.method} {tol}"
 
+    def solver_options(self) -> dict:
+        """The keyword arguments of the numerical solver for this configuration.
+
+        Returns
+        -------
+        dict
+            ``method``, ``rtol``, ``atol`` and ``detect_grazing``, as taken by
+            :func:`~rollslip_analytic.check.numeric.solve_ode` and
+            :func:`~rollslip_analytic.check.numeric.integrate_segment`.
+        """
+        return {"method": self.method, "rtol": self.rtol, "atol": self.atol,
+                "detect_grazing": self.detect_grazing}
+
     @property
     def is_headline(self) -> bool:
         """The configuration the issue's targets compare against (DOP853, rtol 1e-10)."""

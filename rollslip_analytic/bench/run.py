@@ -75,12 +75,17 @@ def _judge(row: dict, sc: Scenario, cfg: Config, ref, sol, conf: dict, periods: 
         row["missed"], row["spurious"] = row["missed_run"], row["spurious_run"]
 
 
+def _timing(walls: list, cpus: list, sol) -> dict:
+    """The timing record of a solver's repeated runs of one scenario (best wall and CPU
+    time, every wall time, and the best wall time per segment of the run ``sol``)."""
+    wall_b = min(walls)
+    return {"wall_best": wall_b, "walls": walls, "cpu_best": min(cpus), "n_repeats": len(walls),
+            "n_segments": sol.n_segments, "us_per_segment": 1e6 * wall_b / sol.n_segments}
+
+
 def _time_analytic(p, t_end: float, repeats: int, budget: float):
     ref, walls, cpus = timed(lambda: solve(p, t_end), max(5, repeats), budget, force=True)
-    wall_b = min(walls)
-    ana = {"wall_best": wall_b, "walls": walls, "cpu_best": min(cpus),
-           "n_repeats": len(walls), "n_segments": ref.n_segments,
-           "us_per_segment": 1e6 * wall_b / ref.n_segments,
+    ana = {**_timing(walls, cpus, ref),
            "regime_counts": ref.regime_counts(),
            "end_reasons": {r.value: sum(1 for s in ref.segments if s.end_reason is r)
                            for r in EndReason},
@@ -111,8 +116,7 @@ def _run_competitor(cfg: Config, sc: Scenario, p, ref, ana: dict, conf: dict, t_
     from ..check.numeric import solve_ode
 
     def job():
-        return solve_ode(p, t_end, method=cfg.method, rtol=cfg.rtol, atol=cfg.atol,
-                         detect_grazing=cfg.detect_grazing)
+        return solve_ode(p, t_end, **cfg.solver_options())
     row = cfg.to_dict()
     try:
         sol, walls, cpus = timed(job, repeats, budget, force=cfg.is_headline)
@@ -120,10 +124,9 @@ def _run_competitor(cfg: Config, sc: Scenario, p, ref, ana: dict, conf: dict, t_
         row["failed"] = f"{type(exc).__name__}: {exc}"
         log(f"   {cfg.name:22s} FAILED: {row['failed']}")
         return row
-    wb = min(walls)
-    row.update(wall_best=wb, walls=walls, cpu_best=min(cpus), n_repeats=len(walls),
-               n_segments=sol.n_segments, us_per_segment=1e6 * wb / sol.n_segments,
-               n_steps=sol.stats["n_steps"], nfev=sol.stats["nfev"],
+    row.update(_timing(walls, cpus, sol))
+    wb = row["wall_best"]
+    row.update(n_steps=sol.stats["n_steps"], nfev=sol.stats["nfev"],
                n_hidden_crossings=sol.stats["n_hidden_crossings"],
                time_ratio=wb / ana["wall_best"], cpu_ratio=min(cpus) / ana["cpu_best"])
     try:
@@ -213,9 +216,7 @@ def _run_scaling(sc: Scenario, horizons: Sequence[float], cfg: Config, repeats: 
         t_end = h * p.period
         sol, wa, _ = timed(lambda: solve(p, t_end), max(5, repeats), budget)
         n = sol.n_segments
-        _, wo, _ = timed(lambda: solve_ode(p, t_end, method=cfg.method, rtol=cfg.rtol,
-                                           atol=cfg.atol, detect_grazing=cfg.detect_grazing),
-                         repeats, budget)
+        _, wo, _ = timed(lambda: solve_ode(p, t_end, **cfg.solver_options()), repeats, budget)
         rows.append({"periods": h, "n_segments": n, "analytic_wall": min(wa),
                      "ode_wall": min(wo), "ratio": min(wo) / min(wa)})
         log(f"   {h:8g} periods {n:6d} segments  analytic {1e3 * min(wa):9.2f} ms  "
