@@ -39,6 +39,7 @@ except ImportError:   # run from a source checkout without installing
 
 from rollslip_analytic import DiskParams
 from rollslip_analytic.bench.provenance import check_out_file, make_out_dir
+from rollslip_analytic.cli.common import positive_int
 from rollslip_analytic.studies.provenance import git_commit, modified_files
 from rollslip_analytic.studies.metrics import METRIC_NAMES
 from rollslip_analytic.studies.sweep import sweep
@@ -46,16 +47,6 @@ from rollslip_analytic.studies.thesis import THESIS_MU_S
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_JSON = os.path.join(HERE, "out", "bench_sweep.json")
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
-    return value
 
 
 def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -> dict:
@@ -104,7 +95,7 @@ def main(argv=None) -> int:
     """Command line: parse, check the output path, run, print, write; returns the exit code."""
     ap = argparse.ArgumentParser(prog="bench_sweep.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="21 frequencies instead of 201")
-    ap.add_argument("--workers", type=_positive_int, nargs="+", default=[1, 2],
+    ap.add_argument("--workers", type=positive_int, nargs="+", default=[1, 2],
                     help="worker counts to time (default 1 2)")
     ap.add_argument("--json", metavar="PATH", default=None,
                     help="where to write the JSON; its folder must exist (default "

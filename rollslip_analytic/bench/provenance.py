@@ -24,6 +24,7 @@ import numpy as np
 
 # the generic provenance helpers live in studies/ (which may not import bench/); they
 # are re-exported here for the benchmark's modules and scripts
+from ..studies.outputs import check_output_path
 from ..studies.provenance import command_line, git_commit, modified_files
 
 __all__ = ["loadavg", "timed", "git_commit", "modified_files", "command_line", "machine_info",
@@ -113,12 +114,7 @@ def check_out_dir(path: str) -> None:
         If ``path`` exists and is not a directory, or its parent folder does not
         exist; the message names the path.
     """
-    if os.path.exists(path) and not os.path.isdir(path):
-        raise ValueError(f"output directory {path!r} exists and is not a directory")
-    parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
-        raise ValueError(f"output directory {path!r}: its parent folder {parent!r} does not "
-                         f"exist (only the named folder itself is created)")
+    check_output_path("output directory", path, directory=True)
 
 
 def check_out_file(path: str) -> None:
@@ -135,12 +131,7 @@ def check_out_file(path: str) -> None:
         If ``path`` is an existing directory or its parent folder does not
         exist; the message names the path.
     """
-    if os.path.isdir(path):
-        raise ValueError(f"output file {path!r} is a directory")
-    parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
-        raise ValueError(f"output file {path!r}: its folder {parent!r} does not exist "
-                         f"(no folder is created)")
+    check_output_path("output file", path)
 
 
 def make_out_dir(path: str) -> None:

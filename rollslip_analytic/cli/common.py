@@ -24,6 +24,7 @@ from typing import Callable
 
 from ..model.errors import SolverError
 from ..model.params import PARAM_FIELDS, DiskParams
+from ..studies.outputs import check_output_path as _check_output_path
 
 __all__ = ["CommandError", "KNOWN_ERRORS", "run_command", "error_line", "positive_int",
            "non_negative_int", "int_at_least", "finite_float", "positive_float",
@@ -190,7 +191,8 @@ def positive_float(text: str) -> float:
 # ---------------------------------------------------------------------- output paths
 def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
                       dir_ok: bool = False) -> None:
-    """Refuse an output path that cannot be written, before any work.
+    """Refuse an output path that cannot be written, before any work (the one
+    rule of :func:`rollslip_analytic.studies.outputs.check_output_path`).
 
     Parameters
     ----------
@@ -201,9 +203,8 @@ def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
     stdout_ok : bool
         Whether ``-`` means standard output for this option.
     dir_ok : bool
-        The path names an output directory: an existing directory passes, an
-        existing file does not, and a missing one may be created by the
-        command (its parent must exist).
+        The path names an output directory, which the command may create (its
+        parent must exist).
 
     Raises
     ------
@@ -211,22 +212,10 @@ def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
         When the path's directory does not exist (it is never created), the
         path is a directory, or the directory is not writable.
     """
-    if path is None or (stdout_ok and path == "-"):
-        return
-    if path == "":
-        raise CommandError(f"{option}: empty path")
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise CommandError(f"{option} {path}: the directory {directory} does not exist "
-                           "(it is not created; make it first)")
-    if dir_ok:
-        if os.path.exists(path) and not os.path.isdir(path):
-            raise CommandError(f"{option} {path}: exists and is not a directory")
-    elif os.path.isdir(path):
-        raise CommandError(f"{option} {path}: is a directory, not a file")
-    target = path if os.path.isdir(path) else directory
-    if not os.access(target, os.W_OK):
-        raise CommandError(f"{option} {path}: the directory {target} is not writable")
+    try:
+        _check_output_path(option, path, directory=dir_ok, stdout_ok=stdout_ok)
+    except ValueError as err:
+        raise CommandError(str(err)) from None
 
 
 # ---------------------------------------------------------------------- disk parameters
