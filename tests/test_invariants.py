@@ -420,8 +420,8 @@ def test_the_two_solvers_agree(case):
     shorter run that end by a switch, and the regime of its last one):
     solve_ode at rtol 1e-12 places an event within 100 rtol = 1e-10 T_c of the
     exact one (tests/test_golden.py), and 10x that allows for inheritance over
-    these runs of at most ~130 switches (measured worst 9.7e-12 T_c,
-    overdamped).  In a ``SENSITIVE`` case the difference grows ~3x per slip
+    these runs of at most ~130 switches (measured worst 3.5e-11 T_c,
+    undamped_resonance_low_mu).  In a ``SENSITIVE`` case the difference grows ~3x per slip
     (measured on the irregular case: 6.3e-11 T_c at switch 7, 7.7e-8 T_c at switch
     17), so only its first switches are held to 1e-9 T_c and the rest to 1e-5
     T_c, still far too small to change a decision (the regime sequence is
