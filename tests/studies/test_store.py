@@ -1,7 +1,8 @@
 """The SQLite sweep store: keys, exact round trips, failures recorded per point, and
 resuming after a real SIGKILL (and a real Ctrl-C) of a sweep running in a subprocess.
 
-Runtime: about 10-15 s on 2 cores (mostly the subprocess sweeps and their references).
+Runtime: about 10-15 s on 2 cores (mostly the subprocess sweeps and their references,
+marked ``slow``; the rest takes a few seconds).
 """
 
 from __future__ import annotations
@@ -227,6 +228,8 @@ _KILL_SCRIPT = textwrap.dedent("""
 """)
 
 
+# a subprocess sweep, killed and resumed, plus its serial reference: ~5 s idle, 10-12 s loaded
+@pytest.mark.slow
 def test_sigkilled_sweep_resumes_to_identical_results(tmp_path):
     path = str(tmp_path / "killed.sqlite")
     script = tmp_path / "run_sweep.py"
@@ -257,6 +260,8 @@ def test_sigkilled_sweep_resumes_to_identical_results(tmp_path):
         assert len(st) == total
 
 
+# two CLI sweeps in subprocesses (interrupted, then resumed): ~8 s idle, 16-18 s loaded
+@pytest.mark.slow
 def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     store = str(tmp_path / "cli.sqlite")
     args = [sys.executable, "-m", "rollslip_analytic", "sweep", "--omega-min", "0.805",

@@ -202,6 +202,8 @@ def test_sweep_result_csv_round_trip(tmp_path):
     assert back.point_params(1, 0) == base.replace(omega=0.815, mu_s=0.01)
 
 
+# starts a LocalCluster of two worker processes: ~3-4 s idle, 6-8 s loaded
+@pytest.mark.slow
 def test_dask_distributed_executor():
     # Runs whenever the `dask` extra is installed (skipped otherwise).  Two worker
     # processes of one thread each: the points are computed in other processes, whose
