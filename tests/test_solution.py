@@ -183,3 +183,19 @@ def test_solution_names_what_is_wrong():
     assert isinstance(sol.segments, tuple) and type(sol.t0) is float
     with pytest.raises(Exception):
         sol.t0 = 1.0                                # frozen
+
+
+def test_solution_names_a_span_that_is_not_t0_to_t_end():
+    """Segments that tile among themselves but do not start at ``t0`` or do not
+    end at ``t_end``: the message gives both spans."""
+    from rollslip_analytic import Solution
+    segs = SOL.segments[:3]
+    end = segs[2].t_end
+    with pytest.raises(ValueError, match=r"tile.*segments span \[0\.0, [0-9.e+-]+\], not \[t0, "
+                                         r"t_end\] = \[0\.0, [0-9.e+-]+\]") as info:
+        Solution(P, segs, SOL.t0, end + 1.0)                         # ends early
+    assert repr(end) in str(info.value) and repr(end + 1.0) in str(info.value)
+    with pytest.raises(ValueError, match=r"segments span \[0\.0, .*not \[t0, t_end\] = \[-1\.0, "):
+        Solution(P, segs, -1.0, end)                                 # starts late
+    with pytest.raises(ValueError, match="segments span"):
+        Solution(P, segs, SOL.t0, segs[1].t_end)                     # last segment runs past t_end

@@ -234,3 +234,57 @@ def test_output_path_check_unit(tmp_path):
         common.check_output_path("--out", str(tmp_path / "f"), dir_ok=True)
     with pytest.raises(common.CommandError, match="does not exist"):
         common.check_output_path("--out", str(tmp_path / "no" / "new"), dir_ok=True)
+
+
+# ====================================================================== the real front door
+def _front_door(*argv: str) -> subprocess.CompletedProcess:
+    """``python -m rollslip_analytic ARGV`` in a subprocess importing this tree's package."""
+    import os
+    from pathlib import Path
+
+    root = str(Path(rollslip_analytic.__file__).resolve().parent.parent)
+    env = dict(os.environ)
+    env["PYTHONPATH"] = root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    return subprocess.run([sys.executable, "-m", "rollslip_analytic", *argv], env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_version_from_the_command_line():
+    r = _front_door("--version")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == f"rollslip {__version__}" and r.stderr == ""
+
+
+def test_the_console_script_is_main():
+    """``rollslip`` (pyproject's [project.scripts]) names ``cli.main:main``, the
+    function ``test_version`` and ``python -m rollslip_analytic`` (above) run."""
+    import importlib
+    from pathlib import Path
+
+    tomllib = pytest.importorskip("tomllib")
+    pyproject = Path(rollslip_analytic.__file__).resolve().parent.parent / "pyproject.toml"
+    if not pyproject.is_file():
+        pytest.skip("no source checkout")
+    target = tomllib.loads(pyproject.read_text())["project"]["scripts"]["rollslip"]
+    module, _, attr = target.partition(":")
+    assert getattr(importlib.import_module(module), attr) is main
+
+
+def test_debug_traceback_from_the_command_line(tmp_path):
+    """A fault through the real entry point: exit 2 and one line on stderr; with
+    ``--debug`` the traceback, then the same line."""
+    bad = tmp_path / "notes.sqlite"
+    bad.write_text("not a database\n" * 20)
+    argv = ["sweep", "--n-omega", "2", "--mu-s", "0.004", "--periods", "20", "--discard", "10",
+            "--workers", "1", "--no-progress", "--store", str(bad)]
+    plain = _front_door(*argv)
+    assert plain.returncode == 2
+    lines = plain.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in plain.stderr, plain.stderr
+    assert lines[0].startswith("rollslip sweep: error: ") and "not an SQLite database" in lines[0]
+    debug = _front_door("--debug", *argv)
+    assert debug.returncode == 2
+    assert debug.stderr.startswith("Traceback (most recent call last):"), debug.stderr
+    assert "StoreError" in debug.stderr
+    assert debug.stderr.strip().splitlines()[-1] == lines[0]
+    assert bad.read_text().startswith("not a database")                 # untouched

@@ -371,3 +371,40 @@ def test_csv_writer_does_not_create_directories(tmp_path):
     with pytest.raises(FileNotFoundError):
         write_points_csv(tmp_path / "no" / "p.csv", [])
     assert not (tmp_path / "no").exists()
+
+
+def test_a_store_locked_by_another_writer_cannot_be_set_up(tmp_path):
+    """An existing store (WAL) held in an exclusive transaction by another
+    connection: it can be read, but not set up; the error names the file and
+    the cause, after the busy timeout."""
+    path = tmp_path / "busy.sqlite"
+    SweepStore(path).close()
+    other = sqlite3.connect(path, isolation_level=None)
+    try:
+        other.execute("BEGIN EXCLUSIVE")
+        with pytest.raises(StoreError, match=r"busy\.sqlite: cannot be set up as a sweep store "
+                                             r"\(database is locked\)"):
+            SweepStore(path, timeout=0.05)
+    finally:
+        other.execute("ROLLBACK")
+        other.close()
+    with SweepStore(path) as st:                    # free again: opens as before
+        assert len(st) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="store.py reports any sqlite3.DatabaseError while "
+                   "listing the tables as 'not an SQLite database', so a locked (rollback-"
+                   "journal) database is misnamed")
+def test_a_locked_database_is_not_called_a_non_database(tmp_path):
+    path = tmp_path / "locked.sqlite"
+    other = sqlite3.connect(path, isolation_level=None)
+    try:
+        other.execute("CREATE TABLE scratch (a INTEGER)")
+        other.execute("BEGIN EXCLUSIVE")
+        with pytest.raises(StoreError) as info:
+            SweepStore(path, timeout=0.05)
+    finally:
+        other.execute("ROLLBACK")
+        other.close()
+    assert "locked" in str(info.value)
+    assert "not an SQLite database" not in str(info.value)
