@@ -13,7 +13,7 @@ roll-slip cases.  Forces, contact velocity and the tie band come from the
 package's model (``model.forces``, ``model.switching``); nothing is re-derived
 here.  A last check asks the two solvers to agree with each other on every case.
 
-Samples: every segment at ``max(200, 200 per shortest period)`` points, ends
+Samples: every segment at ``max(300, 200 per shortest period)`` points, ends
 included, and the pure rolling run densely (400 001 points over the whole run).
 
 A parametrisation that exposes a known solver defect goes into ``KNOWN`` (a
@@ -135,7 +135,7 @@ def _velocity_scale(sol) -> float:
     return max(float(np.max(np.abs(ys[:, 1]))), sol.params.R * float(np.max(np.abs(ys[:, 3]))), 1e-6)
 
 
-def _dense(sol, seg, per_period: int = 200, at_least: int = 200) -> np.ndarray:
+def _dense(sol, seg, per_period: int = 200, at_least: int = 300) -> np.ndarray:
     """Sample times over a segment, ends included: ``per_period`` per shortest
     period, and at least ``at_least`` however short the segment."""
     p = sol.params
@@ -186,9 +186,9 @@ def test_switches_obey_the_rulebook(solver, case):
     * Stick and reversal: ``|P_r| <= mu_s m g`` at a stick and ``>=`` at a
       reversal, up to the tie band (inside it the tie rule decides, so either side
       is allowed there); and the slip really ended at ``vc = 0``: the located
-      ``|vc|`` is at most 1e-11 of the velocity scale (the event time is good to
-      a few ulps of ``t``, <= 2.4e-12 s here, times ``|dvc/dt|``; measured worst
-      1.3e-12 of the scale).
+      ``|vc|`` is at most 2.5e-12 of the velocity scale (the event time is good
+      to a few ulps of ``t``, <= 2.4e-12 s here, times ``|dvc/dt|``; measured
+      worst 6.0e-13 of the scale, late in the 1400-period run).
     * After a stick the rolling constraint holds exactly: ``theta' = x'/R``.
     """
     sol = run(solver, case)
@@ -204,7 +204,7 @@ def test_switches_obey_the_rulebook(solver, case):
             assert b.regime.sign == (1 if P > 0 else -1)
             continue
         vc = float(contact_velocity_array(p, a.y_end[1], a.y_end[3]))
-        assert abs(vc) <= 1e-11 * V, f"{a.regime.value} ends at t={t!r} with vc={vc!r}"
+        assert abs(vc) <= 2.5e-12 * V, f"{a.regime.value} ends at t={t!r} with vc={vc!r}"
         if a.end_reason is EndReason.STICK:
             assert abs(P) <= lim * (1 + TIE_BAND)
             assert b.y_start[3] == b.y_start[1] / p.R, f"stick at t={t!r}: theta' != x'/R"
@@ -213,54 +213,66 @@ def test_switches_obey_the_rulebook(solver, case):
 
 
 # ------------------------------------------------------------------ continuity
+def _state_scales(sol) -> np.ndarray:
+    """Per-component scales of a run: ``max |y|`` over the segment ends, at least
+    1 m for ``x``, 1 rad for ``theta`` and 1e-6 m/s for the speeds."""
+    ends = np.array([s.y_end for s in sol.segments])
+    S = np.max(np.abs(ends), axis=0)
+    return np.maximum(S, [1.0, 1e-6, 1.0, 1e-6 / sol.params.R])
+
+
+def _evaluation_bound(solver: str, sol, y_ref: np.ndarray) -> np.ndarray:
+    """How far a dense output evaluated at a segment's end may be from the stored
+    end state: the closed form recomputes its formula through the vectorised path,
+    2e-14 of the run's scales (measured worst 4.8e-15, theta late in the
+    1400-period run); scipy's interpolant evaluated at its own end returns the
+    step's state, 4 eps of the value (measured: exactly equal)."""
+    if solver == "solve":
+        return 2e-14 * _state_scales(sol)
+    floor = np.array([1.0, 1e-6, 1.0, 1e-6 / sol.params.R])
+    return 4 * EPS * np.maximum(np.abs(y_ref), floor[:, None] if y_ref.ndim == 2 else floor)
+
+
 @solver_case
 def test_state_is_continuous_at_every_breakpoint(solver, case):
     """``x, x', theta`` carry over exactly (both solvers start the next segment
     from the stored end state); ``theta'`` may be reset to ``x'/R`` (a switch is
-    at ``vc = 0``), which changes it by the located ``vc/R``: at most 1e-10 of the
-    velocity scale (an event time located to rtol = 1e-12 of the time scale
-    leaves ``vc`` ~1e-12 of its slope times T_c; 100x margin), and at most 1e-9
+    at ``vc = 0``), which changes it by the located ``vc/R``: ``R |dtheta'|`` at
+    most 2.5e-12 of the velocity scale (as for ``vc`` at a slip's end in
+    test_switches_obey_the_rulebook; measured worst 6.0e-13), and at most 1e-9
     of the local ``max(|x'|/R, 1e-3 rad/s)`` (for a switch at small speed;
-    measured worst 6e-13 of it)."""
+    measured worst 6e-13 of it).  Through ``Solution``, left and right limits
+    at the switch times differ in ``x, x', theta`` only by the evaluation of the
+    left segment's dense output at its end (``_evaluation_bound``)."""
     sol = run(solver, case)
     p = sol.params
     V = _velocity_scale(sol)
     for a, b in zip(sol.segments[:-1], sol.segments[1:]):
         ya, yb = np.array(a.y_end), np.array(b.y_start)
         assert np.all(ya[:3] == yb[:3]), f"t={a.t_end!r}: {ya} -> {yb}"
-        assert p.R * abs(ya[3] - yb[3]) <= 1e-10 * V
+        assert p.R * abs(ya[3] - yb[3]) <= 2.5e-12 * V, f"t={a.t_end!r}: {ya[3]!r} -> {yb[3]!r}"
         assert abs(ya[3] - yb[3]) <= 1e-9 * max(abs(ya[1]) / p.R, 1e-3)
-    # the same through Solution: left and right limits at the switch times; the
-    # dense outputs at a common instant differ by their own evaluation error
-    # (closed form: a few ulps; scipy's dense output: ~rtol of the state), 1e-10
-    # of the scale allows 100 rtol
     tb = sol.switch_times
     if tb.size:
         left, right = sol(tb, side="left"), sol(tb, side="right")
-        xs = max(float(np.max(np.abs(left[0] - p.L))), 1e-6)
-        assert np.max(np.abs(left[0] - right[0])) <= 1e-10 * xs + 4 * EPS * p.L
-        assert np.max(np.abs(left[1] - right[1])) <= 1e-10 * V
-        assert np.max(np.abs(p.R * (left[3] - right[3]))) <= 1e-10 * V
+        bound = _evaluation_bound(solver, sol, right)
+        if bound.ndim == 1:
+            bound = bound[:, None]
+        err = np.abs(left - right)
+        assert np.all(err[:3] <= bound[:3]), np.max(err[:3] / bound[:3], axis=1)
+        assert np.max(np.abs(p.R * (left[3] - right[3]))) <= 2.5e-12 * V
 
 
 @solver_case
 def test_stored_end_state_is_the_dense_output_at_the_end_time(solver, case):
-    """Each segment's ``y_end`` is its dense output at ``t_end``, to the rounding
-    of evaluating the same formula or interpolant through the vectorised path:
-    2e-14 of the per-component scale over the run (``max |y|``, at least 1 m for
-    ``x``; ``theta`` scaled by ``max |theta|``, at least 1 rad).  Measured worst
-    4.8e-15 of the scale (the 1400-period run)."""
+    """Each segment's ``y_end`` is its dense output at ``t_end`` to the rounding
+    of evaluating it (``_evaluation_bound``)."""
     sol = run(solver, case)
-    ends = np.array([s.y_end for s in sol.segments])
-    S = np.max(np.abs(ends), axis=0)
-    S[0] = max(S[0], 1.0)
-    S[1] = max(S[1], 1e-6)
-    S[2] = max(S[2], 1.0)
-    S[3] = max(S[3], 1e-6 / sol.params.R)
     for s in sol.segments:
-        y = s(np.array([s.t_end]))[:, 0]
-        err = np.abs(y - np.array(s.y_end))
-        assert np.all(err <= 2e-14 * S), (s.regime.value, s.t_end, err / S)
+        y_end = np.array(s.y_end)
+        err = np.abs(s(np.array([s.t_end]))[:, 0] - y_end)
+        bound = _evaluation_bound(solver, sol, y_end)
+        assert np.all(err <= bound), (s.regime.value, s.t_end, err / bound)
 
 
 # ------------------------------------------------------------------ physics inside segments
