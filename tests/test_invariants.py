@@ -186,7 +186,7 @@ def test_switches_obey_the_rulebook(solver, case):
     * Stick and reversal: ``|P_r| <= mu_s m g`` at a stick and ``>=`` at a
       reversal, up to the tie band (inside it the tie rule decides, so either side
       is allowed there); and the slip really ended at ``vc = 0``: the located
-      ``|vc|`` is at most 2.5e-12 of the velocity scale (the event time is good
+      ``|vc|`` is at most 2e-12 of the velocity scale (the event time is good
       to a few ulps of ``t``, <= 2.4e-12 s here, times ``|dvc/dt|``; measured
       worst 6.0e-13 of the scale, late in the 1400-period run).
     * After a stick the rolling constraint holds exactly: ``theta' = x'/R``.
@@ -204,7 +204,7 @@ def test_switches_obey_the_rulebook(solver, case):
             assert b.regime.sign == (1 if P > 0 else -1)
             continue
         vc = float(contact_velocity_array(p, a.y_end[1], a.y_end[3]))
-        assert abs(vc) <= 2.5e-12 * V, f"{a.regime.value} ends at t={t!r} with vc={vc!r}"
+        assert abs(vc) <= 2e-12 * V, f"{a.regime.value} ends at t={t!r} with vc={vc!r}"
         if a.end_reason is EndReason.STICK:
             assert abs(P) <= lim * (1 + TIE_BAND)
             assert b.y_start[3] == b.y_start[1] / p.R, f"stick at t={t!r}: theta' != x'/R"
@@ -238,7 +238,7 @@ def test_state_is_continuous_at_every_breakpoint(solver, case):
     """``x, x', theta`` carry over exactly (both solvers start the next segment
     from the stored end state); ``theta'`` may be reset to ``x'/R`` (a switch is
     at ``vc = 0``), which changes it by the located ``vc/R``: ``R |dtheta'|`` at
-    most 2.5e-12 of the velocity scale (as for ``vc`` at a slip's end in
+    most 2e-12 of the velocity scale (as for ``vc`` at a slip's end in
     test_switches_obey_the_rulebook; measured worst 6.0e-13), and at most 1e-9
     of the local ``max(|x'|/R, 1e-3 rad/s)`` (for a switch at small speed;
     measured worst 6e-13 of it).  Through ``Solution``, left and right limits
@@ -250,7 +250,7 @@ def test_state_is_continuous_at_every_breakpoint(solver, case):
     for a, b in zip(sol.segments[:-1], sol.segments[1:]):
         ya, yb = np.array(a.y_end), np.array(b.y_start)
         assert np.all(ya[:3] == yb[:3]), f"t={a.t_end!r}: {ya} -> {yb}"
-        assert p.R * abs(ya[3] - yb[3]) <= 2.5e-12 * V, f"t={a.t_end!r}: {ya[3]!r} -> {yb[3]!r}"
+        assert p.R * abs(ya[3] - yb[3]) <= 2e-12 * V, f"t={a.t_end!r}: {ya[3]!r} -> {yb[3]!r}"
         assert abs(ya[3] - yb[3]) <= 1e-9 * max(abs(ya[1]) / p.R, 1e-3)
     tb = sol.switch_times
     if tb.size:
@@ -260,7 +260,7 @@ def test_state_is_continuous_at_every_breakpoint(solver, case):
             bound = bound[:, None]
         err = np.abs(left - right)
         assert np.all(err[:3] <= bound[:3]), np.max(err[:3] / bound[:3], axis=1)
-        assert np.max(np.abs(p.R * (left[3] - right[3]))) <= 2.5e-12 * V
+        assert np.max(np.abs(p.R * (left[3] - right[3]))) <= 2e-12 * V
 
 
 @solver_case
