@@ -206,6 +206,10 @@ class SweepStore:
         """Check the file is empty or a store (reading only), then set it up."""
         try:
             tables = self._tables()
+        except sqlite3.OperationalError as exc:
+            # a real database that cannot be read now (locked by another writer, no
+            # read permission): say so, don't call it a non-database
+            raise StoreError(f"{self.path}: cannot be read ({exc})") from None
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"{self.path}: not an SQLite database ({exc})") from None
         self._check_tables(tables)

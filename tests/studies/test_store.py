@@ -385,9 +385,6 @@ def test_a_store_locked_by_another_writer_cannot_be_set_up(tmp_path):
         assert len(st) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="store.py reports any sqlite3.DatabaseError while "
-                   "listing the tables as 'not an SQLite database', so a locked (rollback-"
-                   "journal) database is misnamed")
 def test_a_locked_database_is_not_called_a_non_database(tmp_path):
     path = tmp_path / "locked.sqlite"
     other = sqlite3.connect(path, isolation_level=None)
