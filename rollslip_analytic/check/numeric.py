@@ -21,6 +21,12 @@ the forces come from :mod:`rollslip_analytic.model.forces`:
   with a rate at the integration's accuracy and its curvature inward) rolls
   on, and a slip end whose tie points back into the same slip continues the
   slip: the segment is integrated on from the event.
+* ``mu_s = 0`` (frictionless contact): rolling only where ``P_r`` vanishes
+  identically (no forcing, at the equilibrium ``x = L``, ``x' = 0``), as a
+  roll with a zero friction cone lasts only while ``P_r = 0``; that roll has no
+  exit (the rulebook's ``frictionless_rest``, asked at its start) and lasts to
+  ``t_end``.  Everywhere else it slips, in direction ``sign(P_r)`` or that of
+  its first non-zero derivative, so no roll has zero length.
 
 The same contract as the exact solver: the same argument checks and messages
 (:mod:`rollslip_analytic.model.inputs`), :class:`SegmentLimitError` for the

@@ -14,6 +14,11 @@ the rulebook calls no end (a tangential touch of the friction limit while
 rolling, a tie pointing back into the same slip) is passed over: the same
 regime is integrated on from the event, its exit function re-armed only once
 it is strictly before its threshold again.
+
+With ``mu_s = 0`` (frictionless contact) the rulebook rolls only where ``P_r``
+vanishes identically (no forcing, at the equilibrium); such a roll has no exit
+(``frictionless_rest``, asked at the segment start) and is integrated without
+exit events to ``t_max``.  Everywhere else the rulebook slips.
 """
 
 from __future__ import annotations
@@ -28,7 +33,8 @@ from ..model.errors import EventSearchError, IntegrationError
 from ..model.forces import applied_force
 from ..model.params import DiskParams
 from ..model.regimes import Regime
-from ..model.switching import EPS, MAX_RESUME, after_event, resume_window, slip_onset_regime, start_state
+from ..model.switching import (EPS, MAX_RESUME, after_event, frictionless_rest, resume_window,
+                               slip_onset_regime, start_state)
 from ..solution import DenseOutput, EndReason, Segment
 from .ode_events import SUBSTEPS_PER_PERIOD, exit_events, scan_for_crossing
 
@@ -177,13 +183,16 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
     window = resume_window(params)
     unarmed = False
     nxt = y_next = None
+    # mu_s = 0 at the unforced equilibrium: P_r = 0 identically, the roll has no exit
+    no_exit = regime is Regime.ROLL and frictionless_rest(params, t_start, y_start[0],
+                                                          y_start[1])
     while True:
         # with grazing detection, long segments are integrated in chunks so that the work
         # spent past a hidden crossing (which solve_ivp does not stop at) stays bounded
         t_b = min(t_max, t_a + C.chunk) if detect_grazing else t_max
         if t_max - t_b <= 1e-9 * (t_b - t_a):
             t_b = t_max
-        events = exit_events(params, regime, t_a, y_a, unarmed)
+        events = [] if no_exit else exit_events(params, regime, t_a, y_a, unarmed)
         res = solve_ivp(fun, (t_a, t_b), np.array(y_a), method=method, rtol=rtol,
                         atol=atol, max_step=max_step, dense_output=True,
                         events=[e.scalar for e in events])

@@ -26,6 +26,13 @@ the events:
   A no-end event the scan cannot leave at once is taken as a real end (a slip
   sticks; a touch slips in direction ``sign(P_r)``), so no segment has zero
   length.
+* ``mu_s = 0`` (frictionless contact): the rulebook rolls only where ``P_r``
+  vanishes identically (no forcing, at the equilibrium ``x = L``, ``x' = 0``),
+  since a roll with a zero friction cone lasts only while ``P_r = 0``; such a
+  rolling segment has no exit (``frictionless_rest``: the closed form is the
+  constant equilibrium) and lasts to ``t_end``.  Everywhere else it slips, in
+  direction ``sign(P_r)`` or that of its first non-zero derivative, so no roll
+  has zero length.
 * ``mu_s == mu_k`` is allowed; ``mu_s < mu_k`` is rejected by :class:`DiskParams`.
 * Guards: more than ``max_segments`` segments raise :class:`SegmentLimitError`;
   more than :data:`_MAX_RESUME` no-end events in one segment, or more than
@@ -47,8 +54,9 @@ from ..model.inputs import (check_max_segments, check_params, check_state, check
 from ..model.params import DiskParams
 from ..model.forces import rolling_force_rates
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, MAX_ZERO_RUN, initial_regime, next_regime,
-                               resume_window, slip_onset_regime, start_state, vc_is_zero)
+from ..model.switching import (EPS, MAX_RESUME, MAX_ZERO_RUN, frictionless_rest,
+                               initial_regime, next_regime, resume_window, slip_onset_regime,
+                               start_state, vc_is_zero)
 from ..solution import EndReason, Segment, Solution
 
 __all__ = ["solve", "advance_segment"]
@@ -90,9 +98,13 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     sig_from = sig_last = 0.0
     resumes = 0
     window = None
+    # mu_s = 0 at the unforced equilibrium: P_r = 0 identically, the roll has no exit
+    # (the exit function |P_r| - 0 would be zero, not negative, from the start)
+    no_exit = regime is Regime.ROLL and frictionless_rest(params, t_start, y_start[0],
+                                                          y_start[1])
     while True:
-        sig = find_exit(cf, span, params.static_limit, refine=refine, stats=stats,
-                        sigma_from=sig_from)
+        sig = None if no_exit else find_exit(cf, span, params.static_limit, refine=refine,
+                                             stats=stats, sigma_from=sig_from)
         if sig is None:
             t_end, y_end, reason, new = t_max, cf.state_scalar(span), EndReason.T_END, None
         else:

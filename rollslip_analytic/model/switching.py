@@ -5,15 +5,30 @@ the property suite's referee decide regimes through these functions; they
 differ in how they integrate and locate events, never in the rules.  The rules
 (``docs/model.md``, "Switching rules"):
 
-* **Contact at rest** (``vc = 0``; :func:`contact_decision`).  With
-  ``band = TIE_BAND * mu_s m g``: inside the band
-  (``| |P_r| - mu_s m g | <= band``, tested first, so that ``mu_s = 0`` with
-  ``P_r = 0`` is a tie) the **tie rule** decides; below it rolls; above it
-  slips in direction ``sign(P_r)``.
+* **Frictionless contact** (``mu_s = 0``, hence ``mu_k = 0``;
+  :func:`frictionless_decision`), tested before everything else.  The friction
+  cone is the single point ``P_r = 0``, so a roll is consistent only for as long
+  as ``P_r`` stays exactly 0 under the rolling dynamics.  That happens only
+  where ``P_r`` vanishes identically: no forcing (``F sin(omega t) = 0`` for
+  all ``t``: ``F = 0`` or ``omega = 0``) and ``P_r = dP_r/dt = 0`` (for the
+  unforced linear rolling dynamics these two pin the state at the equilibrium
+  ``x = L``, ``x' = 0``; each counts as zero within its evaluation error,
+  :data:`TOUCH_ULPS` ulps of its terms).  There the disk rolls (rests) for
+  ever, and a rolling segment from there has no exit (:func:`frictionless_rest`).
+  Everywhere else a contact at rest slips, in direction ``sign(P_r)``, or the
+  sign of the first non-zero of ``dP_r/dt``, ``d2P_r/dt2``, ``d3P_r/dt3`` when
+  ``P_r = 0`` (with forcing, ``P_r = dP_r/dt = d2P_r/dt2 = 0`` leaves
+  ``d3P_r/dt3 = -(1 - gamma) F omega^3 cos(omega t) != 0``).  The reason: any
+  other choice is a zero-length roll (the band and tie rule below, of width
+  ``TIE_BAND * mu_s m g = 0`` here, would roll at ``P_r = 0`` and exit at once).
+* **Contact at rest** (``vc = 0``, ``mu_s > 0``; :func:`contact_decision`).
+  With ``band = TIE_BAND * mu_s m g``: inside the band
+  (``| |P_r| - mu_s m g | <= band``, tested first) the **tie rule** decides;
+  below it rolls; above it slips in direction ``sign(P_r)``.
 * **Tie rule** (:func:`tie_decision`): slip in direction ``sign(P_r)`` if
   ``|P_r|`` is moving outward under the rolling dynamics
-  (``sign(P_r) dP_r/dt > 0``; for ``P_r = 0`` the direction is
-  ``sign(dP_r/dt)``), roll otherwise (inward or stationary).
+  (``sign(P_r) dP_r/dt > 0``; ``P_r = 0``, reached only by a direct call, slips
+  in direction ``sign(dP_r/dt)``), roll otherwise (inward or stationary).
 * **Initial state** (:func:`initial_regime`): ``vc0`` not zero (beyond
   :data:`VC_ZERO_ULPS` ulps of its terms, :func:`vc_is_zero`) starts a slip in
   direction ``sign(vc0)``; ``vc0 = 0`` is a contact at rest.  A segment that
@@ -26,6 +41,7 @@ differ in how they integrate and locate events, never in the rules.  The rules
   beyond ``mu_s m g`` that rate and curvature allow is below the evaluation
   error of ``P_r``.  Such a touch is a tie in the friction cone and rolls on:
   the event is no end (``next_regime`` returns ``(ROLL, None)``).
+  With ``mu_s = 0`` there are no touches: the frictionless rule decides.
 * **End of slip ``s``** when ``s vc`` decreases through 0: a contact at rest.
   Rolling is a stick, a slip ``-s`` a reversal.  A tie that points back into
   the same slip ``s`` (possible only for ``mu_k`` within the band of
@@ -48,7 +64,7 @@ from .regimes import Regime
 
 __all__ = ["TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "EPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
            "MAX_ZERO_RUN", "touch_rel", "resume_window", "EndReason", "vc_is_zero",
-           "tie_decision", "contact_decision", "is_tangential_touch", "slip_onset_regime",
+           "tie_decision", "frictionless_decision", "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
            "initial_regime",
            "start_state", "next_regime", "after_event"]
 
@@ -124,11 +140,61 @@ def tie_decision(P: float, dP: float) -> Regime:
     return Regime.ROLL
 
 
+def frictionless_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
+    """The regime at an instant with ``vc = 0`` of a frictionless contact (``mu_s = 0``).
+
+    Rolling only where ``P_r`` vanishes identically under the rolling dynamics (no
+    forcing, ``F = 0`` or ``omega = 0``, and ``P_r = dP_r/dt = 0``: the equilibrium);
+    otherwise slip in direction ``sign(P_r)``, or the sign of the first non-zero of
+    ``dP_r/dt``, ``d2P_r/dt2``, ``d3P_r/dt3`` (module docstring; signs compared,
+    never products).  ``P_r`` and ``dP_r/dt`` count as zero within their evaluation
+    error, :data:`TOUCH_ULPS` ulps of the sum of their terms' magnitudes: a rounding
+    residue has no sign (e.g. ``F sin(omega t)`` at ``omega t = 2 pi`` in float64).
+
+    Parameters
+    ----------
+    params : DiskParams
+        Read as frictionless whatever its ``mu_s`` (callers test ``mu_s = 0``).
+    t, x, x_dot : float
+        The instant and the state.
+
+    Returns
+    -------
+    Regime
+    """
+    p = params
+    P, dP, d2P = rolling_force_rates(p, t, x, x_dot)
+    rel = TOUCH_ULPS * EPS * p.one_minus_gamma
+    if abs(P) > rel * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L))):
+        return Regime.slip(1 if P > 0.0 else -1)
+    Q = P / p.one_minus_gamma
+    if abs(dP) > rel * (abs(p.F * p.omega) + abs(p.c * Q) / p.m_eff + p.k * abs(x_dot)):
+        return Regime.slip(1 if dP > 0.0 else -1)
+    if p.F == 0.0 or p.omega == 0.0:
+        return Regime.ROLL          # P_r = 0 for ever (to rounding): rest at the equilibrium
+    if d2P != 0.0:
+        return Regime.slip(1 if d2P > 0.0 else -1)
+    # Q = Q' = Q'' = 0 leave Q''' = -F omega^3 cos(omega t), omega > 0 here
+    up = (p.F > 0.0) != (math.cos(p.omega * t) > 0.0)
+    return Regime.slip(1 if up else -1)
+
+
+def frictionless_rest(params: DiskParams, t: float, x: float, x_dot: float) -> bool:
+    """Whether a rolling segment from ``(t, x, x')`` has no exit because ``mu_s = 0``
+    and ``P_r`` vanishes identically (:func:`frictionless_decision` rolls): the disk
+    rests at the equilibrium for ever.  False whenever ``mu_s > 0``."""
+    return params.static_limit == 0.0 and \
+        frictionless_decision(params, t, x, x_dot) is Regime.ROLL
+
+
 def contact_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
-    """The regime at an instant with ``vc = 0``: the tie rule inside the band
-    (tested first), rolling below it, slip ``sign(P_r)`` above it."""
-    P, dP = rolling_force_and_rate(params, t, x, x_dot)
+    """The regime at an instant with ``vc = 0``: :func:`frictionless_decision` for
+    ``mu_s = 0``; otherwise the tie rule inside the band (tested first), rolling
+    below it, slip ``sign(P_r)`` above it."""
     thr = params.static_limit
+    if thr == 0.0:
+        return frictionless_decision(params, t, x, x_dot)
+    P, dP = rolling_force_and_rate(params, t, x, x_dot)
     aP = abs(P)
     if abs(aP - thr) <= TIE_BAND * thr:
         return tie_decision(P, dP)
@@ -174,8 +240,12 @@ def _touch(params: DiskParams, P: float, dP: float, d2P: float, x: float, x_dot:
 
 
 def slip_onset_regime(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
-    """The slip that a roll -> slip switch starts: direction ``sign(P_r)``
-    (``sign(dP_r/dt)`` when ``P_r = 0``, i.e. ``mu_s = 0``; ``+1`` if both vanish)."""
+    """The slip that a roll -> slip switch starts: direction ``sign(P_r)``; for
+    ``mu_s = 0`` the direction :func:`frictionless_decision` gives (``+1`` where it
+    rolls); ``sign(dP_r/dt)`` if ``P_r = 0`` otherwise (``+1`` if both vanish)."""
+    if params.static_limit == 0.0:
+        new = frictionless_decision(params, t, x, x_dot)
+        return new if new.is_slip else Regime.SLIP_POS
     P, dP = rolling_force_and_rate(params, t, x, x_dot)
     if P == 0.0:
         return Regime.slip(-1 if dP < 0.0 else 1)
@@ -219,9 +289,15 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
     Returns ``(regime, None)`` when the event is no real end: a tangential touch
     of the friction limit while rolling (:func:`is_tangential_touch`, with
     evaluation error ``rel``), or a slip end whose tie points back into the
-    same slip.  The caller then continues the same regime from the event."""
+    same slip.  The caller then continues the same regime from the event.  With
+    ``mu_s = 0`` a rolling event is decided by :func:`frictionless_decision`
+    (``(ROLL, None)`` only where ``P_r`` vanishes identically, which no solver
+    scans: such a roll has no exit, :func:`frictionless_rest`)."""
     x, xd = y[0], y[1]
     if regime is Regime.ROLL:
+        if params.static_limit == 0.0:
+            new = frictionless_decision(params, t, x, xd)
+            return new, (None if new is Regime.ROLL else EndReason.SLIP_ONSET)
         P, dP, d2P = rolling_force_rates(params, t, x, xd)
         if _touch(params, P, dP, d2P, x, xd, rel):
             return Regime.ROLL, None
