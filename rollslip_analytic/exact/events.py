@@ -87,6 +87,11 @@ __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
+#: Halley iterations before the refinement bisects only: a regular root takes 2 or 3
+#: evaluations; a double root whose sign is at rounding level (a tangential touch
+#: seen as a crossing, e.g. x - L carrying the rounding of a large x) makes Halley
+#: wander inside a bracket it no longer shrinks.
+_HALLEY_MAX = 16
 #: Largest scale of a segment's exit function (see :func:`_scale`): the scan squares
 #: slopes and multiplies bounds by values (``d1^2 + 2 M2 |f|``), so products of two
 #: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``; a factor ~10 is
@@ -154,7 +159,8 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     bracket (bisection when a step leaves it), which shrinks with every
     evaluation.  Halley's error obeys ``e_next <= K e^3`` with
     ``K = (M2/f')^2 + M3/f'`` (from the bounds of the scan window), and the
-    iteration stops when that predicts an error below ``tol = 4 eps |t|``.
+    iteration stops when that predicts an error below ``tol = 4 eps |t|``.  After
+    :data:`_HALLEY_MAX` iterations it bisects only (a double root at rounding level).
 
     Raises
     ------
@@ -189,7 +195,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     xn = x + h
     if not (a <= xn <= b):
         xn = 0.5 * (a + b)
-    for _ in range(_MAX_REFINE):
+    for it in range(_MAX_REFINE):
         x = xn
         f, d1, d2 = fun(x)
         stats.n_refine += 1
@@ -205,6 +211,9 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
                 f"refinement {_where(cf)}")
         if b - a <= tol:
             return b
+        if it >= _HALLEY_MAX:
+            xn = 0.5 * (a + b)
+            continue
         den = 2.0 * d1 * d1 - f * d2
         step = -2.0 * f * d1 / den if den != 0.0 else math.inf
         xn = x + step

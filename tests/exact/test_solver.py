@@ -302,3 +302,24 @@ def test_segment_end_state_is_the_dense_output_at_its_end_time():
     for s in late:
         y = s.dense(np.array([s.t_end]))[:, 0]
         assert np.all(np.abs(y - np.array(s.y_end)) <= 2e-14 * S), (s.t_end, y - np.array(s.y_end))
+
+
+def test_touch_at_rounding_level_of_a_large_x_is_refined():
+    """Released at rest on the friction limit with c = F = 0 and mu_k = 0, far from the
+    origin (L = 4368 for an amplitude of 29): P_r = -(1 - gamma) k (x - L) carries the
+    rounding of x (~1e-12), so the tangential touch at the first turning point has a
+    sign change inside that noise, where Halley's iteration wandered without shrinking
+    its bracket (EventSearchError: no convergence in 100 iterations).  Bisection takes
+    over; the touch is a touch, and the disk rolls for ever (as solve_ode says)."""
+    p = DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=4367.799272388829, F=0.0,
+                   omega=0.8165336498151514, mu_s=1.0, mu_k=0.0, I=0.5, g=9.81)
+    sol = solve(p, 23.084848892395264, y0=(4338.369272388829, 0.0, 0.0, 0.0))
+    assert sol.regimes == (Regime.ROLL,)
+
+
+def test_frictionless_rest_is_one_rolling_segment_without_a_scan():
+    # mu_s = 0, omega = 0, at rest at x = L: P_r = 0 identically, no exit to look for
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0, omega=0.0)
+    sol = solve(p, 1e4)
+    assert sol.regimes == (Regime.ROLL,) and sol.segments[0].end_reason is EndReason.T_END
+    assert sol.segments[0].y_end == (p.L, 0.0, 0.0, 0.0) and sol.stats["n_eval"] == 0
