@@ -23,7 +23,7 @@ import pytest
 from rollslip_analytic import DiskParams, EndReason, Regime, solve
 from rollslip_analytic.check.numeric import solve_ode
 from rollslip_analytic.model import switching
-from rollslip_analytic.model.errors import SegmentLimitError
+from rollslip_analytic.model.errors import EventSearchError, SegmentLimitError
 from rollslip_analytic.model.forces import rolling_force, rolling_force_and_rate
 from rollslip_analytic.solution import DenseOutput
 
@@ -81,6 +81,14 @@ def _touch_case(k: float, m: float, R: float, I: float | None, sign: int,
                         f"x0 {ulps:+d} ulp", p, (x0, 0.0, 0.0, 0.0), 60.0, n_segments=1)
 
 
+def _frictionless_rolling_release(t0: float, v: float, n: int) -> RulebookCase:
+    # mu_s = mu_k = 0, released rolling with x' = v where P_r(t0) = 0 (x from Q = 0)
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0)
+    x = p.L + (p.F * math.sin(p.omega * t0) - p.c * v) / p.k
+    return RulebookCase(f"mu_s = 0 forced, released rolling at P_r = 0 (t0 {t0}, x' {v})", p,
+                        (x, v, 0.0, v / p.R), t0 + 59.0, t0=t0, n_segments=n)
+
+
 #: The corner cases (see the module docstring).  Segment counts before this rulebook
 #: (exact / numeric) are in the comments; after it both solvers give ``n_segments``.
 CORNER_CASES: list[RulebookCase] = [
@@ -120,6 +128,39 @@ CORNER_CASES: list[RulebookCase] = [
                          (5.0, 0.7, 0.4, 0.2), (1.0, 1.0, 1.0, 0.5)]
     for sign in (1, -1)
     for ulps in (0, 1, -1)
+] + [
+    # frictionless contact (mu_s = mu_k = 0): rolling only where P_r vanishes identically.
+    # Released at rest at x = L with omega = 0 (F sin(0) = 0): rests for ever, one roll.
+    # Before: exact EventSearchError (9 zero-length segments at t = 0), numeric
+    # SegmentLimitError (10122 tiny rolls by t = 0.01).
+    RulebookCase("mu_s = 0 at rest, omega = 0 (found by the property suite)",
+                 DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=0.5087217860263683,
+                            F=0.5087217860263683, omega=0.0, mu_s=0.0, mu_k=0.0, I=0.5,
+                            g=16.95739286754561), None, 7.6952989809711845, n_segments=1),
+    # ... and with F = 0 and a non-zero omega
+    RulebookCase("mu_s = 0 at rest, F = 0", DiskParams.thesis(mu_s=0.0, mu_k=0.0, F=0.0),
+                 None, 50.0, n_segments=1),
+    # released away from the equilibrium, unforced: slips, reversing at every turning
+    # point of x (vc = x' there, P_r != 0): 10 half periods of the slip oscillation in 30 s
+    RulebookCase("mu_s = 0 released 20 % beyond L, F = 0",
+                 DiskParams.thesis(mu_s=0.0, mu_k=0.0, F=0.0),
+                 (1.2 * DiskParams.thesis().L, 0.0, 0.0, 0.0), 30.0, n_segments=10),
+    # forced, from rest at x = L, omega t0 = 2 pi in float64: P_r is a rounding residue
+    # (no sign) and dP_r/dt decides, slip+; P_r crosses zero again and again after it,
+    # every switch a reversal.  Before: chatter (slip- on the residue's sign, ended at once).
+    RulebookCase("mu_s = 0 forced, at rest where F sin(omega t0) is a residue",
+                 DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=0.0981, F=0.016068235554754354,
+                            omega=0.816496580927726, mu_s=0.0, mu_k=0.0, I=0.5, g=9.81),
+                 None, 15.390597961942369, t0=7.6952989809711845, n_segments=3),
+    # forced, released rolling (vc0 = 0) at t0 = 1 where P_r = 0 (to a residue) and falls:
+    # slip-, then P_r crosses zero again and again (7 slips, each ending in a reversal)
+    _frictionless_rolling_release(1.0, 0.02, n=7),
+    # unforced, moving with P_r = c x' + k (x - L) = 0 to rounding: dP_r/dt < 0 decides
+    RulebookCase("mu_s = 0 unforced, moving at P_r = 0 (found by the property suite)",
+                 DiskParams(m=1.0, R=1.0, k=1.0, c=0.03663127777746836, L=0.0981, F=0.0,
+                            omega=0.0, mu_s=0.0, mu_k=0.0, I=0.5, g=9.81),
+                 (0.09516589638878294, 0.08009831458900993, 0.0, 0.08009831458900993),
+                 15.390597961942369, t0=7.6952989809711845, n_segments=1),
 ]
 
 _ALLOWED_END = {
@@ -315,3 +356,62 @@ def test_rule_constants_are_named_with_their_values():
     assert switching.TOUCH_ULPS == 16.0 and switching.touch_rel() == 16.0 * EPS
     assert switching.touch_rel(1e-12) == switching.TOUCH_RTOL_FACTOR * 1e-12
     assert switching.touch_rel(1e-20) == 16.0 * EPS       # never below exact arithmetic
+
+
+# ---------------------------------------------------------------------- frictionless contact
+_FREE = DiskParams(m=1.0, R=1.0, k=4.0, c=0.0, L=1.0, F=2.0, omega=0.5, mu_s=0.0, mu_k=0.0,
+                   I=0.5)
+
+
+def test_frictionless_rule_rolls_only_where_the_rolling_force_vanishes_identically():
+    p = _FREE
+    # forced: at rest at x = L, P_r = 0 and dP_r/dt = (1 - gamma) F omega > 0
+    assert switching.contact_decision(p, 0.0, p.L, 0.0) is Regime.SLIP_POS
+    # unforced (F = 0, or omega = 0): the equilibrium rolls for ever, and only it
+    for q in (p.replace(F=0.0), p.replace(omega=0.0)):
+        assert switching.contact_decision(q, 3.0, q.L, 0.0) is Regime.ROLL
+        assert switching.frictionless_rest(q, 3.0, q.L, 0.0)
+        # P_r < 0 beyond L; at L but moving, dP_r/dt = -(1 - gamma) k x' decides
+        assert switching.contact_decision(q, 3.0, q.L * (1 + 1e-9), 0.0) is Regime.SLIP_NEG
+        assert switching.contact_decision(q, 3.0, q.L, -1e-9) is Regime.SLIP_POS
+        assert not switching.frictionless_rest(q, 3.0, q.L, -1e-9)
+    # a zero friction cone only: the same state with mu_s > 0 is no frictionless rest
+    assert not switching.frictionless_rest(p.replace(F=0.0, mu_s=0.1), 3.0, p.L, 0.0)
+    # next_regime of a roll goes the same way (never a tangential touch at mu_s = 0)
+    assert switching.next_regime(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0)) == \
+        (Regime.SLIP_POS, EndReason.SLIP_ONSET)
+    assert switching.slip_onset_regime(p.replace(F=0.0), 0.0, p.L, 0.0) is Regime.SLIP_POS
+
+
+def test_frictionless_rule_takes_the_first_non_zero_derivative():
+    p = _FREE
+    # x' = F omega / k, x = L at t = 0 (c = 0): P_r = dP_r = d2P_r = 0 exactly, and
+    # d3P_r/dt3 = -(1 - gamma) F omega^3 < 0 decides: slip-
+    v = p.F * p.omega / p.k
+    assert rolling_force_and_rate(p, 0.0, p.L, v) == (0.0, 0.0)
+    assert switching.contact_decision(p, 0.0, p.L, v) is Regime.SLIP_NEG
+    assert switching.contact_decision(p.replace(F=-p.F), 0.0, p.L, -v) is Regime.SLIP_POS
+    # a rounding residue of P_r has no sign: F sin(omega t) at omega t = 2 pi in float64
+    t = 2.0 * math.pi / p.omega
+    P, dP = rolling_force_and_rate(p, t, p.L, 0.0)
+    assert P < 0.0 < dP and abs(P) < 1e-14
+    assert switching.contact_decision(p, t, p.L, 0.0) is Regime.SLIP_POS
+
+
+def test_frictionless_quartic_slip_start_numeric_solver():
+    # vc of that slip- starts with a zero of order 4 (vc' ~ Q = 0, vc'' ~ Q' = 0,
+    # vc''' ~ Q'' = 0): the numerical solver follows it, no zero-length segment
+    p, v = _FREE, _FREE.F * _FREE.omega / _FREE.k
+    sol = solve_ode(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
+    _check_well_formed(sol)
+    assert sol.segments[0].regime is Regime.SLIP_NEG
+
+
+@pytest.mark.xfail(strict=True, raises=EventSearchError,
+                   reason="exact solver: its start step proves a first interval from vc' or "
+                          "vc'' only, not from a zero of order 4 (the slip ends at once)")
+def test_frictionless_quartic_slip_start_exact_solver():
+    p, v = _FREE, _FREE.F * _FREE.omega / _FREE.k
+    a = solve(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
+    b = solve_ode(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
+    assert a.regimes == b.regimes

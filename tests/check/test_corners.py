@@ -2,10 +2,10 @@
 
 Releases exactly on the friction limit (including ``c = 0``, ``F = 0``,
 ``mu_s == mu_k``), ``mu_s = mu_k = 0`` and initial contact velocities just beyond
-the rulebook's zero (``docs/model.md``, section 6).  The last two currently fail
-outside the suite (see ``PENDING_CORNERS`` in
-``rollslip_analytic/check/properties/strategies.py``): their fixed examples are
-strict xfails, so the day the fix lands this file says so.
+the rulebook's zero (``docs/model.md``, section 6).  A corner that fails for a
+reason outside the suite goes into ``PENDING_CORNERS``
+(``rollslip_analytic/check/properties/strategies.py``) with a strict-xfail fixed
+example here, so the day its fix lands this file says so; none is pending now.
 """
 
 from __future__ import annotations
@@ -15,11 +15,10 @@ import math
 import pytest
 from hypothesis import given, settings
 
-from rollslip_analytic import DiskParams, solve
+from rollslip_analytic import DiskParams, Regime, solve
 from rollslip_analytic.check import properties as P
 from rollslip_analytic.check.properties import strategies as S
 from rollslip_analytic.model import forces
-from rollslip_analytic.model.errors import EventSearchError
 from rollslip_analytic.model.switching import EPS, VC_ZERO_ULPS, initial_regime, vc_is_zero
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
@@ -119,17 +118,19 @@ def test_release_on_the_limit_holds_every_property(name, changes):
     P.PROPERTIES[name].check(_limit_case(**changes), METHOD)
 
 
-#: Found by the mu_s = 0 corner: released at rest at x = L with F = 0, omega = 0
-#: (equilibrium, P_r = 0 = mu_s m g), the exact solver chatters instead of resting.
+#: Found by the mu_s = 0 corner: released at rest at x = L with omega = 0 (equilibrium,
+#: P_r = 0 = mu_s m g); both solvers chattered instead of resting until the rulebook's
+#: frictionless rule (roll only where P_r vanishes identically: here, for ever).
 FRICTIONLESS_REST = P.Case(DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=0.5087217860263683,
                                       F=0.5087217860263683, omega=0.0, mu_s=0.0, mu_k=0.0,
                                       I=0.5, g=16.95739286754561), 7.6952989809711845)
 
 
-@pytest.mark.xfail(strict=True, raises=EventSearchError,
-                   reason="exact solver: rolling chosen with a zero friction cone (mu_s = 0)")
 def test_frictionless_release_at_rest():
     P.check_continuity(FRICTIONLESS_REST, METHOD)
+    sol = METHOD.run(FRICTIONLESS_REST)
+    assert sol.regimes == (Regime.ROLL,) and sol.segments[0].y_end == (
+        FRICTIONLESS_REST.params.L, 0.0, 0.0, 0.0)
 
 
 #: Found by the vc_tiny corner: vc0 = 1e-12 of its terms; the rulebook and the exact

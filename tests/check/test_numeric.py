@@ -692,3 +692,16 @@ def test_non_finite_dense_output_names_time_regime_and_state(monkeypatch):
                        match=r"^non-finite state \(.*nan.*\) at t=.* in a roll segment that "
                              r"started at t=0\.0 from \("):
         solve_ode(P_VALID, 5.0)
+
+
+def test_frictionless_rest_rolls_to_the_horizon_without_exit_events():
+    # mu_s = 0, F = 0, at rest at x = L: P_r = 0 identically; before the rulebook's
+    # frictionless rule solve_ode made 10122 tiny rolling segments in 0.01 s
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0, F=0.0)
+    seg = integrate_segment(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0), 500.0)
+    assert seg.end_reason is EndReason.T_END and seg.t_end == 500.0
+    assert seg.y_end == (p.L, 0.0, 0.0, 0.0)
+    sol = solve_ode(p, 500.0)
+    assert sol.regimes == (Regime.ROLL,) and sol.segments[0].y_end == (p.L, 0.0, 0.0, 0.0)
+    # away from it the same call slips at once: released at rest beyond L, slip-
+    assert solve_ode(p, 5.0, y0=(1.1 * p.L, 0.0, 0.0, 0.0)).segments[0].regime is Regime.SLIP_NEG

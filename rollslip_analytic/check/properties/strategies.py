@@ -80,13 +80,10 @@ def _signed(strategy):
 #: Corners whose examples currently fail for a reason outside the suite, drawn only
 #: with ``ROLLSLIP_ALL_CORNERS=1`` in the environment (each has a strict-xfail fixed
 #: example in ``tests/check/test_corners.py``, so the entry goes when its fix lands):
-#:
-#: * ``mu_s_zero``: ``mu_s = mu_k = 0``.  The exact solver chatters (``EventSearchError``)
-#:   when a run starts rolling with ``P_r = 0``: the band ``TIE_BAND mu_s m g`` is 0 and
-#:   ``|P_r| <= mu_s m g - band`` holds with equality, so rolling is chosen with a zero
-#:   friction cone.
-PENDING_CORNERS = frozenset() if os.environ.get("ROLLSLIP_ALL_CORNERS") == "1" else \
-    frozenset({"mu_s_zero"})
+#: none at present (``mu_s_zero``, ``mu_s = mu_k = 0``, is drawn since the rulebook's
+#: frictionless rule: rolling only where ``P_r`` vanishes identically).
+_PENDING: frozenset = frozenset()
+PENDING_CORNERS = frozenset() if os.environ.get("ROLLSLIP_ALL_CORNERS") == "1" else _PENDING
 
 #: Friction coefficient that sets the force and length scales when ``mu_s = 0``.
 _MU_REF = 0.01
