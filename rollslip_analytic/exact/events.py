@@ -87,9 +87,11 @@ __all__ = ["find_exit", "EventSearchError", "ScanStats"]
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
-#: Halley steps before the refinement falls back to bisection (a well-conditioned
-#: root meets the stopping rule in 2-5; only a (near-)double root takes more).
-_HALLEY_ITERS = 12
+#: Halley iterations before the refinement bisects only: a regular root takes 2 or 3
+#: evaluations; a double root whose sign is at rounding level (a tangential touch
+#: seen as a crossing, e.g. x - L carrying the rounding of a large x) makes Halley
+#: wander inside a bracket it no longer shrinks.
+_HALLEY_MAX = 16
 #: Largest scale of a segment's exit function (see :func:`_scale`): the scan squares
 #: slopes and multiplies bounds by values (``d1^2 + 2 M2 |f|``), so products of two
 #: such numbers must stay finite, below ``sqrt(float max) ~ 1.3e154``; a factor ~10 is
@@ -157,7 +159,8 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     bracket (bisection when a step leaves it), which shrinks with every
     evaluation.  Halley's error obeys ``e_next <= K e^3`` with
     ``K = (M2/f')^2 + M3/f'`` (from the bounds of the scan window), and the
-    iteration stops when that predicts an error below ``tol = 4 eps |t|``.
+    iteration stops when that predicts an error below ``tol = 4 eps |t|``.  After
+    :data:`_HALLEY_MAX` iterations it bisects only (a double root at rounding level).
 
     Raises
     ------
@@ -165,12 +168,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
         If the exit function is NaN in the bracket.
     EventSearchError
         If the bracket has not shrunk to ``tol`` after ``_MAX_REFINE`` iterations
-        (or brentq does not converge).  After ``_HALLEY_ITERS`` Halley steps
-        without meeting the stopping rule (a near-double root, a tangential
-        touch, where the exit function is rounding noise and Halley stalls)
-        the iteration bisects, which halves the bracket every step; the
-        switching rulebook then decides whether the root is a tangential touch
-        (``docs/model.md``, section 6).
+        (or brentq does not converge).
     """
     t_start = cf.t_start
     tol = 4.0 * EPS * max(abs(t_start + hi), abs(hi), 1e-300)
@@ -198,11 +196,6 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
     if not (a <= xn <= b):
         xn = 0.5 * (a + b)
     for it in range(_MAX_REFINE):
-        if it >= _HALLEY_ITERS:
-            # Halley has not met its stopping rule: the root is a (near-)double one,
-            # where the exit function is rounding noise; bisect, which halves the
-            # bracket every step (~50 halvings reach tol from any scan step)
-            xn = 0.5 * (a + b)
         x = xn
         f, d1, d2 = fun(x)
         stats.n_refine += 1
@@ -218,6 +211,9 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
                 f"refinement {_where(cf)}")
         if b - a <= tol:
             return b
+        if it >= _HALLEY_MAX:
+            xn = 0.5 * (a + b)
+            continue
         den = 2.0 * d1 * d1 - f * d2
         step = -2.0 * f * d1 / den if den != 0.0 else math.inf
         xn = x + step

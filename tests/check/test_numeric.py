@@ -192,77 +192,6 @@ def _dense_times(seg, n=300):
     return np.linspace(seg.t_start, seg.t_end, n)
 
 
-@pytest.mark.parametrize("run", ["thesis_run", "irregular_run"])
-def test_rolling_segments_respect_constraint_and_static_limit(run, request):
-    p, sol = request.getfixturevalue(run)
-    lim = p.static_limit
-    n_roll = 0
-    for seg in sol.segments:
-        if seg.regime is not Regime.ROLL:
-            continue
-        n_roll += 1
-        t = _dense_times(seg)
-        Y = seg(t)
-        vmax = max(np.max(np.abs(Y[1])), 1e-3)
-        # theta_dot = x_dot/R (integrated theta'' = x''/R): only rounding drift
-        assert np.max(np.abs(Y[3] - Y[1] / p.R)) < 1e-11 * vmax / p.R   # rounding, ~1e4 steps
-        # |P_r| <= mu_s m g: a crossing is caught at the latest by the dense scan
-        assert np.max(np.abs(pr_of(p, t, Y))) <= lim * (1 + 1e-12)  # brentq to 4 eps: ~1e-15
-    assert n_roll >= 2
-
-
-@pytest.mark.parametrize("run", ["thesis_run", "irregular_run"])
-def test_slip_segments_have_the_sign_of_their_direction(run, request):
-    p, sol = request.getfixturevalue(run)
-    n_slip = 0
-    for seg in sol.segments:
-        if not seg.regime.is_slip:
-            continue
-        n_slip += 1
-        s = seg.regime.sign
-        t = _dense_times(seg)[1:-1]       # vc = 0 at both ends by construction
-        vc = vc_of(p, seg(t))
-        vmax = np.max(np.abs(vc))
-        assert vmax > 0
-        assert np.all(s * vc > -1e-12 * vmax - 1e-15)  # rounding of vc at ends of a smooth hump
-        assert np.sum(s * vc > 0) >= 0.95 * t.size     # strictly of sign s almost everywhere
-    assert n_slip >= 2
-
-
-@pytest.mark.parametrize("run", ["thesis_run", "irregular_run"])
-def test_continuity_and_end_states(run, request):
-    p, sol = request.getfixturevalue(run)
-    segs = sol.segments
-    assert segs[0].t_start == sol.t0 and segs[-1].t_end == sol.t_end
-    assert segs[-1].end_reason is EndReason.T_END
-    for a, b in zip(segs[:-1], segs[1:]):
-        assert a.t_end == b.t_start                 # exact: the next segment starts there
-        assert b.t_end > b.t_start                  # no zero-length segments
-        ya, yb = np.array(a.y_end), np.array(b.y_start)
-        # x, x_dot, theta exact; theta_dot may be reset to x_dot/R on a stick (|vc| ~ ulps)
-        assert np.all(ya[:3] == yb[:3])
-        assert abs(ya[3] - yb[3]) < 1e-12           # stick reset by vc(t_e)/R, measured ~3e-14
-        # the stored end state is the dense output at the event time
-        assert np.allclose(a.dense(np.array([a.t_end]))[:, 0], ya, rtol=0, atol=1e-14)  # same eval
-        # switching rule is respected at every switch
-        if a.regime is Regime.ROLL:
-            assert a.end_reason is EndReason.SLIP_ONSET
-            pr = float(rolling_force(p, a.t_end, ya[0], ya[1]))
-            assert abs(abs(pr) / p.static_limit - 1) < 1e-12    # brentq on P_r: ~1e-15
-            assert b.regime.sign == np.sign(pr)
-        else:
-            assert abs(vc_of(p, ya)) < 1e-12      # brentq on vc to 4 eps in t: measured ~1e-14
-            if a.end_reason is EndReason.STICK:
-                assert b.regime is Regime.ROLL and yb[3] == yb[1] / p.R
-            else:
-                assert a.end_reason is EndReason.REVERSAL
-                assert b.regime.sign == -a.regime.sign
-    # state continuity across the switch through Solution's breakpoint rule
-    tb = sol.switch_times
-    left, right = sol(tb, side="left"), sol(tb, side="right")
-    assert np.max(np.abs(left[:3] - right[:3])) < 1e-14            # same states (see above)
-
-
 def test_solution_shape_and_stats(thesis_run):
     p, sol = thesis_run
     assert isinstance(sol, Solution) and sol.method == "ode:DOP853"
@@ -692,3 +621,16 @@ def test_non_finite_dense_output_names_time_regime_and_state(monkeypatch):
                        match=r"^non-finite state \(.*nan.*\) at t=.* in a roll segment that "
                              r"started at t=0\.0 from \("):
         solve_ode(P_VALID, 5.0)
+
+
+def test_frictionless_rest_rolls_to_the_horizon_without_exit_events():
+    # mu_s = 0, F = 0, at rest at x = L: P_r = 0 identically; before the rulebook's
+    # frictionless rule solve_ode made 10122 tiny rolling segments in 0.01 s
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0, F=0.0)
+    seg = integrate_segment(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0), 500.0)
+    assert seg.end_reason is EndReason.T_END and seg.t_end == 500.0
+    assert seg.y_end == (p.L, 0.0, 0.0, 0.0)
+    sol = solve_ode(p, 500.0)
+    assert sol.regimes == (Regime.ROLL,) and sol.segments[0].y_end == (p.L, 0.0, 0.0, 0.0)
+    # away from it the same call slips at once: released at rest beyond L, slip-
+    assert solve_ode(p, 5.0, y0=(1.1 * p.L, 0.0, 0.0, 0.0)).segments[0].regime is Regime.SLIP_NEG

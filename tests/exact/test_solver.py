@@ -46,16 +46,6 @@ def check_physics(sol, n=200):
             assert np.all(np.sign(vc) == seg.regime.sign)
 
 
-def test_thesis_rolling_case_is_one_segment():
-    p = DiskParams.thesis(omega=0.83, mu_s=0.01)
-    sol = solve(p, 1400 * p.period)
-    assert sol.n_segments == 1
-    assert sol.segments[0].regime is Regime.ROLL and sol.segments[0].end_reason is EndReason.T_END
-    # and it really never reaches the threshold (dense check over the whole run)
-    t = np.linspace(0, sol.t_end, 400_001)
-    assert np.max(np.abs(sol.contact_force(t))) < p.static_limit
-
-
 def test_thesis_periodic_roll_slip_case():
     """omega 0.815, mu_s 0.004: settles into a periodic roll-slip with two switches per
     forcing period (one roll, one slip; ~2800 segments over 1400 periods).  The slip is
@@ -72,34 +62,8 @@ def test_thesis_periodic_roll_slip_case():
     # periodic: slip durations in the last 100 periods agree to 1e-6 s
     durs = np.array([s.duration for s in slips[-100:]])
     assert np.ptp(durs) < 1e-6
-    check_physics(sol, n=50)
-
-
-def test_thesis_irregular_case_physics():
-    p = DiskParams.thesis(omega=0.815, mu_s=0.01)
-    sol = solve(p, 400 * p.period)
-    counts = sol.regime_counts()
-    assert counts["slip+"] > 0 and counts["slip-"] > 0
-    check_physics(sol)
-
-
-@pytest.mark.parametrize("name,changes", [
-    ("overdamped", dict(c=5.0, F=3.0, mu_s=0.05, mu_k=0.02)),
-    ("critically damped rolling", dict(c=2 * math.sqrt(1.5), F=0.5, mu_s=0.02)),
-    ("undamped at rolling resonance", dict(c=0.0, omega=math.sqrt(2 / 3), mu_s=0.004)),
-    ("undamped at slip resonance", dict(c=0.0, omega=1.0, mu_s=0.004)),
-    ("mu_s == mu_k", dict(mu_s=0.004, mu_k=0.004)),
-    ("frictionless", dict(mu_s=0.0, mu_k=0.0)),
-    ("strong forcing, many reversals", dict(F=2.0, omega=2.0, mu_s=0.02, mu_k=0.01)),
-    ("static load", dict(omega=0.0, F=0.0)),
-])
-def test_edge_cases_physics(name, changes):
-    p = DiskParams.thesis(**changes)
-    t_end = 200.0
-    y0 = None if "static" not in name else (p.L + 0.3, 0.0, 0.0, 0.0)
-    sol = solve(p, t_end, y0=y0)
-    assert np.all(np.isfinite(sol.y_end))
-    check_physics(sol)
+    # the physics along this run (and the irregular and edge cases once tested here) is
+    # checked for both solvers in tests/test_invariants.py
 
 
 def test_undamped_resonance_grows_until_it_slips():
@@ -302,3 +266,11 @@ def test_segment_end_state_is_the_dense_output_at_its_end_time():
     for s in late:
         y = s.dense(np.array([s.t_end]))[:, 0]
         assert np.all(np.abs(y - np.array(s.y_end)) <= 2e-14 * S), (s.t_end, y - np.array(s.y_end))
+
+
+def test_frictionless_rest_is_one_rolling_segment_without_a_scan():
+    # mu_s = 0, omega = 0, at rest at x = L: P_r = 0 identically, no exit to look for
+    p = DiskParams.thesis(mu_s=0.0, mu_k=0.0, omega=0.0)
+    sol = solve(p, 1e4)
+    assert sol.regimes == (Regime.ROLL,) and sol.segments[0].end_reason is EndReason.T_END
+    assert sol.segments[0].y_end == (p.L, 0.0, 0.0, 0.0) and sol.stats["n_eval"] == 0
