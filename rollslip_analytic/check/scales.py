@@ -50,7 +50,11 @@ def state_scales(params: DiskParams, states) -> np.ndarray:
         ``S_x = max(Y, 1e-4 max(max|x|, L))`` -- never less than 1e-4 of ``|x|``
         itself, since no float64 computation of ``x`` (stored as a number near
         ``L``) is more accurate than its ulps and an ODE integrator controls the
-        error of ``x`` relative to ``|x|``; ``S_v = max(max|x'|, R max|theta'|, w Y)``;
+        error of ``x`` relative to ``|x|``; ``S_v = max(max|x'|, R max|theta'|, w S_x)``
+        -- the velocity scale that goes with ``S_x`` (an integrator whose position
+        error is a fraction of ``S_x`` makes velocity errors of that fraction of
+        ``w S_x``; with ``w Y`` alone a motion decayed to ``|x - L| ~ 1e-9 L``, as in
+        an unforced frictionless run, was held to 1e-25 m/s);
         ``S_theta = max(max|theta|, Y/R)``; ``S_omega = S_v / R``.
     """
     Y = np.asarray(states, dtype=float).reshape(4, -1)
@@ -60,6 +64,6 @@ def state_scales(params: DiskParams, states) -> np.ndarray:
     if amp == 0.0:
         amp = 1e-9 * p.L
     sx = max(amp, 1e-4 * max(float(np.max(np.abs(Y[0]))), p.L))
-    sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * amp)
+    sv = max(float(np.max(np.abs(Y[1]))), p.R * float(np.max(np.abs(Y[3]))), w * sx)
     sth = max(float(np.max(np.abs(Y[2]))), amp / p.R)
     return np.array([sx, sv, sth, sv / p.R])

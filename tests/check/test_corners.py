@@ -149,3 +149,19 @@ def test_tiny_vc_case_is_a_slip_by_the_rulebook():
 
 def test_tiny_contact_velocity_agrees_with_the_numerical_solver():
     P.check_trajectory_agreement(TINY_VC, METHOD)
+
+
+#: Found by the dev profile once mu_s = 0 was drawn: unforced, damped, frictionless,
+#: released at x = 2L: it slips for ever with reversals while the amplitude decays to
+#: 1e-9 L, where the velocity scale w |x - L| held the solvers to 1e-25 m/s (segment
+#: agreement failed at 1.1e-8 on a 7e-17 m/s difference).  The velocity scale now
+#: goes with the position scale's floor (check/scales.py).
+FRICTIONLESS_DECAY = P.Case(DiskParams(m=1.0, R=1.0, k=1.0, c=1.0, L=0.0981, F=0.0, omega=0.0,
+                                       mu_s=0.0, mu_k=0.0, I=0.5, g=9.81),
+                            38.476494904855926, (0.1962, 0.0, 0.0, 0.0), 0.0,
+                            label="frictionless decay")
+
+
+@pytest.mark.parametrize("name", P.property_names())
+def test_frictionless_decay_holds_every_property(name):
+    P.PROPERTIES[name].check(FRICTIONLESS_DECAY, METHOD)
