@@ -62,11 +62,11 @@ from .forces import rolling_force_and_rate, rolling_force_rates
 from .params import DiskParams
 from .regimes import Regime
 
-__all__ = ["TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "EPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
-           "MAX_ZERO_RUN", "touch_rel", "resume_window", "EndReason", "vc_is_zero",
-           "tie_decision", "frictionless_decision", "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
-           "initial_regime",
-           "start_state", "next_regime", "after_event"]
+__all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
+           "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
+           "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
+           "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
+           "resume_window"]
 
 #: float64 machine epsilon, the unit of every rounding-level tolerance of the package.
 EPS = 2.220446049250313e-16
@@ -110,7 +110,14 @@ MAX_ZERO_RUN = 8
 
 
 class EndReason(str, enum.Enum):
-    """Why a segment ended."""
+    """Why a segment ended (``docs/model.md``, section 6).
+
+    A string enumeration: ``EndReason("stick") is EndReason.STICK`` and
+    ``str(EndReason.STICK) == "stick"``, so records and JSON carry the plain value.
+    Each value is used only as documented: ``SLIP_ONSET`` ends a rolling
+    segment, ``STICK`` and ``REVERSAL`` end a slip, ``T_END`` ends the last
+    segment of a run (and only it).
+    """
 
     SLIP_ONSET = "slip_onset"  #: ends a rolling segment: |P_r| reached mu_s m g (roll -> slip)
     STICK = "stick"            #: ends a slip: vc returned to 0 and rolling follows
