@@ -41,9 +41,15 @@ __all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_
 
 
 # ------------------------------------------------------------------ scalars (float in, float out)
+def _forcing_and_applied(params: DiskParams, wt, x, x_dot, lib):
+    """``(F sin(omega t), Q)`` at phase ``wt = omega t``: the one place ``Q`` is written."""
+    fs = params.F * lib.sin(wt)
+    return fs, fs - params.c * x_dot - params.k * (x - params.L)
+
+
 def applied_force(params: DiskParams, t, x, x_dot, lib=math):
     """``Q = F sin(omega t) - c x' - k (x - L)`` [N] at one instant."""
-    return params.F * lib.sin(params.omega * t) - params.c * x_dot - params.k * (x - params.L)
+    return _forcing_and_applied(params, params.omega * t, x, x_dot, lib)[1]
 
 
 def rolling_force(params: DiskParams, t, x, x_dot, lib=math):
@@ -56,7 +62,7 @@ def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
     ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
     p = params
     wt = p.omega * t
-    Q = p.F * lib.sin(wt) - p.c * x_dot - p.k * (x - p.L)     # applied_force, inlined (hot path)
+    Q = _forcing_and_applied(p, wt, x, x_dot, lib)[1]
     Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / p.m_eff) - p.k * x_dot
     omg = p.one_minus_gamma
     return omg * Q, omg * Qd
@@ -68,8 +74,7 @@ def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
     ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
     p = params
     wt = p.omega * t
-    fs = p.F * lib.sin(wt)
-    Q = fs - p.c * x_dot - p.k * (x - p.L)        # applied_force, sharing sin(omega t)
+    fs, Q = _forcing_and_applied(p, wt, x, x_dot, lib)
     me = p.m_eff
     Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / me) - p.k * x_dot
     Qdd = -fs * p.omega ** 2 - p.c * (Qd / me) - p.k * (Q / me)

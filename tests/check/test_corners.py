@@ -26,16 +26,17 @@ METHOD = P.Method(solve)
 
 
 def _draw_ci(strategy, examples=None):
-    """The examples the active hypothesis profile (``ci``: 40, derandomized) draws
-    (or ``examples`` of them)."""
+    """The examples the ``ci`` profile (40, derandomized) draws, or ``examples`` of
+    them with the same settings, whatever profile the run has loaded (a random
+    profile's first draws may hold no corner at all)."""
     seen = []
 
     @given(strategy)
     def collect(case):
         seen.append(case)
 
-    if examples is not None:
-        collect = settings(max_examples=examples)(collect)
+    ci = settings.get_profile("ci")
+    collect = settings(ci, max_examples=examples or ci.max_examples)(collect)
     collect()
     return seen
 
