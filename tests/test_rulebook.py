@@ -445,3 +445,29 @@ def test_frictionless_quartic_slip_start_exact_solver():
     a = solve(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
     b = solve_ode(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
     assert a.regimes == b.regimes
+
+
+def _touch_release():
+    """c = F = 0, mu_s == mu_k, at rest with |P_r(0)| = mu_s m g: tangential touches of
+    the friction limit at every turning point (each one a no-end event, passed over)."""
+    p = DiskParams.thesis(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004)
+    return p, (p.L - p.static_limit / (p.one_minus_gamma * p.k), 0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("method,module,name", [
+    (solve, "rollslip_analytic.exact.solver", "_MAX_RESUME"),
+    (solve_ode, "rollslip_analytic.check.ode_segment", "MAX_RESUME"),
+], ids=["solve", "solve_ode"])
+def test_resume_cap_raises_with_time_and_regime(monkeypatch, method, module, name):
+    """The touch run passes a no-end event at every turning point (one segment); with
+    the cap on no-end events in a row lowered to 0 the first one is too many, and both
+    solvers say so in the same words, with the segment's start and the last event."""
+    import importlib
+    p, y0 = _touch_release()
+    assert method(p, 20.0, y0=y0).n_segments == 1
+    monkeypatch.setattr(importlib.import_module(module), name, 0)
+    with pytest.raises(EventSearchError,
+                       match=r"^a roll segment that started at t=0\.0 from \(.*\) met more than 0 "
+                             r"rounding-level zeros of vc or tangential touches in a row; last at "
+                             r"t=\d"):
+        method(p, 20.0, y0=y0)

@@ -42,12 +42,11 @@ import time
 
 import numpy as np
 
-from ..model.errors import EventSearchError, SegmentLimitError
 from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
                             default_max_segments)
 from ..model.params import DiskParams, finite_real
 from ..model.regimes import Regime
-from ..model.switching import MAX_ZERO_RUN, initial_regime, start_state, touch_rel, vc_is_zero
+from ..model.switching import RunGuard, run_start, touch_rel
 from ..solution import EndReason, Segment, Solution
 from .ode_events import SUBSTEPS_PER_PERIOD
 from .ode_segment import OdeSegmentDense, _const, integrate_regime
@@ -284,18 +283,13 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     wall0 = time.perf_counter()
     C = _const(params)
     rel = touch_rel(rtol)
-    regime = initial_regime(params, t0, y)
-    if vc_is_zero(params, y[1], y[3]):
-        y = start_state(params, y)     # vc0 counts as zero: start from vc0 = 0 exactly
+    regime, y, _ = run_start(params, t0, y)
     t = t0
     segments = []
     nfev = njev = nlu = nsteps = nhidden = 0
-    zero_run = 0
+    guard = RunGuard(max_segments)
     while True:
-        if len(segments) >= max_segments:
-            raise SegmentLimitError(
-                f"more than max_segments={max_segments} segments: stopped at t={t!r} in "
-                f"regime {regime.value} with state {y!r}")
+        guard.before_segment(t, regime, y)
         seg = integrate_regime(params, regime, t, y, t_end, method, rtol, atol,
                                bool(detect_grazing), max_step, rel, C)
         segments.append(seg)
@@ -307,11 +301,7 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         nhidden += int(d.hidden_crossing)
         if seg.end_reason is EndReason.T_END:
             break
-        zero_run = zero_run + 1 if seg.t_end == seg.t_start else 0
-        if zero_run > MAX_ZERO_RUN:
-            raise EventSearchError(
-                f"the switching rules chatter: {zero_run} zero-length segments in a row at "
-                f"t={t!r}, last regime {regime.value}, state {seg.y_end!r}")
+        guard.after_segment(seg.t_start, seg.t_end, regime, seg.y_end)
         regime, y, t = d.next_regime, d.y_next, seg.t_end
     stats = {
         "nfev": nfev, "njev": njev, "nlu": nlu, "n_steps": nsteps,

@@ -36,7 +36,7 @@ the events:
 * ``mu_s == mu_k`` is allowed; ``mu_s < mu_k`` is rejected by :class:`DiskParams`.
 * Guards: more than ``max_segments`` segments raise :class:`SegmentLimitError`;
   more than :data:`_MAX_RESUME` no-end events in one segment, or more than
-  :data:`_MAX_ZERO_RUN` zero-length segments in a row, raise
+  ``MAX_ZERO_RUN`` zero-length segments in a row (``model.switching.RunGuard``), raise
   :class:`EventSearchError`; a non-finite state raises ``FloatingPointError``.
   Each message gives the time, regime and state.
 """
@@ -48,15 +48,14 @@ import time
 
 from .closed_form import ClosedForm
 from .events import ScanStats, find_exit
-from ..model.errors import EventSearchError, SegmentLimitError
+from ..model.errors import EventSearchError
 from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
                             default_max_segments)
 from ..model.params import DiskParams
 from ..model.forces import rolling_force_rates
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, MAX_ZERO_RUN, frictionless_rest,
-                               initial_regime, next_regime, resume_window, slip_onset_regime,
-                               start_state, vc_is_zero)
+from ..model.switching import (EPS, MAX_RESUME, RunGuard, frictionless_rest, next_regime,
+                               resume_window, run_start, slip_onset_regime, start_state)
 from ..solution import EndReason, Segment, Solution
 
 __all__ = ["solve", "advance_segment"]
@@ -74,7 +73,6 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
 
 #: The rulebook's progress guards (module globals, so tests can lower them).
 _MAX_RESUME = MAX_RESUME
-_MAX_ZERO_RUN = MAX_ZERO_RUN
 
 
 def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
@@ -219,29 +217,18 @@ def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
 
     wall = time.perf_counter()
     stats = ScanStats()
-    regime = initial_regime(params, t0f, y)
-    vc_start = None
-    if vc_is_zero(params, y[1], y[3]):
-        # vc0 counts as zero: start from vc0 = 0 exactly, as at a switch
-        y = start_state(params, y)
-        vc_start = 0.0 if regime.is_slip else None
+    regime, y, vc_zero = run_start(params, t0f, y)
+    vc_start = 0.0 if (vc_zero and regime.is_slip) else None
     segments = []
     t = t0f
-    zero_run = 0
+    guard = RunGuard(max_segments)
     while True:
-        if len(segments) >= max_segments:
-            raise SegmentLimitError(
-                f"more than max_segments={max_segments} segments: stopped at t={t!r} in "
-                f"regime {regime.value} with state {y!r}")
+        guard.before_segment(t, regime, y)
         seg, new = _advance(params, regime, t, y, tef, vc_start, refine, stats)
         segments.append(seg)
         if new is None:
             break
-        zero_run = zero_run + 1 if seg.t_end == seg.t_start else 0
-        if zero_run > _MAX_ZERO_RUN:
-            raise EventSearchError(
-                f"the switching rules chatter: {zero_run} zero-length segments in a row at "
-                f"t={t!r}, last regime {regime.value}, state {seg.y_end!r}")
+        guard.after_segment(seg.t_start, seg.t_end, regime, seg.y_end)
         t = seg.t_end
         y = start_state(params, seg.y_end)    # every switch happens at vc = 0: make it exact
         vc_start = 0.0 if new.is_slip else None

@@ -58,6 +58,7 @@ from __future__ import annotations
 import enum
 import math
 
+from .errors import EventSearchError, SegmentLimitError
 from .forces import rolling_force_and_rate, rolling_force_rates
 from .params import DiskParams
 from .regimes import Regime
@@ -66,7 +67,7 @@ __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR",
            "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
            "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
            "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
-           "resume_window"]
+           "resume_window", "run_start", "RunGuard"]
 
 #: float64 machine epsilon, the unit of every rounding-level tolerance of the package.
 EPS = 2.220446049250313e-16
@@ -330,3 +331,54 @@ def after_event(params: DiskParams, regime: Regime, t: float, y, *,
     if reason is None:
         return new, None, tuple(float(v) for v in y)
     return new, reason, start_state(params, y)
+
+
+def run_start(params: DiskParams, t: float, y) -> tuple[Regime, tuple[float, float, float, float], bool]:
+    """How a run that starts at time ``t`` in state ``y`` begins.
+
+    Returns
+    -------
+    regime : Regime
+        :func:`initial_regime`.
+    y : tuple of 4 floats
+        The start state: ``y`` itself, or :func:`start_state` when ``vc0`` counts
+        as zero (a run starting at ``vc = 0`` starts from ``vc = 0`` exactly, as at
+        a switch).
+    vc_zero : bool
+        Whether ``vc0`` counted as zero.
+    """
+    regime = initial_regime(params, t, y)
+    vc_zero = vc_is_zero(params, y[1], y[3])
+    return regime, (start_state(params, y) if vc_zero else tuple(y)), vc_zero
+
+
+class RunGuard:
+    """The guards of a run, the same in both solvers: at most ``max_segments``
+    segments (:class:`~rollslip_analytic.model.errors.SegmentLimitError`), and
+    at most :data:`MAX_ZERO_RUN` zero-length segments in a row, which only
+    switching rules that contradict each other can produce
+    (:class:`~rollslip_analytic.model.errors.EventSearchError`).  Each message
+    says where: time, regime and state."""
+
+    __slots__ = ("max_segments", "n", "zero_run")
+
+    def __init__(self, max_segments: int) -> None:
+        self.max_segments = max_segments
+        self.n = 0
+        self.zero_run = 0
+
+    def before_segment(self, t: float, regime: Regime, y) -> None:
+        """Call before computing a segment that starts at ``(t, y)`` in ``regime``."""
+        if self.n >= self.max_segments:
+            raise SegmentLimitError(
+                f"more than max_segments={self.max_segments} segments: stopped at t={t!r} in "
+                f"regime {regime.value} with state {y!r}")
+
+    def after_segment(self, t_start: float, t_end: float, regime: Regime, y_end) -> None:
+        """Call after each segment that a switch follows."""
+        self.n += 1
+        self.zero_run = self.zero_run + 1 if t_end == t_start else 0
+        if self.zero_run > MAX_ZERO_RUN:
+            raise EventSearchError(
+                f"the switching rules chatter: {self.zero_run} zero-length segments in a row "
+                f"at t={t_start!r}, last regime {regime.value}, state {y_end!r}")

@@ -563,24 +563,6 @@ def test_thesis_case_matches_crude_rk4_event_loop(thesis_run):
 
 
 # ============================================================================ guards
-def _touch_release():
-    """c = F = 0, mu_s == mu_k, at rest with |P_r(0)| = mu_s m g: tangential touches of
-    the friction limit at every turning point (each one a no-end event, passed over)."""
-    p = DiskParams.thesis(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004)
-    return p, (p.L - p.static_limit / (p.one_minus_gamma * p.k), 0.0, 0.0, 0.0)
-
-
-def test_resume_cap_raises_with_time_and_regime(monkeypatch):
-    p, y0 = _touch_release()
-    assert solve_ode(p, 20.0, y0=y0).n_segments == 1
-    monkeypatch.setattr(ode_segment, "MAX_RESUME", 0)
-    with pytest.raises(EventSearchError,
-                       match=r"^a roll segment that started at t=0\.0 from \(.*\) met more than 0 "
-                             r"rounding-level zeros of vc or tangential touches in a row; last at "
-                             r"t=\d"):
-        solve_ode(p, 20.0, y0=y0)
-
-
 def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
     # fault injection: every segment has zero length, alternating roll and slip+
     from rollslip_analytic.check import numeric as numeric_mod

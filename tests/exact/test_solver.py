@@ -205,13 +205,6 @@ def test_t0_shifts_the_forcing_phase_and_is_respected():
         p.one_minus_gamma * p.F * math.sin(30 * p.omega), rel=1e-14)
 
 
-def _touch_release():
-    """c = F = 0, mu_s == mu_k, at rest with |P_r(0)| = mu_s m g: tangential touches of
-    the friction limit at every turning point (each one a no-end event, passed over)."""
-    p = DiskParams.thesis(c=0.0, F=0.0, mu_s=0.004, mu_k=0.004)
-    return p, (p.L - p.static_limit / (p.one_minus_gamma * p.k), 0.0, 0.0, 0.0)
-
-
 def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
     # fault injection: every event search ends its segment at once, so the rules alternate
     # roll -> slip+ -> roll ... in zero-length segments; the guard stops the ninth in a row
@@ -221,19 +214,6 @@ def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
                        match=r"^the switching rules chatter: 9 zero-length segments in a row at "
                              r"t=0\.0, last regime (roll|slip\+), state \("):
         solve(DiskParams.thesis(), 10.0)
-
-
-def test_resume_cap_raises_with_time_and_regime(monkeypatch):
-    # the touch run passes a no-end event at every turning point; with the cap lowered to
-    # 0 the first one is too many
-    p, y0 = _touch_release()
-    assert solve(p, 20.0, y0=y0).n_segments == 1
-    monkeypatch.setattr(solver_mod, "_MAX_RESUME", 0)
-    with pytest.raises(EventSearchError,
-                       match=r"^a roll segment that started at t=0\.0 from \(.*\) met more than 0 "
-                             r"rounding-level zeros of vc or tangential touches in a row; last at "
-                             r"t=\d"):
-        solve(p, 20.0, y0=y0)
 
 
 def test_non_finite_state_raises_floating_point_error(monkeypatch):
