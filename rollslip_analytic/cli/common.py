@@ -142,9 +142,11 @@ def int_at_least(lowest: int) -> Callable[[str], int]:
 
 #: ``argparse`` type: an integer ``>= 1`` (counts: points, periods, workers).
 positive_int = int_at_least(1)
+positive_int.__doc__ = "An ``argparse`` type: an integer ``>= 1``."
 
 #: ``argparse`` type: an integer ``>= 0``.
 non_negative_int = int_at_least(0)
+non_negative_int.__doc__ = "An ``argparse`` type: an integer ``>= 0``."
 
 
 def finite_float(text: str) -> float:
