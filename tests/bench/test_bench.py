@@ -210,20 +210,27 @@ def test_bench_has_no_physics_of_its_own():
     assert not found
 
 
+def _result_folders():
+    return [RESULTS] + sorted(d for d in RESULTS.iterdir() if d.is_dir()) if RESULTS.is_dir() else []
+
+
 @pytest.mark.skipif(not RESULTS.is_dir(), reason="no source checkout")
-def test_committed_results_state_commit_and_command():
-    files = sorted(RESULTS.iterdir())
+@pytest.mark.parametrize("folder", _result_folders(), ids=lambda d: d.name)
+def test_committed_results_state_commit_and_command(folder):
+    """Every committed result (benchmarks/results and each run folder in it) states the
+    commit and the command that made it."""
+    files = sorted(f for f in folder.iterdir() if f.is_file())
     assert files
     for f in files:
         assert f.suffix in {".json", ".md", ".png"}, f.name
-    for js in RESULTS.glob("*.json"):
+    for js in folder.glob("*.json"):
         meta = json.loads(js.read_text())["meta"]
         assert meta.get("commit") and meta.get("command"), js.name
-    for md in RESULTS.glob("*.md"):
+    for md in folder.glob("*.md"):
         first = md.read_text().splitlines()[0]
         assert first.startswith("Produced by `") and "at commit `" in first, md.name
-    for png in RESULTS.glob("*.png"):   # its producing command: in the markdown next to it
-        assert any(png.name in md.read_text() for md in RESULTS.glob("*.md")), png.name
+    for png in folder.glob("*.png"):   # its producing command: in the markdown next to it
+        assert any(png.name in md.read_text() for md in folder.glob("*.md")), png.name
 
 
 def test_plot_carries_provenance(mini, tmp_path):
