@@ -39,15 +39,18 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
                             default_max_segments)
 from ..model.params import DiskParams, finite_real
 from ..model.regimes import Regime
 from ..model.switching import RunGuard, run_start, touch_rel
-from ..solution import EndReason, Segment, Solution
+from ..solution import EndReason, Segment, Solution, State
 from .ode_events import SUBSTEPS_PER_PERIOD
 from .ode_segment import OdeSegmentDense, _const, integrate_regime
 
@@ -59,13 +62,13 @@ METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 
 
 # ---------------------------------------------------------------------------- arguments
-def _check_method(method) -> str:
+def _check_method(method: Any) -> str:
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     return method
 
 
-def _check_rtol(rtol) -> float:
+def _check_rtol(rtol: Any) -> float:
     try:
         r = float(rtol)
     except (TypeError, ValueError):
@@ -75,7 +78,7 @@ def _check_rtol(rtol) -> float:
     return r
 
 
-def _check_atol(atol):
+def _check_atol(atol: Any) -> float | np.ndarray | None:
     if atol is None:
         return None
     try:
@@ -87,7 +90,7 @@ def _check_atol(atol):
     return float(arr) if arr.shape == () else arr.copy()
 
 
-def _check_max_step(max_step) -> float:
+def _check_max_step(max_step: Any) -> float:
     if max_step is None:
         return math.inf
     try:
@@ -99,7 +102,7 @@ def _check_max_step(max_step) -> float:
     return ms
 
 
-def default_atol(params: DiskParams, y0, rtol: float) -> np.ndarray:
+def default_atol(params: DiskParams, y0: Sequence[float], rtol: float) -> np.ndarray:
     """Default absolute tolerances, ``rtol`` times a scale per state component.
 
     Parameters
@@ -132,9 +135,10 @@ def default_atol(params: DiskParams, y0, rtol: float) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- public API
-def integrate_segment(params: DiskParams, regime, t_start: float, y_start, t_max: float, *,
-                      method: str = "DOP853", rtol: float = 1e-12, atol=None,
-                      detect_grazing: bool = True, max_step=None) -> Segment:
+def integrate_segment(params: DiskParams, regime: Regime, t_start: float, y_start: State,
+                      t_max: float, *, method: str = "DOP853", rtol: float = 1e-12,
+                      atol: ArrayLike | None = None, detect_grazing: bool = True,
+                      max_step: float | None = None) -> Segment:
     """Integrate one regime from a start state until its first exit event or ``t_max``.
 
     The exit events never fire at the start point itself (see
@@ -207,10 +211,10 @@ def integrate_segment(params: DiskParams, regime, t_start: float, y_start, t_max
                             bool(detect_grazing), max_step, touch_rel(rtol))
 
 
-def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
-              method: str = "DOP853", rtol: float = 1e-12, atol=None,
+def solve_ode(params: DiskParams, t_end: float, y0: ArrayLike | None = None, t0: float = 0.0, *,
+              method: str = "DOP853", rtol: float = 1e-12, atol: ArrayLike | None = None,
               detect_grazing: bool = True, max_segments: int | None = None,
-              max_step=None) -> Solution:
+              max_step: float | None = None) -> Solution:
     """Numerical solution of the roll-slip oscillator on ``[t0, t_end]``.
 
     One ``solve_ivp`` call per regime segment with terminal, directional exit
@@ -285,7 +289,7 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
     rel = touch_rel(rtol)
     regime, y, _ = run_start(params, t0, y)
     t = t0
-    segments = []
+    segments: list[Segment] = []
     nfev = njev = nlu = nsteps = nhidden = 0
     guard = RunGuard(max_segments)
     while True:
@@ -293,7 +297,7 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         seg = integrate_regime(params, regime, t, y, t_end, method, rtol, atol,
                                bool(detect_grazing), max_step, rel, C)
         segments.append(seg)
-        d = seg.dense
+        d = cast(OdeSegmentDense, seg.dense)
         nfev += d.nfev
         njev += d.njev
         nlu += d.nlu
@@ -302,7 +306,8 @@ def solve_ode(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
         if seg.end_reason is EndReason.T_END:
             break
         guard.after_segment(seg.t_start, seg.t_end, regime, seg.y_end)
-        regime, y, t = d.next_regime, d.y_next, seg.t_end
+        # not T_END: the dense output names the regime and state that follow
+        regime, y, t = cast(Regime, d.next_regime), cast(State, d.y_next), seg.t_end
     stats = {
         "nfev": nfev, "njev": njev, "nlu": nlu, "n_steps": nsteps,
         "n_hidden_crossings": nhidden, "n_segments": len(segments),

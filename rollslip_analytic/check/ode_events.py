@@ -58,9 +58,11 @@ grazing matters.
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple
+from collections.abc import Sequence
+from typing import Any, Callable, NamedTuple, Protocol, cast
 
 import numpy as np
+from scipy.integrate import OdeSolution
 from scipy.optimize import brentq
 
 from ..model.forces import rolling_force, rolling_force_rate, slip_velocity_rate
@@ -84,6 +86,15 @@ _BRENT_RTOL = 4.0 * EPS
 _UNARMED = 1e-300
 
 
+class _ScipyEvent(Protocol):
+    """A ``solve_ivp`` event function with the attributes scipy reads from it."""
+
+    terminal: bool
+    direction: float
+
+    def __call__(self, t: float, y: np.ndarray) -> float: ...
+
+
 class _Event(NamedTuple):
     """One exit condition: ``h`` crosses 0 upward.  ``h_vec``/``dh_vec`` take (t, Y)."""
 
@@ -93,26 +104,26 @@ class _Event(NamedTuple):
     armed: bool           # armed at t_start
 
 
-def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: tuple,
-                unarmed: bool = False) -> list:
+def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: Sequence[float],
+                unarmed: bool = False) -> list[_Event]:
     """The exit events of a segment of ``regime`` that starts at ``(t_start, y_start)``;
     ``unarmed=True`` starts them all unarmed (resuming after a no-end event, which
     must not fire again before its function has been strictly negative)."""
     p = params
     lim = p.static_limit
-    events = []
+    events: list[_Event] = []
     if regime is Regime.ROLL:
         pr0 = rolling_force(p, t_start, y_start[0], y_start[1])
         for sgn in (1.0, -1.0):
             armed = (sgn * pr0 - lim) < 0.0 and not unarmed
 
-            def ev(t, y, sgn=sgn, armed=armed):
+            def ev(t: float, y: np.ndarray, sgn: float = sgn, armed: bool = armed) -> float:
                 if t == t_start and not armed:
                     return _UNARMED
                 return sgn * rolling_force(p, t, y[0], y[1]) - lim
 
-            ev.terminal = True
-            ev.direction = 1.0
+            cast(_ScipyEvent, ev).terminal = True
+            cast(_ScipyEvent, ev).direction = 1.0
             events.append(_Event(
                 ev,
                 lambda t, Y, sgn=sgn: sgn * rolling_force(p, t, Y[0], Y[1], np) - lim,
@@ -125,21 +136,22 @@ def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: tup
     vc0 = y_start[1] - R * y_start[3]
     armed = s * vc0 > 0.0 and not vc_is_zero(p, y_start[1], y_start[3]) and not unarmed
 
-    def ev(t, y):
+    def ev_slip(t: float, y: np.ndarray) -> float:
         if t == t_start and not armed:
             return _UNARMED
         return -s * (y[1] - R * y[3])
 
-    ev.terminal = True
-    ev.direction = 1.0
-    events.append(_Event(ev, lambda t, Y: -s * (Y[1] - R * Y[3]),
+    cast(_ScipyEvent, ev_slip).terminal = True
+    cast(_ScipyEvent, ev_slip).direction = 1.0
+    events.append(_Event(ev_slip, lambda t, Y: -s * (Y[1] - R * Y[3]),
                          lambda t, Y: -s * slip_velocity_rate(p, regime.sign, t, Y[0], Y[1], np),
                          armed))
     return events
 
 
-def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap: float,
-                      where: str = "a segment"):
+def scan_for_crossing(sol: OdeSolution, t_stop: float, has_event: bool, events: list[_Event],
+                      dt_cap: float, where: str = "a segment"
+                      ) -> tuple[float, int, float] | None:
     """Earliest armed upward crossing over the refined grid of every step.
 
     ``t_stop`` is the end of the last step (solve_ivp's event root when
@@ -169,7 +181,7 @@ def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap:
         raise FloatingPointError(f"non-finite state {tuple(Y[:, bad].tolist())!r} at "
                                  f"t={tau[bad]!r} in {where} (dense output)")
 
-    best = None   # (t_cross, event_index, bracket_hi)
+    best: tuple[float, int, float] | None = None   # (t_cross, event_index, bracket_hi)
     for ie, ev in enumerate(events):
         h = ev.h_vec(tau, Y)
         if not ev.armed:
@@ -183,10 +195,10 @@ def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap:
         cand = cand[cand < lim_idx]
         lo = hi = None
 
-        def hfun(t, ev=ev):
+        def hfun(t: float, ev: _Event = ev) -> float:
             return float(ev.h_vec(t, sol(t)))
 
-        def dhfun(t, ev=ev):
+        def dhfun(t: float, ev: _Event = ev) -> float:
             return float(ev.dh_vec(t, sol(t)))
 
         for i in cand:
@@ -210,6 +222,7 @@ def scan_for_crossing(sol, t_stop: float, has_event: bool, events: list, dt_cap:
                     break
         if lo is None:
             continue
+        hi = cast(float, hi)   # hi is set together with lo
         if best is not None and lo >= best[0]:
             continue
         if has_event and hi == t_stop:

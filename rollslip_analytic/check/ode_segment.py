@@ -24,7 +24,8 @@ exit events to ``t_max``.  Everywhere else the rulebook slips.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from collections.abc import Sequence
+from typing import Any, Callable, NamedTuple, cast
 
 import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
@@ -35,7 +36,7 @@ from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..model.switching import (EPS, MAX_RESUME, after_event, frictionless_rest, resume_window,
                                slip_onset_regime, start_state)
-from ..solution import DenseOutput, EndReason, Segment
+from ..solution import DenseOutput, EndReason, Segment, State
 from .ode_events import SUBSTEPS_PER_PERIOD, exit_events, scan_for_crossing
 
 __all__ = ["CHUNK_PERIODS", "OdeSegmentDense", "integrate_regime"]
@@ -60,32 +61,32 @@ class _Const(NamedTuple):
 
 
 def _const(p: DiskParams) -> _Const:
-    return _Const(params=p, m=p.m, R=p.R, I=p.I, m_eff=p.m_eff, fk=p.kinetic_force,
+    return _Const(params=p, m=p.m, R=p.R, I=cast(float, p.I), m_eff=p.m_eff, fk=p.kinetic_force,
                   w_max=max(p.omega, math.sqrt(p.k / p.m)),
                   chunk=CHUNK_PERIODS * 2.0 * math.pi / max(p.omega, p.w_roll))
 
 
-def _rhs(C: _Const, regime: Regime):
+def _rhs(C: _Const, regime: Regime) -> Callable[[float, np.ndarray], list[float]]:
     """``f(t, y)`` of ``regime`` for ``solve_ivp``, with ``Q`` from
     :func:`~rollslip_analytic.model.forces.applied_force`."""
     p = C.params
     if regime is Regime.ROLL:
         m_eff, R = C.m_eff, C.R
 
-        def f(t, y):
+        def f_roll(t: float, y: np.ndarray) -> list[float]:
             x, v, _th, w = y.tolist()
             a = applied_force(p, t, x, v) / m_eff
             return [v, a, w, a / R]
-        return f
+        return f_roll
     m = C.m
     sfk = regime.sign * C.fk
     th_acc = sfk * C.R / C.I
 
-    def f(t, y):
+    def f_slip(t: float, y: np.ndarray) -> list[float]:
         x, v, _th, w = y.tolist()
         a = (applied_force(p, t, x, v) - sfk) / m
         return [v, a, w, th_acc]
-    return f
+    return f_slip
 
 
 class OdeSegmentDense(DenseOutput):
@@ -108,8 +109,9 @@ class OdeSegmentDense(DenseOutput):
         Start state of the next segment.
     """
 
-    def __init__(self, ode_solution, t_start, t_end, *, nfev, njev, nlu, n_steps,
-                 hidden_crossing, next_regime, y_next):
+    def __init__(self, ode_solution: OdeSolution, t_start: float, t_end: float, *, nfev: int,
+                 njev: int, nlu: int, n_steps: int, hidden_crossing: bool,
+                 next_regime: Regime | None, y_next: State | None) -> None:
         self.ode_solution = ode_solution
         self.t_start = float(t_start)
         self.t_end = float(t_end)
@@ -122,7 +124,7 @@ class OdeSegmentDense(DenseOutput):
         self.y_next = y_next
         self._slack = 8.0 * EPS * max(abs(self.t_start), abs(self.t_end), 1.0)
 
-    def __call__(self, t):
+    def __call__(self, t: Any) -> np.ndarray:
         """State at time(s) ``t``: shape ``(4,)`` for a scalar, ``(4, n)`` for a 1-D array.
 
         Raises
@@ -145,7 +147,8 @@ class OdeSegmentDense(DenseOutput):
                 f"nfev={self.nfev}, hidden_crossing={self.hidden_crossing})")
 
 
-def _check_finite(regime: Regime, t_start: float, y_start, ts, ys) -> None:
+def _check_finite(regime: Regime, t_start: float, y_start: Sequence[float], ts: Any,
+                  ys: np.ndarray) -> None:
     if not np.all(np.isfinite(ys)):
         bad = int(np.argmax(~np.all(np.isfinite(ys), axis=0)))
         raise FloatingPointError(
@@ -153,8 +156,9 @@ def _check_finite(regime: Regime, t_start: float, y_start, ts, ys) -> None:
             f"{regime.value} segment that started at t={t_start!r} from {tuple(y_start)!r}")
 
 
-def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start: tuple,
-                     t_max: float, method: str, rtol: float, atol, detect_grazing: bool,
+def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start: State,
+                     t_max: float, method: str, rtol: float, atol: float | np.ndarray,
+                     detect_grazing: bool,
                      max_step: float, touch_rel: float, C: _Const | None = None) -> Segment:
     """Integrate ``regime`` from ``(t_start, y_start)`` to its first real exit event
     (per the rulebook) or to ``t_max``; arguments already checked.
@@ -232,7 +236,7 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
         ts_all.extend(float(v) for v in sol.ts[1:])
         interps.extend(sol.interpolants)
         if fired is not None and t_stop < t_max:
-            y_end = tuple(float(v) for v in y_stop)
+            y_end = cast(State, tuple(float(v) for v in y_stop))
             nxt, reason, y_next = after_event(params, regime, t_stop, y_end, rel=touch_rel)
             if reason is not None:
                 break
@@ -264,9 +268,9 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
         if fired is not None or t_b >= t_max:
             reason, t_stop = EndReason.T_END, t_max
             break
-        t_a, y_a, unarmed = t_b, tuple(float(v) for v in y_stop), False
+        t_a, y_a, unarmed = t_b, cast(State, tuple(float(v) for v in y_stop)), False
 
-    y_end = tuple(float(v) for v in y_stop)
+    y_end = cast(State, tuple(float(v) for v in y_stop))
     if reason is EndReason.T_END:
         nxt = y_next = None
     ode_solution = sol if len(interps) == len(sol.interpolants) else OdeSolution(ts_all, interps)
