@@ -58,14 +58,16 @@ from __future__ import annotations
 
 from collections import namedtuple
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Any, Callable, Sequence, cast
 
 import mpmath
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model import forces
 from ..model.params import DiskParams
 from ..model.regimes import Regime
+from ..solution import Segment
 from ..model.switching import EPS
 from .scales import state_scales, time_scale
 
@@ -79,9 +81,11 @@ DEFAULT_DPS = 40
 MIN_DPS = 30
 
 mpf = mpmath.mpf
+#: An mpmath number (or a float taken as exact); mpmath has no type information.
+MPNumber = Any
 
 
-def _check_dps(dps) -> int:
+def _check_dps(dps: Any) -> int:
     dps = int(dps)
     if dps < MIN_DPS:
         raise ValueError(f"dps must be >= {MIN_DPS}, got {dps}")
@@ -121,7 +125,7 @@ def mp_fields(params: DiskParams, dps: int = DEFAULT_DPS) -> MPFields:
 _HPCoeffs = namedtuple("_HPCoeffs", "p q A C w theta_acc")
 
 
-def hp_coefficients(params: DiskParams, regime, dps: int = DEFAULT_DPS) -> _HPCoeffs:
+def hp_coefficients(params: DiskParams, regime: Regime | str, dps: int = DEFAULT_DPS) -> _HPCoeffs:
     """``(p, q, A, C, omega, theta_acc)`` of a regime, in mpmath at ``dps`` digits.
 
     Formed from the float64 parameter fields taken as exact (``docs/model.md``, section 3):
@@ -173,7 +177,8 @@ class HPSegment:
     precision.
     """
 
-    def __init__(self, params: DiskParams, regime, t_start, y_start, dps: int = DEFAULT_DPS):
+    def __init__(self, params: DiskParams, regime: Regime | str, t_start: MPNumber,
+                 y_start: Sequence[MPNumber], dps: int = DEFAULT_DPS) -> None:
         self.params = params
         self.regime = Regime(regime)
         self.dps = _check_dps(dps)
@@ -219,7 +224,7 @@ class HPSegment:
                 self.W = mpf(0)
 
     # -- pieces (all at the working precision, sigma an mpf) --
-    def _particular(self, sigma):
+    def _particular(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
         w = self.co.w
         wt = w * (self.t0 + sigma)
         sn, cs = mpmath.sin(wt), mpmath.cos(wt)
@@ -230,14 +235,14 @@ class HPSegment:
             yd += self.a_sec * (cs - sigma * w * sn)
         return y, yd
 
-    def _CS(self, sigma):
+    def _CS(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
         if self.kind == "underdamped":
             return mpmath.cos(self.W * sigma), mpmath.sin(self.W * sigma) / self.W
         if self.kind == "overdamped":
             return mpmath.cosh(self.W * sigma), mpmath.sinh(self.W * sigma) / self.W
         return mpf(1), sigma
 
-    def _y(self, sigma):
+    def _y(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
         p = self.co.p
         e = mpmath.exp(-p * sigma / 2)
         Cc, S = self._CS(sigma)
@@ -247,12 +252,12 @@ class HPSegment:
         return h + yp, hd + ypd
 
     # -- public evaluation --
-    def sigma(self, t):
+    def sigma(self, t: MPNumber) -> MPNumber:
         """Local time ``t - t_start`` as an mpf at the working precision."""
         with mpmath.workdps(self.work_dps):
             return mpf(t) - self.t0
 
-    def state(self, t):
+    def state(self, t: MPNumber) -> tuple[MPNumber, MPNumber, MPNumber, MPNumber]:
         """``(x, x_dot, theta, theta_dot)`` at time ``t`` (mpf tuple)."""
         with mpmath.workdps(self.work_dps):
             s = mpf(t) - self.t0
@@ -263,7 +268,7 @@ class HPSegment:
             a = self.co.theta_acc
             return x, yd, self.th0 + self.thd0 * s + a * s * s / 2, self.thd0 + a * s
 
-    def residual(self, t):
+    def residual(self, t: MPNumber) -> tuple[MPNumber, MPNumber]:
         """ODE residual ``y'' + p y' + q y - A sin(omega t) - C`` of this twin at
         ``t``, with ``y''`` from numerical differentiation (mpmath ``diff``) of
         the closed form: a self-check of the twin, ~``10^-(dps-10)`` of the
@@ -278,7 +283,8 @@ class HPSegment:
             return r, scale
 
     # -- exit functions --
-    def exit_function(self, t, direction: int = 0):
+    def exit_function(self, t: MPNumber, direction: int = 0
+                      ) -> tuple[MPNumber, MPNumber, MPNumber]:
         """Exit function and its time derivative at ``t``: ``(f, f', S_f)``.
 
         Rolling: ``f = direction * P_r - mu_s m g`` (``direction = +-1``, the
@@ -290,17 +296,18 @@ class HPSegment:
             t = mpf(t)
             y, yd = self._y(t - self.t0)
             mq = self.mq
+            fp = cast(DiskParams, mq)   # forces reads only fields that MPFields carries
             x = y + mq.L
             if self.regime is Regime.ROLL:
-                Pr, dPr = forces.rolling_force_and_rate(mq, t, x, yd, mpmath)
+                Pr, dPr = forces.rolling_force_and_rate(fp, t, x, yd, mpmath)
                 sgn = direction if direction else (1 if Pr >= 0 else -1)
                 scale = mq.static_limit + mq.one_minus_gamma * (
                     abs(mq.F * mpmath.sin(mq.omega * t)) + abs(mq.c * yd) + abs(mq.k * y))
                 return sgn * Pr - mq.static_limit, sgn * dPr, scale
             s = self.regime.sign
             thd = self.thd0 + self.co.theta_acc * (t - self.t0)
-            vc = forces.contact_velocity(mq, yd, thd)
-            dvc = forces.slip_velocity_rate(mq, s, t, x, yd, mpmath)
+            vc = forces.contact_velocity(fp, yd, thd)
+            dvc = forces.slip_velocity_rate(fp, s, t, x, yd, mpmath)
             return -s * vc, -s * dvc, abs(yd) + abs(mq.R * thd)
 
 
@@ -324,15 +331,16 @@ class EventRoot:
     iterations : int
     """
 
-    t: object
+    t: MPNumber | None
     converged: bool
-    f_at_guess: object
-    scale: object
-    f_extremum: object = None
+    f_at_guess: MPNumber
+    scale: MPNumber
+    f_extremum: MPNumber | None = None
     iterations: int = 0
 
 
-def _newton(fun, t, tol, max_iter=60):
+def _newton(fun: Callable[[MPNumber], Sequence[MPNumber]], t: MPNumber, tol: MPNumber,
+            max_iter: int = 60) -> tuple[MPNumber, bool, int]:
     """Newton on ``fun(t) -> (f, f')``; returns ``(t, ok, iterations)``."""
     for it in range(1, max_iter + 1):
         f, df = fun(t)
@@ -345,8 +353,10 @@ def _newton(fun, t, tol, max_iter=60):
     return t, False, max_iter
 
 
-def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=None,
-                  t_guess=None, direction: int = 0, dps: int = DEFAULT_DPS) -> EventRoot:
+def hp_event_time(params: DiskParams, segment_or_regime: Segment | HPSegment | Regime | str,
+                  t_start: MPNumber = None, y_start: Sequence[MPNumber] | None = None,
+                  t_guess: MPNumber = None, direction: int = 0,
+                  dps: int = DEFAULT_DPS) -> EventRoot:
     """Exit time of a regime in mpmath, by Newton from the float64 event time.
 
     Parameters
@@ -373,12 +383,13 @@ def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=N
     if isinstance(segment_or_regime, HPSegment):
         hp = segment_or_regime
     elif hasattr(segment_or_regime, "y_start") and hasattr(segment_or_regime, "t_end"):
-        seg = segment_or_regime
+        seg = cast(Segment, segment_or_regime)
         if t_guess is None:
             t_guess = seg.t_end
         hp = HPSegment(params, seg.regime, seg.t_start, seg.y_start, dps)
     else:
-        hp = HPSegment(params, segment_or_regime, t_start, y_start, dps)
+        # a regime comes with its start (t_start, y_start), as documented
+        hp = HPSegment(params, segment_or_regime, t_start, cast(Sequence[MPNumber], y_start), dps)
     if t_guess is None:
         raise ValueError("t_guess is required")
     Tc = time_scale(params)
@@ -396,7 +407,7 @@ def hp_event_time(params: DiskParams, segment_or_regime, t_start=None, y_start=N
             if near and rising and hp.sigma(t_root) > 0:
                 return EventRoot(t_root, True, f0, scale, None, it)
         # ill-conditioned: locate the local extremum of f near the guess (root of f')
-        def dfun(t):
+        def dfun(t: MPNumber) -> tuple[MPNumber, MPNumber]:
             eps = mpf(10) ** (-(hp.dps // 2)) * Tc
             d1 = hp.exit_function(t, direction)[1]
             d2 = (hp.exit_function(t + eps, direction)[1] - hp.exit_function(t - eps, direction)[1]) / (2 * eps)
@@ -453,8 +464,8 @@ class SegmentReport:
         return self.event is not None and not self.event.converged
 
 
-def confirm_segment(params: DiskParams, segment, dps: int = DEFAULT_DPS,
-                    scales: Sequence[float] | None = None) -> SegmentReport:
+def confirm_segment(params: DiskParams, segment: Segment, dps: int = DEFAULT_DPS,
+                    scales: ArrayLike | None = None) -> SegmentReport:
     """Confirm a float64 segment's event time and end state in mpmath.
 
     Parameters
@@ -492,7 +503,8 @@ def confirm_segment(params: DiskParams, segment, dps: int = DEFAULT_DPS,
         resid = float(abs(event.f_at_guess) / max(event.scale, mpf(floor)))
         if event.converged:
             with mpmath.workdps(hp.work_dps):
-                den = max(abs(event.t), mpf(time_scale(params)))
+                t_mp = cast(MPNumber, event.t)   # converged: the root is set
+                den = max(abs(t_mp), mpf(time_scale(params)))
                 t_err = float(abs(mpf(segment.t_end) - event.t) / den)
     return SegmentReport(segment.regime, segment.t_start, segment.t_end, event, t_err, resid,
                          float(np.max(errs)), errs, S, dps)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model.params import DiskParams
 
@@ -31,7 +32,7 @@ def time_scale(params: DiskParams) -> float:
     return 2.0 * math.pi / max(params.omega, params.w_roll)
 
 
-def state_scales(params: DiskParams, states) -> np.ndarray:
+def state_scales(params: DiskParams, states: ArrayLike) -> np.ndarray:
     """Component scales ``(S_x, S_v, S_theta, S_omega)`` for relative state errors.
 
     Parameters
