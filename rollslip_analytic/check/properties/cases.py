@@ -9,7 +9,7 @@ checks (``tests`` and ``rollslip verify`` pass ``rollslip_analytic.solve``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Any, Callable
 
 from ...model.params import DiskParams
 from ...solution import Solution
@@ -17,7 +17,7 @@ from ...solution import Solution
 __all__ = ["Case", "Method", "as_method"]
 
 
-def _fmt(v) -> str:
+def _fmt(v: Any) -> str:
     return repr(float(v))
 
 
@@ -51,7 +51,7 @@ class Method:
         """
         return self.solve(case.params, case.t_end, y0=case.y0, t0=case.t0)
 
-    def run_from(self, case: "Case", y0) -> Solution:
+    def run_from(self, case: "Case", y0: Any) -> Solution:
         """Solve ``case`` from another initial state ``y0`` (same span).
 
         Parameters
@@ -66,7 +66,7 @@ class Method:
         return self.solve(case.params, case.t_end, y0=y0, t0=case.t0)
 
 
-def as_method(method) -> Method:
+def as_method(method: Any) -> Method:
     """A :class:`Method` from a ``Method`` or a bare ``solve`` callable.
 
     Parameters

@@ -20,14 +20,16 @@ The forces (``Q``, ``P_r``, ``dP_r/dt``, ``vc``, the energy) come from
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...model import forces
 from ...model.params import DiskParams
 from ...model.regimes import Regime
 from ...model.switching import EPS
-from ...solution import Solution
+from ...solution import Segment, Solution
 from ..scales import state_scales, time_scale
 
 __all__ = ["ULP_DISCOUNT", "GL_N", "rate_max", "time_err", "t_allow", "state_err", "scales",
@@ -86,7 +88,8 @@ def t_allow(p: DiskParams, t: float) -> float:
     return ULP_DISCOUNT * EPS * abs(t) * rate_max(p)
 
 
-def state_err(ya, yb, S, allow: float = 0.0, discount: bool = True) -> float:
+def state_err(ya: ArrayLike, yb: ArrayLike, S: ArrayLike, allow: float = 0.0,
+              discount: bool = True) -> float:
     """The relative state error ``max_i (|ya_i - yb_i| - 16 ulp - allow S_i) / S_i``.
 
     Parameters
@@ -115,7 +118,7 @@ def state_err(ya, yb, S, allow: float = 0.0, discount: bool = True) -> float:
     return float(np.max(np.maximum(d, 0.0) / S))
 
 
-def scales(p: DiskParams, *state_sets) -> np.ndarray:
+def scales(p: DiskParams, *state_sets: ArrayLike) -> np.ndarray:
     """State scales (:func:`~rollslip_analytic.check.highprec.state_scales`) over
     several sets of states, each of shape ``(4,)`` or ``(4, n)``.
 
@@ -127,7 +130,7 @@ def scales(p: DiskParams, *state_sets) -> np.ndarray:
     return state_scales(p, np.concatenate(cols, axis=1))
 
 
-def dense_samples(seg, n: int = 64) -> np.ndarray:
+def dense_samples(seg: Segment, n: int = 64) -> np.ndarray:
     """The segment's dense output at ``n + 1`` equally spaced times, ends included.
 
     Returns
@@ -152,7 +155,7 @@ def sol_scales(sol: Solution) -> np.ndarray:
     return scales(sol.params, np.concatenate(cols, axis=1))
 
 
-def segment_scales(p: DiskParams, seg, n: int = 64) -> np.ndarray:
+def segment_scales(p: DiskParams, seg: Segment, n: int = 64) -> np.ndarray:
     """State scales of one segment (its ends and ``n + 1`` dense samples).
 
     Returns
@@ -162,7 +165,7 @@ def segment_scales(p: DiskParams, seg, n: int = 64) -> np.ndarray:
     return scales(p, np.array(seg.y_start), np.array(seg.y_end), dense_samples(seg, n))
 
 
-def pick_segments(sol: Solution, n: int) -> list:
+def pick_segments(sol: Solution, n: int) -> list[int]:
     """At most ``n`` segment indices, evenly spread, first and last included.
 
     Returns
@@ -180,7 +183,7 @@ GL_N = 10
 GL_X, GL_W = np.polynomial.legendre.leggauss(GL_N)
 
 
-def panels(p: DiskParams, t_a: float, t_b: float):
+def panels(p: DiskParams, t_a: float, t_b: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on ``[t_a, t_b]``, split into panels of length
     at most ``1 / rate_max`` (``GL_N`` nodes each): exact to roundoff for the
     exponential-trigonometric integrands of the ledger.
@@ -202,7 +205,7 @@ def panels(p: DiskParams, t_a: float, t_b: float):
     return nodes, weights, edges
 
 
-def acc(p: DiskParams, regime: Regime, t, x, v):
+def acc(p: DiskParams, regime: Regime, t: ArrayLike, x: ArrayLike, v: ArrayLike) -> np.ndarray:
     """``x''`` of a regime (``docs/model.md``, section 3), elementwise: ``Q/m_eff``
     rolling, ``(Q - s mu_k m g)/m`` slipping in direction ``s``.
 
@@ -216,7 +219,7 @@ def acc(p: DiskParams, regime: Regime, t, x, v):
     return (Q - regime.sign * p.kinetic_force) / p.m
 
 
-def theta_acc(p: DiskParams, regime: Regime, xdd):
+def theta_acc(p: DiskParams, regime: Regime, xdd: float | np.ndarray) -> float | np.ndarray:
     """``theta''`` of a regime given its ``x''`` (``x''/R`` rolling, ``s mu_k m g R/I``
     slipping).
 
@@ -226,10 +229,11 @@ def theta_acc(p: DiskParams, regime: Regime, xdd):
     """
     if regime is Regime.ROLL:
         return xdd / p.R
-    return np.full(np.shape(xdd), regime.sign * p.kinetic_force * p.R / p.I)
+    return np.full(np.shape(xdd), regime.sign * p.kinetic_force * p.R / cast(float, p.I))
 
 
-def shift_state(p: DiskParams, regime: Regime, t_from: float, y, t_to: float) -> np.ndarray:
+def shift_state(p: DiskParams, regime: Regime, t_from: float, y: ArrayLike,
+                t_to: float) -> np.ndarray:
     """State ``y`` at ``t_from`` moved to ``t_to`` to first order along the regime's
     vector field, ``y + f(t, y) (t_to - t_from)``.
 
@@ -250,7 +254,7 @@ def shift_state(p: DiskParams, regime: Regime, t_from: float, y, t_to: float) ->
     return y + dt * np.array([y[1], xdd, y[3], thdd])
 
 
-def energy(p: DiskParams, Y) -> np.ndarray:
+def energy(p: DiskParams, Y: ArrayLike) -> np.ndarray:
     """Kinetic plus spring energy of states ``Y`` (rows ``x, x', theta, theta'``),
     :func:`rollslip_analytic.model.forces.mechanical_energy_array`.
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NoReturn
 
 __all__ = ["PropertyFailure", "Outcome", "fail"]
 
@@ -23,14 +24,15 @@ class PropertyFailure(AssertionError):
     """
 
     def __init__(self, prop: str, message: str, error: float = float("nan"),
-                 tol: float = float("nan")):
+                 tol: float = float("nan")) -> None:
         super().__init__(f"[{prop}] {message}")
         self.prop = prop
         self.error = error
         self.tol = tol
 
 
-def fail(prop: str, message: str, error: float = float("nan"), tol: float = float("nan")):
+def fail(prop: str, message: str, error: float = float("nan"),
+         tol: float = float("nan")) -> NoReturn:
     """Raise :class:`PropertyFailure` (parameters as its constructor's).
 
     Raises

@@ -13,16 +13,18 @@ from __future__ import annotations
 import functools
 import math
 import os
+from typing import Any, Callable, cast
 
 from ...model import forces
 from ...model.params import DiskParams
 from ...model.switching import EPS, VC_ZERO_ULPS, vc_is_zero
+from ...solution import State
 from .cases import Case
 
 try:  # the strategies need hypothesis; the checks themselves do not
     from hypothesis import strategies as st
 except ImportError:  # pragma: no cover - exercised by a test that hides hypothesis
-    st = None
+    st = cast(Any, None)   # typing only: the module's stand-in when hypothesis is missing
 
 __all__ = ["HypothesisMissing", "require_hypothesis", "disk_params", "initial_states", "cases",
            "numeric_cases", "release_on_limit", "PENDING_CORNERS"]
@@ -51,29 +53,29 @@ def require_hypothesis() -> None:
         raise HypothesisMissing(INSTALL_HINT) from exc
 
 
-def _composite(fn):
+def _composite(fn: Callable[..., Any]) -> Callable[..., Any]:
     """``st.composite`` with hypothesis; without it, a strategy that raises
     :class:`HypothesisMissing` when asked for."""
     if st is not None:
         return st.composite(fn)
 
     @functools.wraps(fn)
-    def missing(*args, **kwargs):
+    def missing(*args: Any, **kwargs: Any) -> Any:
         raise HypothesisMissing(INSTALL_HINT)
     return missing
 
 
-def _logu(lo: float, hi: float):
+def _logu(lo: float, hi: float) -> Any:
     """Log-uniform floats in ``[lo, hi]``."""
     return st.floats(math.log(lo), math.log(hi)).map(math.exp)
 
-def _snapped(lo: float, hi: float, tiny: float = 1e-3):
+def _snapped(lo: float, hi: float, tiny: float = 1e-3) -> Any:
     """Uniform floats in ``[lo, hi]`` with ``|u| < tiny`` snapped to 0 (hypothesis
     otherwise likes values such as 4e-193, a motion far below any solver's
     absolute tolerance; see the verification note on ``solve_ode``)."""
     return st.floats(lo, hi).map(lambda u: 0.0 if abs(u) < tiny else u)
 
-def _signed(strategy):
+def _signed(strategy: Any) -> Any:
     return st.tuples(st.sampled_from((1.0, -1.0)), strategy).map(lambda t: t[0] * t[1])
 
 
@@ -95,7 +97,7 @@ def _y_nat(p: DiskParams) -> float:
     return max(abs(p.F), (p.mu_s if p.mu_s > 0.0 else _MU_REF) * p.m * p.g) / p.k
 
 
-def release_on_limit(p: DiskParams, t0: float, sign: float) -> tuple:
+def release_on_limit(p: DiskParams, t0: float, sign: float) -> State:
     """A release from rest at ``t0`` with ``|P_r| = mu_s m g`` as exactly as float64 allows.
 
     ``x0`` solves ``P_r(t0, x0, 0) = sign mu_s m g`` and is then moved by ulps toward
@@ -128,7 +130,7 @@ def release_on_limit(p: DiskParams, t0: float, sign: float) -> tuple:
     return (best, 0.0, 0.0, 0.0)
 
 
-def _tiny_vc_state(p: DiskParams, x0: float, v: float, th0: float, r: float) -> tuple:
+def _tiny_vc_state(p: DiskParams, x0: float, v: float, th0: float, r: float) -> State:
     """A slipping state whose ``vc = x' - R theta'`` is ``r`` (relative, signed) of its
     terms, moved by ulps until the rulebook no longer reads it as zero
     (:func:`rollslip_analytic.model.switching.vc_is_zero`)."""
@@ -141,7 +143,8 @@ def _tiny_vc_state(p: DiskParams, x0: float, v: float, th0: float, r: float) -> 
     return (x0, v, th0, thd)
 
 @_composite
-def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
+def disk_params(draw: Callable[..., Any], structure: str | None = None,
+                L_ratio: tuple[float, float] = (0.3, 300.0)) -> tuple[DiskParams, str]:
     """``DiskParams`` covering the whole parameter space.
 
     * mass ``0.1..10``, radius ``0.05..2``, ``I/(m R^2)`` ``0.05..2`` or the
@@ -289,7 +292,8 @@ def disk_params(draw, structure=None, L_ratio=(0.3, 300.0)):
     return p, "/".join(label)
 
 @_composite
-def initial_states(draw, params: DiskParams, t0: float = 0.0):
+def initial_states(draw: Callable[..., Any], params: DiskParams, t0: float = 0.0
+                   ) -> tuple[State | None, str]:
     """Initial states: rest (``None``), rolling (``theta' = x'/R``), slipping
     (``vc != 0``), slipping with a contact velocity just beyond the rulebook's zero
     (``vc_tiny``: ``|vc|`` between ``VC_ZERO_ULPS`` ulps and ``1e-12`` of its terms), or
@@ -334,8 +338,8 @@ def initial_states(draw, params: DiskParams, t0: float = 0.0):
     return (x0, v0, th0, v0 / p.R), kind
 
 @_composite
-def cases(draw, max_periods: float = 20.0, max_natural_periods: float = 60.0,
-          structure=None, L_ratio=(0.3, 300.0)):
+def cases(draw: Callable[..., Any], max_periods: float = 20.0, max_natural_periods: float = 60.0,
+          structure: str | None = None, L_ratio: tuple[float, float] = (0.3, 300.0)) -> Case:
     """Whole examples: parameters, start time, initial state and horizon.
 
     The horizon is ``1..max_periods`` forcing periods (``2 pi/sqrt(k/m_eff)`` if
@@ -388,7 +392,7 @@ def cases(draw, max_periods: float = 20.0, max_natural_periods: float = 60.0,
     return Case(p, t0 + span, y0, t0, f"{label}/y0:{y_kind}/t0:{t_kind}")
 
 
-def numeric_cases():
+def numeric_cases() -> Any:
     """Examples for the comparisons with the numerical solver: ``L`` at most 30
     times the motion's natural length scale.  ``solve_ode`` integrates ``x`` itself,
     so its error per step is ``rtol |x|`` with ``|x| ~ L``: for ``L`` hundreds of
