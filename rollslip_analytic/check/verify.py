@@ -23,8 +23,10 @@ import sys
 import time
 import warnings
 from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Sequence
 
-from .properties import PROPERTIES, Case, PropertyFailure, as_method
+from ..solution import Solution
+from .properties import PROPERTIES, Case, Method, PropertyFailure, as_method
 from .properties.strategies import HypothesisMissing, require_hypothesis
 
 __all__ = ["PropertyStats", "VerifyReport", "verify", "run_property", "HypothesisMissing"]
@@ -163,7 +165,8 @@ def _repro(name: str, case: Case) -> str:
 
 
 def run_property(name: str, examples: int, seed: int, time_budget: float | None = None,
-                 on_example=None, *, method) -> PropertyStats:
+                 on_example: Callable[[str, PropertyStats], None] | None = None, *,
+                 method: Method | Callable[..., Solution]) -> PropertyStats:
     """Run one property through hypothesis.
 
     Parameters
@@ -200,7 +203,7 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
     stats = PropertyStats(name=name, requested=int(examples), tol=prop.tol)
     start = time.monotonic()
     deadline = None if time_budget is None else start + float(time_budget)
-    state = {"failing": None, "failed": False, "message": None}
+    state: dict[str, Any] = {"failing": None, "failed": False, "message": None}
 
     @hseed(int(seed))
     @settings(max_examples=int(examples), deadline=None, database=None, derandomize=False,
@@ -208,7 +211,7 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
               phases=(Phase.explicit, Phase.generate, Phase.target, Phase.shrink),
               suppress_health_check=list(HealthCheck))
     @given(prop.strategy())
-    def test(case):
+    def test(case: Case) -> None:
         now = time.monotonic()
         if deadline is not None:
             if not state["failed"] and now > deadline:
@@ -254,9 +257,9 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
 
 # ---------------------------------------------------------------------------- progress
 class _Progress:
-    def __init__(self, total: int, enabled: bool):
+    def __init__(self, total: int, enabled: bool) -> None:
         self.enabled = enabled
-        self.bar = None
+        self.bar: Any = None
         self.count = 0
         self.total = total
         self._last = 0.0
@@ -293,14 +296,14 @@ class _Progress:
             print(file=sys.stderr)
 
 
-def _worker(args):
+def _worker(args: tuple[str, int, int, float | None, Method]) -> PropertyStats:
     name, examples, seed, budget, method = args
     return run_property(name, examples, seed, budget, method=method)
 
 
 def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
-           properties=None, progress: bool = True, jobs: int = 1, *,
-           method) -> VerifyReport:
+           properties: Sequence[str] | None = None, progress: bool = True, jobs: int = 1, *,
+           method: Method | Callable[..., Solution]) -> VerifyReport:
     """Run the property suite through hypothesis.
 
     Parameters
@@ -354,7 +357,7 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
     t_start = time.monotonic()
     deadline = None if time_budget is None else t_start + float(time_budget)
     bar = _Progress(len(names) * int(examples), progress)
-    results = {}
+    results: dict[str, PropertyStats] = {}
 
     def share(remaining_props: int, workers: int) -> float | None:
         if deadline is None:
@@ -363,9 +366,9 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
         return max(min(left, left * workers / max(remaining_props, 1)), 1e-3)
 
     if int(jobs) == 1:
-        seen = {}
+        seen: dict[str, int] = {}
 
-        def on_example(name, st):
+        def on_example(name: str, st: PropertyStats) -> None:
             n = st.examples - seen.get(name, 0)
             seen[name] = st.examples
             bar.update(name, n, st.worst_error, st.tol)
@@ -377,17 +380,17 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
             if done > 0:
                 bar.update(name, done, results[name].worst_error, results[name].tol)
     else:
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
         pending = list(names)
-        running = {}
+        running: dict[Future[PropertyStats], str] = {}
         with ProcessPoolExecutor(max_workers=int(jobs)) as ex:
             while pending or running:
                 while pending and len(running) < int(jobs):
                     name = pending.pop(0)
                     budget = share(len(pending) + len(running) + 1, int(jobs))
                     running[ex.submit(_worker, (name, examples, seed, budget, method))] = name
-                done, _ = wait(list(running), return_when=FIRST_COMPLETED)
-                for fut in done:
+                finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
+                for fut in finished:
                     name = running.pop(fut)
                     results[name] = fut.result()
                     bar.update(name, results[name].examples, results[name].worst_error,

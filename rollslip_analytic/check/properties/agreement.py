@@ -12,10 +12,15 @@ section 6).
 
 from __future__ import annotations
 
+from typing import Sequence, cast
+
+import numpy as np
+
+from ...model.regimes import Regime
 from ...model.switching import next_regime
-from ...solution import EndReason
+from ...solution import EndReason, Solution
 from ..highprec import HPSegment
-from ..numeric import integrate_segment, solve_ode
+from ..numeric import OdeSegmentDense, integrate_segment, solve_ode
 from . import referee as _ref
 from .cases import Case, Method
 from .horizon import compare_over_prefix
@@ -71,6 +76,8 @@ def check_segment_agreement(case: Case, method: Method) -> Outcome:
             fail(prop, f"segment {i} ({a.regime.value} from t={a.t_start!r}): {v.message}",
                   v.time_error, TOL_NUMERIC)
         notes["segments"] += 1
+        ya: Sequence[float]
+        yb: Sequence[float] | np.ndarray
         yb = b.y_end
         if v.kind == "match":
             worst = max(worst, v.time_error)
@@ -93,7 +100,8 @@ def check_segment_agreement(case: Case, method: Method) -> Outcome:
         maxima["state"] = max(maxima["state"], serr)
         if v.kind == "match" and a_ev:
             nxt_a = next_regime(p, a.regime, a.t_end, a.y_end)[0]
-            nxt_b = b.dense.next_regime
+            # two events that match: the numeric segment names the regime that follows
+            nxt_b = cast(Regime, cast(OdeSegmentDense, b.dense).next_regime)
             if nxt_a is not nxt_b and not (a.regime.is_slip and _ref.slip_end_is_tie(p, a)
                                            and _ref.slip_end_is_tie(p, b)):
                 fail(prop, f"segment {i} ({a.regime.value}) ends at t={a.t_end!r}: analytic "
@@ -127,7 +135,7 @@ def check_trajectory_agreement(case: Case, method: Method) -> Outcome:
     """
     p = case.params
 
-    def numeric_run(sol, n):
+    def numeric_run(sol: Solution, n: int) -> Solution:
         t_stop = min(case.t_end, sol.segments[n - 1].t_end + 0.25 * time_scale(p))
         return solve_ode(p, t_stop, y0=case.y0, t0=case.t0, rtol=1e-12,
                          max_step=numeric_max_step(p))

@@ -13,6 +13,7 @@ import numpy as np
 from ...model import forces
 from ...model.params import DiskParams
 from ...model.regimes import Regime
+from ...solution import Segment
 from .cases import Case, Method
 from .measures import acc, energy, panels, theta_acc
 from .outcomes import Outcome, fail
@@ -21,7 +22,8 @@ from .tolerances import TOL_ENERGY
 __all__ = ["ledger", "check_energy_segment", "check_energy_run"]
 
 
-def ledger(p: DiskParams, seg):
+def ledger(p: DiskParams, seg: Segment
+           ) -> tuple[float, float, float, float, float, float, float]:
     """Energy ledger of one segment by Gauss-Legendre quadrature of its dense output.
 
     Returns ``(dE, work, visc, fric, gross, tres, abs_work)``: the change of kinetic
@@ -50,6 +52,7 @@ def ledger(p: DiskParams, seg):
     vc = Y[1] - p.R * Y[3]
     xdd = acc(p, seg.regime, nodes, Y[0], Y[1])
     vcd = xdd - p.R * theta_acc(p, seg.regime, xdd)
+    Pd: float | np.ndarray
     if seg.regime is Regime.ROLL:
         P = forces.rolling_force_array(p, nodes, Y[0], Y[1])
         Pd = forces.rolling_force_rate_array(p, nodes, Y[0], Y[1])

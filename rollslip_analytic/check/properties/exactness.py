@@ -9,10 +9,13 @@ section 3), in integral form, with the applied force ``Q`` of
 
 from __future__ import annotations
 
+from typing import cast
+
 import mpmath
 import numpy as np
 
 from ...model import forces
+from ...model.params import DiskParams
 from ...model.switching import EPS
 from ..highprec import HPSegment, confirm_segment, mp_fields
 from .cases import Case, Method
@@ -121,6 +124,7 @@ def check_exact_ode(case: Case, method: Method) -> Outcome:
     maxima = {"pointwise_vs_mp": 0.0}
     mp = mpmath.mpf
     mq = mp_fields(p, 40)   # the parameters as exact mpf numbers, for model.forces
+    fp = cast(DiskParams, mq)   # forces reads only fields that MPFields carries
     m, m_eff, R, fk = mq.m, mq.m_eff, mq.R, mq.kinetic_force
     with mpmath.workdps(40):
         th_acc_slip = fk * R / mq.I
@@ -142,7 +146,7 @@ def check_exact_ode(case: Case, method: Method) -> Outcome:
                 for tt, ww, x, v, th, thd in zip(nodes[sl], weights[sl], Yn[0, sl], Yn[1, sl],
                                                  Yn[2, sl], Yn[3, sl]):
                     w_ = mp(ww)
-                    Q = forces.applied_force(mq, mp(tt), mp(x), mp(v), mpmath)
+                    Q = forces.applied_force(fp, mp(tt), mp(x), mp(v), mpmath)
                     if s == 0:
                         acc = Q / m_eff
                         tacc = acc / R

@@ -13,7 +13,7 @@ the tolerances.
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -27,7 +27,7 @@ from .referee import Frame, compare_runs
 __all__ = ["perturbed_y0", "reproducible_prefix", "compare_over_prefix"]
 
 
-def perturbed_y0(case: Case, sol: Solution, delta: float) -> tuple:
+def perturbed_y0(case: Case, sol: Solution, delta: float) -> tuple[float, float, float, float]:
     """The initial state moved by ``delta`` (relative to the state scales) in ``x``
     and ``x'``, keeping the contact velocity ``vc0`` (so the initial regime is kept).
 
@@ -49,8 +49,9 @@ def perturbed_y0(case: Case, sol: Solution, delta: float) -> tuple:
     return (y[0] + dx, y[1] + dv, y[2], y[3] + dv / p.R)
 
 
-def reproducible_prefix(case: Case, method: Method, sol: Solution | None = None,
-                        deltas=None, amp_max: float | None = None):
+def reproducible_prefix(case: Case, method: Method | Callable[..., Solution],
+                        sol: Solution | None = None, deltas: Sequence[float] | None = None,
+                        amp_max: float | None = None) -> tuple[int, list[float]]:
     """Number of leading segments of the run over which the motion is reproducible.
 
     The method is run again from the initial state moved by each ``delta``

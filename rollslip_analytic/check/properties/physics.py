@@ -6,6 +6,8 @@ The rolling force and its rate come from :mod:`rollslip_analytic.model.forces`.
 
 from __future__ import annotations
 
+from typing import Any, Callable
+
 import numpy as np
 from scipy.optimize import brentq
 
@@ -13,6 +15,7 @@ from ...model import forces
 from ...model.params import DiskParams
 from ...model.regimes import Regime
 from ...model.switching import EPS, TIE_BAND
+from ...solution import Segment
 from .cases import Case, Method
 from .measures import ULP_DISCOUNT, acc, panels, sol_scales, state_err, t_allow, theta_acc
 from .outcomes import Outcome, fail
@@ -22,14 +25,15 @@ __all__ = ["check_continuity", "check_rolling_constraint", "check_friction_bound
            "check_slip_sign"]
 
 
-def _sample(p: DiskParams, seg):
+def _sample(p: DiskParams, seg: Segment) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes plus panel edges of a segment, sorted: ``(t, Y)``."""
     nodes, _w, edges = panels(p, seg.t_start, seg.t_end)
     t = np.unique(np.concatenate([nodes, edges]))
     return t, seg.dense(t)
 
 
-def _refine_extrema(fun_d, t, d, want: str):
+def _refine_extrema(fun_d: Callable[[float], float], t: np.ndarray, d: np.ndarray,
+                    want: str) -> np.ndarray:
     """Times of the local maxima (``want="max"``: ``d`` goes + to -) or minima of a
     function whose derivative ``d`` is sampled at ``t``; ``fun_d(t)`` evaluates the
     derivative.  Located with brentq inside each sign-change bracket."""
@@ -196,7 +200,7 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
         Pr = forces.rolling_force_array(p, t, Y[0], Y[1])
         dP = forces.rolling_force_rate_array(p, t, Y[0], Y[1])
 
-        def dfun(tt):
+        def dfun(tt: float) -> float:
             y = seg.dense(np.array([tt]))[:, 0]
             return float(forces.rolling_force_rate_array(p, tt, y[0], y[1]))
 
@@ -253,7 +257,7 @@ def check_slip_sign(case: Case, method: Method) -> Outcome:
         s = seg.regime.sign
         t, Y = _sample(p, seg)
 
-        def dvc(tt, Yt=None):
+        def dvc(tt: Any, Yt: np.ndarray | None = None) -> Any:
             y = seg.dense(np.atleast_1d(tt)) if Yt is None else Yt
             xdd = acc(p, seg.regime, tt, y[0], y[1])
             return s * (xdd - p.R * theta_acc(p, seg.regime, xdd))

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable, Sequence, cast
 
 import mpmath
 import numpy as np
@@ -33,8 +33,8 @@ from ...model import forces
 from ...model.params import DiskParams
 from ...model.regimes import Regime
 from ...model.switching import TIE_BAND
-from ...solution import EndReason, Solution
-from ..highprec import HPSegment, hp_event_time
+from ...solution import EndReason, Segment, Solution
+from ..highprec import HPSegment, MPNumber, hp_event_time
 from ..numeric import SUBSTEPS_PER_PERIOD
 from .measures import shift_state, sol_scales, state_err, t_allow, time_err
 from .outcomes import fail
@@ -43,7 +43,7 @@ __all__ = ["band_scale", "mp_sup", "EventVerdict", "adjudicate_event", "switch_i
            "slip_end_is_tie", "Frame", "compare_runs"]
 
 
-def band_scale(p: DiskParams, regime: Regime, S) -> float:
+def band_scale(p: DiskParams, regime: Regime, S: Sequence[float] | np.ndarray) -> float:
     """What the tie band is relative to: ``mu_s m g`` for rolling (the documented
     TIE_BAND), the velocity scale for the ``vc = 0`` threshold of a slip.
 
@@ -60,7 +60,8 @@ def band_scale(p: DiskParams, regime: Regime, S) -> float:
     return p.static_limit if regime is Regime.ROLL else float(S[1])
 
 
-def _climb(hp, t0, a: float, b: float, h):
+def _climb(hp: HPSegment, t0: MPNumber, a: float, b: float, h: MPNumber
+           ) -> tuple[MPNumber, MPNumber]:
     """Newton on ``f'`` from ``t0``, kept inside ``[a, b]``: the nearby local maximum
     of the exit function, ``(t, f)`` in mpmath."""
     t = mpmath.mpf(t0)
@@ -80,7 +81,7 @@ def _climb(hp, t0, a: float, b: float, h):
     return t, hp.exit_function(t)[0]
 
 
-def mp_sup(hp, a: float, b: float, n: int = 24):
+def mp_sup(hp: HPSegment, a: float, b: float, n: int = 24) -> tuple[float, float]:
     """Largest value of the mpmath exit function on ``[a, b]``.
 
     Sampled at ``n + 1`` points, then refined by Newton on ``f'`` from the best
@@ -143,9 +144,11 @@ class EventVerdict:
     time_error: float = 0.0
 
 
-def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start, t_a: float,
-                      a_is_event: bool, t_b: float, b_is_event: bool, S,
-                      names=("analytic", "numeric"), tol_t: float = 1e-8) -> EventVerdict:
+def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start: Sequence[float],
+                      t_a: float, a_is_event: bool, t_b: float, b_is_event: bool,
+                      S: Sequence[float] | np.ndarray,
+                      names: tuple[str, str] = ("analytic", "numeric"),
+                      tol_t: float = 1e-8) -> EventVerdict:
     """Decide whether two solvers' different exit times of the same regime from the same
     start state are acceptable.  The mpmath twin (started from ``(t_start, y_start)``)
     is the referee.
@@ -217,7 +220,7 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start, t_a
                          f"(tie band {band:.3e}); {w2} ends at t={t2!r}", terr)
 
 
-def switch_is_tie(p: DiskParams, t: float, y) -> bool:
+def switch_is_tie(p: DiskParams, t: float, y: Sequence[float]) -> bool:
     """Whether the stick/reversal decision at a slip end at ``(t, y)`` is a tie:
     ``| |P_r| - mu_s m g | <= TIE_BAND mu_s m g`` (the documented tie band).
 
@@ -236,7 +239,7 @@ def switch_is_tie(p: DiskParams, t: float, y) -> bool:
     return abs(apr - lim) <= TIE_BAND * lim * (1.0 + 1e-6)
 
 
-def slip_end_is_tie(p: DiskParams, seg) -> bool:
+def slip_end_is_tie(p: DiskParams, seg: Segment) -> bool:
     """Whether a solver's slip segment ends in a tie of the stick/reversal decision, by
     that solver's own state (:func:`switch_is_tie`) or, failing that, by the exact
     continuation of its own segment start: the mpmath twin from ``(t_start,
@@ -262,8 +265,9 @@ def slip_end_is_tie(p: DiskParams, seg) -> bool:
     root = hp_event_time(p, hp, t_guess=seg.t_end)
     if not root.converged:
         return False
-    y = [float(v) for v in hp.state(root.t)]
-    return switch_is_tie(p, float(root.t), y)
+    t_root = cast(MPNumber, root.t)   # converged: the root is set
+    y = [float(v) for v in hp.state(t_root)]
+    return switch_is_tie(p, float(t_root), y)
 
 
 @dataclass
@@ -277,7 +281,8 @@ class Frame:
 
 
 def compare_runs(prop: str, ref: Solution, other: Solution, n_prefix: int, frame: Frame,
-                 tol_state: float, tol_time: float, names=("analytic", "other")):
+                 tol_state: float, tol_time: float,
+                 names: tuple[str, str] = ("analytic", "other")) -> dict[str, Any]:
     """Compare two runs segment by segment over the first ``n_prefix`` segments of ``ref``.
 
     ``other`` is read through ``frame`` (regime, time and state maps into the frame of
@@ -298,7 +303,7 @@ def compare_runs(prop: str, ref: Solution, other: Solution, n_prefix: int, frame
     p = ref.params
     S = sol_scales(ref)
     worst_s = worst_t = 0.0
-    out = {"compared": 0, "state_error": 0.0, "time_error": 0.0, "stop": ""}
+    out: dict[str, Any] = {"compared": 0, "state_error": 0.0, "time_error": 0.0, "stop": ""}
     osegs = other.segments
     for i in range(min(n_prefix, len(ref.segments))):
         a = ref.segments[i]

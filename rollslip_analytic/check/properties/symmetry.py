@@ -5,6 +5,8 @@ prefix (:mod:`.horizon`): mirror, time shift and dimensional scaling
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from ...model.params import DiskParams
@@ -111,7 +113,8 @@ def scaled_case(case: Case, lam_m: float, lam_L: float, lam_T: float) -> Case:
     """
     p = case.params
     lm, lL, lT = lam_m, lam_L, lam_T
-    q = DiskParams(m=p.m * lm, R=p.R * lL, I=p.I * lm * lL * lL, k=p.k * lm / (lT * lT),
+    inertia = cast(float, p.I)   # resolved by DiskParams (a uniform disk's I when given None)
+    q = DiskParams(m=p.m * lm, R=p.R * lL, I=inertia * lm * lL * lL, k=p.k * lm / (lT * lT),
                    c=p.c * lm / lT, L=p.L * lL, F=p.F * lm * lL / (lT * lT), omega=p.omega / lT,
                    g=p.g * lL / (lT * lT), mu_s=p.mu_s, mu_k=p.mu_k)
     y0 = None if case.y0 is None else (case.y0[0] * lL, case.y0[1] * lL / lT, case.y0[2],
@@ -141,7 +144,7 @@ def check_scaling(case: Case, method: Method) -> Outcome:
     PropertyFailure
         When the property does not hold for ``case``.
     """
-    worst = None
+    worst: Outcome | None = None
     for lm, lL, lT in SCALE_FACTORS:
         other = scaled_case(case, lm, lL, lT)
         frame = Frame(other.params, time=lambda t, lT=lT: t / lT,
@@ -150,4 +153,4 @@ def check_scaling(case: Case, method: Method) -> Outcome:
         out = _symmetry("scaling", case, method, other, frame, "scaled")
         if worst is None or out.error > worst.error:
             worst = out
-    return worst
+    return cast(Outcome, worst)   # SCALE_FACTORS is not empty
