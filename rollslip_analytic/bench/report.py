@@ -63,7 +63,7 @@ def _failed_text(out: dict) -> str:
                      + [f"  {s}: {c}: {why}" for s, c, why in rows])
 
 
-def _f(v, fmt="{:.1e}", none="-"):
+def _f(v: object, fmt: str = "{:.1e}", none: str = "-") -> str:
     return none if v is None else fmt.format(v)
 
 
@@ -80,7 +80,7 @@ def _text_table(title: str, head: list, rows: list, n_left: int) -> str:
     return "\n".join([title, fmt.format(*head)] + [fmt.format(*r) for r in rows])
 
 
-def _rows(out) -> list:
+def _rows(out: dict) -> list:
     """One list of cells per (scenario, solver) for the tables (columns :data:`_HEAD`)."""
     table = []
     for sc in out["scenarios"]:
@@ -173,7 +173,7 @@ def format_tables(out: dict) -> str:
     return "\n".join(lines)
 
 
-def _confirmation_lines(out):
+def _confirmation_lines(out: dict) -> tuple[list, list]:
     head = ["scenario", "hp segs", "hp ill-cond", "hp loc dt max", "hp loc err max",
             "chain followed", "chain final err", "chain stop t", "chain dt max",
             "newton-brentq", "tight DOP853 diff", "analytic error"]
@@ -199,14 +199,14 @@ def _confirmation_lines(out):
     return head, rows
 
 
-def _confirmation_text(out) -> str:
+def _confirmation_text(out: dict) -> str:
     head, rows = _confirmation_lines(out)
     return _text_table("reference confirmation (hp: highprec.confirm_segment on every segment, "
                        "local; chain: the whole run followed in mpmath; errors [m], times [s]):",
                        head, rows, 1)
 
 
-def _summary_lines(out):
+def _summary_lines(out: dict) -> tuple[list, list]:
     rows = []
     for sc in out["scenarios"]:
         s = sc["summary"]
@@ -225,14 +225,14 @@ def _summary_lines(out):
     return head, rows
 
 
-def _summary_text(out) -> str:
+def _summary_text(out: dict) -> str:
     head, rows = _summary_lines(out)
     if not rows:
         return ""
     return _text_table("analytic vs DOP853 rtol=1e-10 (with grazing detection):", head, rows, 0)
 
 
-def _missed_matrix(out):
+def _missed_matrix(out: dict) -> tuple[list, list]:
     names = []
     for sc in out["scenarios"]:
         for r in sc["runs"]:
@@ -256,13 +256,13 @@ def _missed_matrix(out):
     return head, rows
 
 
-def _missed_text(out) -> str:
+def _missed_text(out: dict) -> str:
     head, rows = _missed_matrix(out)
     return _text_table("missed/spurious switches per ODE configuration: per segment (full run in "
                        "parentheses; 'run': full run only):", head, rows, 1)
 
 
-def _scaling_text(s) -> str:
+def _scaling_text(s: dict) -> str:
     lines = [f"scaling on {s['scenario']} (analytic vs {s['ode_config']}):",
              f"{'periods':>8} {'segments':>8} {'analytic [s]':>12} {'ODE [s]':>9} {'ratio':>7}"]
     for r in s["rows"]:
@@ -275,7 +275,7 @@ def _scaling_text(s) -> str:
     return "\n".join(lines)
 
 
-def _md_table(head, rows) -> str:
+def _md_table(head: list, rows: list) -> str:
     out = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     out += ["| " + " | ".join(c.replace("|", "/") for c in r) + " |" for r in rows]
     return "\n".join(out)

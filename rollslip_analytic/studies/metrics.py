@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -121,7 +122,7 @@ class SteadyStateMetrics:
 
 
 def _window(solution: Solution, t_start: float | None, t_end: float | None,
-            periods) -> tuple[float, float]:
+            periods: Sequence[float]) -> tuple[float, float]:
     """The window ``[a, b]`` of :func:`steady_state_metrics`, checked against the solution."""
     T = solution.params.period
     if t_start is None or t_end is None:
@@ -148,7 +149,8 @@ def _window(solution: Solution, t_start: float | None, t_end: float | None,
 
 
 def steady_state_metrics(solution: Solution, t_start: float | None = None,
-                         t_end: float | None = None, *, periods=(THESIS_DISCARD, THESIS_PERIODS),
+                         t_end: float | None = None, *,
+                         periods: Sequence[float] = (THESIS_DISCARD, THESIS_PERIODS),
                          nodes: int = 12,
                          max_piece: float = 0.125) -> SteadyStateMetrics:
     """Steady-state metrics of ``solution`` over a window.

@@ -33,7 +33,7 @@ CSV_COLUMNS: tuple[str, ...] = PARAM_NAMES + ("periods", "discard", "status") + 
     + ("error",)
 
 
-def _fmt(value) -> str:
+def _fmt(value: object) -> str:
     if value is None:
         return ""
     if isinstance(value, float):
@@ -58,7 +58,7 @@ def skip_comment_lines(lines: Iterable[str]) -> Iterable[str]:
     return itertools.dropwhile(lambda line: line.startswith("#"), lines)
 
 
-def write_points_csv(path, rows: Iterable[Mapping], comment: str | None = None) -> str:
+def write_points_csv(path: str | os.PathLike, rows: Iterable[Mapping], comment: str | None = None) -> str:
     """Write sweep points as CSV, one row per point.
 
     Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``
@@ -94,7 +94,7 @@ def write_points_csv(path, rows: Iterable[Mapping], comment: str | None = None) 
     return path
 
 
-def read_points_csv(path) -> list:
+def read_points_csv(path: str | os.PathLike) -> list:
     """Read a file written by :func:`write_points_csv`.
 
     Lines before the header that begin with ``#`` (provenance comments) are
@@ -123,7 +123,7 @@ def read_points_csv(path) -> list:
         if missing:
             raise ValueError(f"{path}: not a sweep CSV (missing columns {missing})")
         for raw in reader:
-            row = {name: float(raw[name]) for name in PARAM_NAMES}
+            row: dict[str, object] = {name: float(raw[name]) for name in PARAM_NAMES}
             row["periods"] = int(raw["periods"])
             row["discard"] = int(raw["discard"])
             row["status"] = raw["status"]

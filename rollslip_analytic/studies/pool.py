@@ -28,6 +28,7 @@ import os
 import signal
 import threading
 import time
+from typing import cast
 
 __all__ = ["WATCH_INTERVAL", "worker_init", "process_pool", "make_executor", "is_serial",
            "is_executor"]
@@ -106,7 +107,7 @@ def process_pool(workers: int) -> cf.ProcessPoolExecutor:
                                   initargs=(os.getpid(),))
 
 
-def is_serial(executor) -> bool:
+def is_serial(executor: object) -> bool:
     """Whether ``executor`` asks for in-process evaluation.
 
     Parameters
@@ -122,7 +123,7 @@ def is_serial(executor) -> bool:
     return executor is False or (isinstance(executor, str) and executor == "serial")
 
 
-def is_executor(executor) -> bool:
+def is_executor(executor: object) -> bool:
     """Whether ``executor`` is an accepted value of ``sweep(executor=...)``.
 
     Parameters
@@ -140,7 +141,7 @@ def is_executor(executor) -> bool:
             or (not isinstance(executor, str) and hasattr(executor, "submit")))
 
 
-def make_executor(executor, n_todo: int) -> tuple[cf.Executor | None, bool, str]:
+def make_executor(executor: object, n_todo: int) -> tuple[cf.Executor | None, bool, str]:
     """Resolve the ``executor`` argument of :func:`rollslip_analytic.sweep`.
 
     Parameters
@@ -172,4 +173,5 @@ def make_executor(executor, n_todo: int) -> tuple[cf.Executor | None, bool, str]
             return None, False, "serial"
         workers = max(1, min(os.cpu_count() or 1, n_todo))
         return process_pool(workers), True, f"ProcessPoolExecutor({workers})"
-    return executor, False, type(executor).__name__
+    # is_executor accepted it: a cf.Executor or a duck-typed one with submit (e.g. Dask's).
+    return cast(cf.Executor, executor), False, type(executor).__name__

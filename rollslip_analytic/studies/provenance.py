@@ -42,7 +42,7 @@ def _is_checkout_root() -> bool:
     """Whether the folder above the package is the top of a git work tree (not some
     unrelated repository that happens to contain an installed copy)."""
     top = _git("rev-parse", "--show-toplevel")
-    return bool(top and top.strip()) and \
+    return top is not None and bool(top.strip()) and \
         os.path.realpath(top.strip()) == os.path.realpath(_ROOT)
 
 

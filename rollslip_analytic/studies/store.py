@@ -41,7 +41,8 @@ import math
 import os
 import sqlite3
 from dataclasses import dataclass, field
-from typing import Iterable, Iterator, Mapping
+from types import TracebackType
+from typing import Iterable, Iterator, Literal, Mapping
 
 from .metrics import METRIC_NAMES
 from .points_csv import PARAM_NAMES, write_points_csv
@@ -134,12 +135,12 @@ class PointRecord:
         return self.status == "ok"
 
 
-def _nan_to_none(value: float):
+def _nan_to_none(value: float) -> float | None:
     value = float(value)
     return None if math.isnan(value) else value
 
 
-def _none_to_nan(value) -> float:
+def _none_to_nan(value: float | None) -> float:
     return math.nan if value is None else float(value)
 
 
@@ -180,9 +181,9 @@ class SweepStore:
     meant to be shared between threads or pickled to worker processes.
     """
 
-    def __init__(self, path, *, timeout: float = 30.0) -> None:
+    def __init__(self, path: str | os.PathLike, *, timeout: float = 30.0) -> None:
         self.path = os.fspath(path)
-        self._conn = None
+        self._conn: sqlite3.Connection | None = None
         directory = os.path.dirname(os.path.abspath(self.path))
         if not os.path.isdir(directory):
             raise FileNotFoundError(f"{self.path}: the directory {directory} does not exist")
@@ -214,14 +215,15 @@ class SweepStore:
             raise StoreError(f"{self.path}: not an SQLite database ({exc})") from None
         self._check_tables(tables)
         try:
-            self._conn.execute("PRAGMA journal_mode=WAL")
-            self._conn.execute("PRAGMA synchronous=NORMAL")
+            conn = self._check_open()
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=NORMAL")
             self._create()
         except sqlite3.DatabaseError as exc:
             raise StoreError(f"{self.path}: cannot be set up as a sweep store ({exc})") from None
 
     def _tables(self) -> set:
-        rows = self._conn.execute(
+        rows = self._check_open().execute(
             "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'")
         return {name for (name,) in rows}
 
@@ -233,7 +235,7 @@ class SweepStore:
             raise StoreError(f"{self.path}: an SQLite database but not a sweep store "
                              f"(its tables are {', '.join(sorted(tables))}; a store has meta "
                              f"and points)")
-        columns = tuple(row[1] for row in self._conn.execute("PRAGMA table_info(points)"))
+        columns = tuple(row[1] for row in self._check_open().execute("PRAGMA table_info(points)"))
         if columns != _POINT_COLUMNS:
             raise StoreError(f"{self.path}: its points table is not a sweep store's (columns "
                              f"{', '.join(columns)})")
@@ -265,15 +267,16 @@ class SweepStore:
                              f"(this code reads and writes version {_SCHEMA_VERSION})")
 
     class _Tx:
-        def __init__(self, conn):
+        def __init__(self, conn: sqlite3.Connection) -> None:
             self.conn = conn
 
-        def __enter__(self):
+        def __enter__(self) -> sqlite3.Cursor:
             self.cur = self.conn.cursor()
             self.cur.execute("BEGIN IMMEDIATE")
             return self.cur
 
-        def __exit__(self, exc_type, exc, tb):
+        def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                     tb: TracebackType | None) -> Literal[False]:
             if exc_type is None:
                 self.cur.execute("COMMIT")
             else:
@@ -281,12 +284,13 @@ class SweepStore:
             self.cur.close()
             return False
 
-    def _transaction(self):
-        self._check_open()
-        return SweepStore._Tx(self._conn)
+    def _transaction(self) -> SweepStore._Tx:
+        return SweepStore._Tx(self._check_open())
 
     # ------------------------------------------------------------------ writing
-    def _put(self, key, params, periods, discard, status, metrics, error, traceback, elapsed):
+    def _put(self, key: str, params: Mapping, periods: int, discard: int, status: str,
+             metrics: Mapping | None, error: str | None, traceback: str | None,
+             elapsed: float | None) -> None:
         params = _canonical_params(params)
         if key != point_key(params, periods, discard):
             raise ValueError("key does not match point_key(params, periods, discard)")
@@ -353,7 +357,7 @@ class SweepStore:
             return cur.rowcount
 
     # ------------------------------------------------------------------ reading
-    def _record(self, row) -> PointRecord:
+    def _record(self, row: tuple) -> PointRecord:
         key, params, periods, discard, status = row[:5]
         metrics = {name: _none_to_nan(v) for name, v in zip(METRIC_NAMES, row[5:5 + len(METRIC_NAMES)])}
         error, traceback, elapsed, created = row[5 + len(METRIC_NAMES):]
@@ -376,14 +380,14 @@ class SweepStore:
         dict
             ``{key: PointRecord}`` of the keys found.
         """
-        self._check_open()
+        conn = self._check_open()
         keys = list(dict.fromkeys(keys))
         out = {}
         chunk = 500                      # stay below SQLite's bound-parameter limit
         for i in range(0, len(keys), chunk):
             part = keys[i:i + chunk]
             q = f"{self._SELECT} WHERE key IN ({', '.join('?' * len(part))})"
-            for row in self._conn.execute(q, part):
+            for row in conn.execute(q, part):
                 out[row[0]] = self._record(row)
         return out
 
@@ -394,17 +398,18 @@ class SweepStore:
         ------
         PointRecord
         """
-        self._check_open()
-        for row in self._conn.execute(self._SELECT + " ORDER BY mu_s, omega, key").fetchall():
+        conn = self._check_open()
+        for row in conn.execute(self._SELECT + " ORDER BY mu_s, omega, key").fetchall():
             yield self._record(row)
 
-    def _check_open(self) -> None:
+    def _check_open(self) -> sqlite3.Connection:
+        """The open connection; RuntimeError once the store is closed."""
         if self._conn is None:
             raise RuntimeError(f"store {self.path} is closed")
+        return self._conn
 
     def __len__(self) -> int:
-        self._check_open()
-        return int(self._conn.execute("SELECT COUNT(*) FROM points").fetchone()[0])
+        return int(self._check_open().execute("SELECT COUNT(*) FROM points").fetchone()[0])
 
     def counts(self) -> dict:
         """Rows per status.
@@ -414,13 +419,13 @@ class SweepStore:
         dict
             ``{"ok": n_ok, "error": n_error}``.
         """
-        self._check_open()
+        conn = self._check_open()
         out = {"ok": 0, "error": 0}
-        for status, n in self._conn.execute("SELECT status, COUNT(*) FROM points GROUP BY status"):
+        for status, n in conn.execute("SELECT status, COUNT(*) FROM points GROUP BY status"):
             out[status] = int(n)
         return out
 
-    def to_csv(self, path) -> str:
+    def to_csv(self, path: str | os.PathLike) -> str:
         """Write every stored point as CSV.
 
         Parameters
@@ -449,7 +454,7 @@ class SweepStore:
     def __enter__(self) -> "SweepStore":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def __repr__(self) -> str:
