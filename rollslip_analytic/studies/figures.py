@@ -41,16 +41,21 @@ from __future__ import annotations
 import csv
 import math
 import os
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from . import provenance as prov_mod
 from .result import SweepResult
-from .sweep import sweep
+from .sweep import ExecutorArg, StoreArg, sweep
 from .thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
                      THESIS_PERIODS)
 from ..model.params import DiskParams
 from ..solution import Solution
+
+if TYPE_CHECKING:  # matplotlib is optional: imported where it is used
+    from matplotlib.figure import Figure
 
 __all__ = ["make_figures", "time_series_data", "plot_time_series", "plot_response",
            "slip_cap", "TIME_SERIES_CASES", "FIGURE_FILES", "require_matplotlib"]
@@ -105,7 +110,7 @@ def require_matplotlib() -> tuple:
     return Figure, FigureCanvasAgg
 
 
-def slip_cap(params: DiskParams, omega) -> np.ndarray:
+def slip_cap(params: DiskParams, omega: ArrayLike) -> np.ndarray:
     """The slip cap of the RMS of ``x - L``: ``mu_s g (m R^2/I) / omega^2 / sqrt(2)``.
 
     Parameters
@@ -128,7 +133,8 @@ def slip_cap(params: DiskParams, omega) -> np.ndarray:
     ``X <= mu_s m g R^2 / (I omega^2)`` and RMS ``X / sqrt(2)``.
     """
     w = np.asarray(omega, dtype=float)
-    return params.mu_s * params.g * (params.m * params.R ** 2 / params.I) / w ** 2 / math.sqrt(2.0)
+    I = cast(float, params.I)  # DiskParams resolves I=None (a uniform disk) to m R^2 / 2
+    return params.mu_s * params.g * (params.m * params.R ** 2 / I) / w ** 2 / math.sqrt(2.0)
 
 
 def time_series_data(solution: Solution, t_start: float, t_end: float,
@@ -205,7 +211,7 @@ def _write_columns(path: str, columns: dict, comment: str | None = None) -> str:
     return path
 
 
-def _save(fig, png_path: str, provenance: dict | None, title: str, description: str) -> None:
+def _save(fig: Figure, png_path: str, provenance: dict | None, title: str, description: str) -> None:
     """Footer line, layout above it, PNG metadata; then write ``png_path``."""
     if provenance is None:
         fig.tight_layout()
@@ -281,7 +287,8 @@ def plot_time_series(data: dict, png_path: str, title: str = "",
 
 
 def plot_response(result: SweepResult, metric: str, png_path: str, title: str = "", *,
-                  omega_range=None, y_max=None, caps: bool = False, logy: bool = False,
+                  omega_range: tuple[float, float] | None = None, y_max: float | None = None,
+                  caps: bool = False, logy: bool = False,
                   provenance: dict | None = None, description: str = "") -> str:
     """One metric of a sweep against ``omega``, one line per ``mu_s``, saved as PNG.
 
@@ -341,7 +348,7 @@ def plot_response(result: SweepResult, metric: str, png_path: str, title: str = 
     return png_path
 
 
-def _response_columns(result: SweepResult, metric: str, mask=None) -> dict:
+def _response_columns(result: SweepResult, metric: str, mask: np.ndarray | None = None) -> dict:
     order = np.argsort(result.omegas)
     if mask is not None:
         order = order[mask[order]]
@@ -363,9 +370,10 @@ def _make_out_dir(out_dir: str) -> None:
     os.mkdir(out_dir)
 
 
-def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=None,
-                 progress: bool | None = None, *, omega_range=THESIS_OMEGA_RANGE,
-                 mu_s_values=THESIS_MU_S, periods: int = THESIS_PERIODS,
+def make_figures(out_dir: str | os.PathLike, n_omega: int = THESIS_N_OMEGA,
+                 executor: ExecutorArg = None, store: StoreArg = None, progress: bool | None = None,
+                 *, omega_range: tuple[float, float] = THESIS_OMEGA_RANGE,
+                 mu_s_values: ArrayLike = THESIS_MU_S, periods: int = THESIS_PERIODS,
                  discard: int = THESIS_DISCARD, base_params: DiskParams | None = None,
                  command: str | None = None) -> list:
     """Reproduce the thesis's Figs. 3-1 to 3-6 in ``out_dir``.
@@ -435,7 +443,7 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
     finite_mu = np.asarray(result.mu_s_values) < 1.0
     sub = (f"{periods} forcing periods from rest, RMS over periods {discard}-{periods}")
 
-    def response(name, metric, title, **kw):
+    def response(name: str, metric: str, title: str, **kw: Any) -> None:
         png = plot_response(result, metric, os.path.join(out_dir, f"{name}.png"),
                             f"{title}\n{sub}", provenance=prov, description=FIGURE_FILES[name],
                             **kw)
@@ -464,7 +472,8 @@ def make_figures(out_dir, n_omega: int = THESIS_N_OMEGA, executor=None, store=No
     return paths
 
 
-def _call_text(out_dir, n_omega, omega_range, mu_s_values, periods, discard, base_params) -> str:
+def _call_text(out_dir: str | os.PathLike, n_omega: int, omega_range: tuple[float, float],
+               mu_s_values: ArrayLike, periods: int, discard: int, base_params: DiskParams | None) -> str:
     """The command of a run: the ``rollslip`` command line, or the Python call."""
     if prov_mod.is_rollslip_command():
         return prov_mod.command_line()

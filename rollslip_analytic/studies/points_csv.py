@@ -58,7 +58,8 @@ def skip_comment_lines(lines: Iterable[str]) -> Iterable[str]:
     return itertools.dropwhile(lambda line: line.startswith("#"), lines)
 
 
-def write_points_csv(path: str | os.PathLike, rows: Iterable[Mapping], comment: str | None = None) -> str:
+def write_points_csv(path: str | os.PathLike, rows: Iterable[Mapping],
+                     comment: str | None = None) -> str:
     """Write sweep points as CSV, one row per point.
 
     Columns: the eleven parameter fields, ``periods``, ``discard``, ``status``

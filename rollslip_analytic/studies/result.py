@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Iterator, Mapping
@@ -116,7 +117,7 @@ slips_per_period, theta_drift : ndarray
                     row[name] = float(getattr(self, name)[i, j])
                 yield row
 
-    def to_csv(self, path) -> str:
+    def to_csv(self, path: str | os.PathLike) -> str:
         """Write the grid as CSV, one row per point, ``mu_s`` major and ``omega`` minor.
 
         Parameters
@@ -138,7 +139,7 @@ slips_per_period, theta_drift : ndarray
         return write_points_csv(path, self._rows())
 
     @classmethod
-    def from_csv(cls, path) -> "SweepResult":
+    def from_csv(cls, path: str | os.PathLike) -> "SweepResult":
         """Read a file written by :meth:`to_csv`.
 
         Parameters

@@ -18,9 +18,12 @@ import sys
 import time
 import traceback as _traceback
 from types import MappingProxyType
-from typing import Callable
+from typing import Callable, TypeAlias
+
+import os
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model.params import DiskParams
 from .metrics import METRIC_NAMES, steady_state_metrics
@@ -31,8 +34,13 @@ from .thesis import THESIS_DISCARD, THESIS_PERIODS
 
 __all__ = ["SweepResult", "sweep", "sweep_point"]
 
+#: What ``sweep(executor=...)`` accepts (see :func:`~rollslip_analytic.studies.pool.make_executor`).
+ExecutorArg: TypeAlias = "cf.Executor | bool | str | None"
+#: What ``sweep(store=...)`` accepts: a store, or the path of one.
+StoreArg: TypeAlias = "SweepStore | str | os.PathLike | None"
 
-def _check_run_length(periods, discard) -> tuple[int, int]:
+
+def _check_run_length(periods: int, discard: int) -> tuple[int, int]:
     """``(periods, discard)`` as integers with ``0 <= discard < periods``."""
     try:
         periods_i, discard_i = int(periods), int(discard)
@@ -89,7 +97,7 @@ def _guarded_point(worker: Callable, params: dict, omega: float, mu_s: float, pe
     return True, metrics, time.perf_counter() - t0
 
 
-def _as_axis(name: str, values) -> np.ndarray:
+def _as_axis(name: str, values: ArrayLike) -> np.ndarray:
     """A grid axis as a flat float array: non-empty and finite."""
     arr = np.array(values, dtype=float).ravel()
     if arr.size == 0:
@@ -126,8 +134,9 @@ class _Progress:
             self.bar.close()
 
 
-def sweep(base_params: DiskParams, omegas, mu_s_values, periods: int = THESIS_PERIODS,
-          discard: int = THESIS_DISCARD, executor=None, store=None, progress: bool | None = None,
+def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
+          periods: int = THESIS_PERIODS, discard: int = THESIS_DISCARD,
+          executor: ExecutorArg = None, store: StoreArg = None, progress: bool | None = None,
           *, worker: Callable | None = None) -> SweepResult:
     """Steady-state metrics over a grid of forcing frequencies and static friction.
 
@@ -235,7 +244,7 @@ def sweep(base_params: DiskParams, omegas, mu_s_values, periods: int = THESIS_PE
         ex, owned_ex, ex_desc = make_executor(executor, len(todo))
         bar = _Progress(progress, len(points), n_reused, len(todo))
 
-        def record(pt, outcome):
+        def record(pt: tuple[float, float], outcome: tuple) -> None:
             nonlocal cpu_time
             ok, payload, elapsed = outcome
             cpu_time += elapsed
@@ -276,10 +285,10 @@ def sweep(base_params: DiskParams, omegas, mu_s_values, periods: int = THESIS_PE
                     raise
         finally:
             bar.close()
-            if owned_ex:
+            if owned_ex and ex is not None:    # owned implies made here, never None
                 ex.shutdown(wait=True)
     finally:
-        if owned_store:
+        if owned_store and isinstance(store, SweepStore):    # owned: opened here from a path
             store.close()
     wall = time.perf_counter() - t_wall
 
