@@ -30,14 +30,18 @@ from __future__ import annotations
 
 import bisect
 import difflib
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..exact.solver import advance_segment
 from ..model.params import DiskParams
 from ..solution import EndReason, Solution
 from .config import Config
+
+if TYPE_CHECKING:
+    from ..check.ode_segment import OdeSegmentDense
 
 __all__ = ["velocity_scale", "state_error", "switch_list", "match_switches",
            "sequence_counts", "compare_switches", "rms_displacement", "segmentwise_ode",
@@ -59,7 +63,7 @@ def velocity_scale(p: DiskParams) -> float:
     return max(p.omega, p.w_roll)
 
 
-def state_error(p: DiskParams, ya, yb) -> dict:
+def state_error(p: DiskParams, ya: ArrayLike, yb: ArrayLike) -> dict:
     """Absolute differences of two states ``(x, x_dot, theta, theta_dot)``.
 
     Parameters
@@ -99,7 +103,7 @@ def switch_list(sol: Solution) -> tuple[np.ndarray, list[str]]:
     return times, kinds
 
 
-def match_switches(t_ref, k_ref: Sequence[str], t_run, k_run: Sequence[str],
+def match_switches(t_ref: ArrayLike, k_ref: Sequence[str], t_run: ArrayLike, k_run: Sequence[str],
                    tol: float) -> list[tuple[int, int]]:
     """Time-constrained longest common subsequence of two switch lists.
 
@@ -124,14 +128,15 @@ def match_switches(t_ref, k_ref: Sequence[str], t_run, k_run: Sequence[str],
     t_run = np.asarray(t_run, dtype=float)
     lo = np.searchsorted(t_run, t_ref - tol, side="left")
     hi = np.searchsorted(t_run, t_ref + tol, side="right")
-    pairs = []
+    pairs: list[tuple[int, int]] = []
     for i in range(t_ref.size):
         cand = [j for j in range(int(lo[i]), int(hi[i])) if k_run[j] == k_ref[i]]
         # j descending within one i, so at most one j per i enters an increasing chain
         cand.sort(reverse=True)
         pairs.extend((i, j) for j in cand)
     # longest strictly increasing subsequence in j (patience sorting with back pointers)
-    tails_j, tails_idx = [], []
+    tails_j: list[int] = []
+    tails_idx: list[int] = []
     prev = [-1] * len(pairs)
     for n, (_i, j) in enumerate(pairs):
         pos = bisect.bisect_left(tails_j, j)
@@ -238,14 +243,14 @@ def rms_displacement(sol: Solution, periods: float, window: float) -> float:
     return m.rms_displacement
 
 
-def _dt_summary(dts) -> dict:
+def _dt_summary(dts: ArrayLike) -> dict:
     """``dt_max`` and ``dt_median`` of event-time errors (``None`` for none)."""
     dts = np.asarray(dts, dtype=float)
     return {"dt_max": float(dts.max()) if dts.size else None,
             "dt_median": float(np.median(dts)) if dts.size else None}
 
 
-def _summary(dts, errs) -> dict:
+def _summary(dts: ArrayLike, errs: Sequence[float]) -> dict:
     return {**_dt_summary(dts), "err_max": float(max(errs)), "err_median": float(np.median(errs))}
 
 
@@ -281,7 +286,8 @@ def segmentwise_ode(ref: Solution, cfg: Config, tol: float) -> dict:
         t_max = ref.t_end if last else s.t_end + 0.5 * T
         o = integrate_segment(p, s.regime, s.t_start, s.y_start, t_max, **cfg.solver_options())
         tc = min(o.t_end, s.t_end)
-        errs.append(state_error(p, s(tc), o.dense(tc))["state"])
+        dense = cast("OdeSegmentDense", o.dense)    # what integrate_segment puts there
+        errs.append(state_error(p, s(tc), dense(tc))["state"])
         if last:
             if o.end_reason is not EndReason.T_END:
                 spurious += 1
@@ -291,7 +297,7 @@ def segmentwise_ode(ref: Solution, cfg: Config, tol: float) -> dict:
             missed += 1
         elif o.t_end < s.t_end - tol:
             spurious += 1
-        elif o.dense.next_regime is not nxt:
+        elif dense.next_regime is not nxt:
             wrong += 1
         else:
             dts.append(abs(o.t_end - s.t_end))

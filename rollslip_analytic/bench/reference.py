@@ -25,6 +25,7 @@ is the package's one rulebook, :func:`rollslip_analytic.model.switching.next_reg
 from __future__ import annotations
 
 import math
+from typing import Any, cast
 
 import numpy as np
 
@@ -157,8 +158,9 @@ def highprec_chain(params: DiskParams, sol: Solution, dps: int = 40) -> dict | N
     segs = sol.segments
     t_mp = mpf(sol.t0)
     y_mp = [mpf(v) for v in segs[0].y_start]
-    dts, t_at = [], []
-    out = {"n_switches": len(segs) - 1, "complete": False}
+    dts: list[float] = []
+    t_at: list[float] = []
+    out: dict[str, Any] = {"n_switches": len(segs) - 1, "complete": False}
     with mpmath.workdps(dps + 10):
         R = mpf(p.R)
         for i, s in enumerate(segs):
@@ -176,27 +178,28 @@ def highprec_chain(params: DiskParams, sol: Solution, dps: int = 40) -> dict | N
                 out["stopped_at"] = {"segment": i, "t": s.t_end,
                                      "reason": f"{type(exc).__name__}: {exc}"}
                 break
+            # HPEvent types its mpf fields as object (mpmath has no stubs): handle them as Any
+            t_ev, f_guess, f_ext, scale = cast(Any, (ev.t, ev.f_at_guess, ev.f_extremum, ev.scale))
             if not ev.converged:
                 out["stopped_at"] = {
                     "segment": i, "t": s.t_end, "regime": s.regime.value,
                     "reason": "no mpmath crossing within 1e-6 T_c of the float64 event",
-                    "f_at_guess_rel": float(ev.f_at_guess / ev.scale),
-                    "f_extremum_rel": (None if ev.f_extremum is None
-                                       else float(ev.f_extremum / ev.scale))}
+                    "f_at_guess_rel": float(f_guess / scale),
+                    "f_extremum_rel": (None if f_ext is None else float(f_ext / scale))}
                 break
-            y = list(hp.state(ev.t))
+            y = list(hp.state(t_ev))
             if s.regime is not Regime.ROLL:
                 y[3] = y[1] / R        # every switch at vc = 0, as the float64 solver does
-            new, reason = next_regime(p, s.regime, float(ev.t), [float(v) for v in y])
+            new, reason = next_regime(p, s.regime, float(t_ev), [float(v) for v in y])
             if reason is None or new is not nxt:
                 got = "no switch (the slip goes on)" if reason is None else new.value
                 out["stopped_at"] = {"segment": i, "t": s.t_end, "regime": s.regime.value,
                                      "reason": f"the switching rule at the mpmath state gives "
                                                f"{got}, float64 {nxt.value}"}
                 break
-            dts.append(float(abs(ev.t - mpf(s.t_end))))
+            dts.append(float(abs(t_ev - mpf(s.t_end))))
             t_at.append(s.t_end)
-            t_mp, y_mp = ev.t, y
+            t_mp, y_mp = t_ev, y
     out["n_followed"] = len(dts)
     out["event_dt_max"] = max(dts) if dts else None
     out["event_dt_median"] = float(np.median(dts)) if dts else None

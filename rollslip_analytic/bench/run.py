@@ -29,12 +29,13 @@ import json
 import os
 import sys
 import time
-from typing import Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
 from ..exact.solver import solve
-from ..solution import EndReason
+from ..model.params import DiskParams
+from ..solution import EndReason, Solution
 from .compare import compare_switches, rms_displacement, segmentwise_analytic, \
     segmentwise_ode, state_error
 from .config import HEADLINE, SCENARIOS, Config, Scenario, full_configs, mini_configs, \
@@ -48,9 +49,13 @@ __all__ = ["run_benchmark"]
 JSON_NAME, MD_NAME, PNG_NAME = "bench_vs_ode.json", "bench_vs_ode.md", "work_precision.png"
 _PARTIAL_NAME = "bench_vs_ode.partial.json"
 
+#: A progress printer: ``print`` or a silent stand-in.
+_Log = Callable[..., object]
 
-def _judge(row: dict, sc: Scenario, cfg: Config, ref, sol, conf: dict, periods: float,
-           rms_window: float, tol: float, agree_tol: float, segmentwise_all: bool) -> None:
+
+def _judge(row: dict, sc: Scenario, cfg: Config, ref: Solution, sol: Solution, conf: dict,
+           periods: float, rms_window: float, tol: float, agree_tol: float,
+           segmentwise_all: bool) -> None:
     """Fill ``row`` with the accuracy measures of ``sol`` against the reference ``ref``."""
     p = ref.params
     row["switches"] = compare_switches(ref, sol, tol, agree_tol)
@@ -75,7 +80,7 @@ def _judge(row: dict, sc: Scenario, cfg: Config, ref, sol, conf: dict, periods: 
         row["missed"], row["spurious"] = row["missed_run"], row["spurious_run"]
 
 
-def _timing(walls: list, cpus: list, sol) -> dict:
+def _timing(walls: list, cpus: list, sol: Solution) -> dict:
     """The timing record of a solver's repeated runs of one scenario (best wall and CPU
     time, every wall time, and the best wall time per segment of the run ``sol``)."""
     wall_b = min(walls)
@@ -83,7 +88,8 @@ def _timing(walls: list, cpus: list, sol) -> dict:
             "n_segments": sol.n_segments, "us_per_segment": 1e6 * wall_b / sol.n_segments}
 
 
-def _time_analytic(p, t_end: float, repeats: int, budget: float):
+def _time_analytic(p: DiskParams, t_end: float, repeats: int,
+                   budget: float) -> tuple[Solution, dict]:
     ref, walls, cpus = timed(lambda: solve(p, t_end), max(5, repeats), budget, force=True)
     ana = {**_timing(walls, cpus, ref),
            "regime_counts": ref.regime_counts(),
@@ -93,8 +99,8 @@ def _time_analytic(p, t_end: float, repeats: int, budget: float):
     return ref, ana
 
 
-def _confirm(sc: Scenario, p, ref, t_end: float, periods: float, rms_window: float,
-             tol: float, agree_tol: float) -> dict:
+def _confirm(sc: Scenario, p: DiskParams, ref: Solution, t_end: float, periods: float,
+             rms_window: float, tol: float, agree_tol: float) -> dict:
     w0 = time.perf_counter()
     ref_b = solve(p, t_end, refine="brentq")
     conf = {"brentq_wall": time.perf_counter() - w0, "brentq_n_segments": ref_b.n_segments,
@@ -110,12 +116,13 @@ def _confirm(sc: Scenario, p, ref, t_end: float, periods: float, rms_window: flo
     return conf
 
 
-def _run_competitor(cfg: Config, sc: Scenario, p, ref, ana: dict, conf: dict, t_end: float,
-                    periods: float, repeats: int, budget: float, rms_window: float,
-                    tol: float, agree_tol: float, segmentwise_all: bool, log) -> dict:
+def _run_competitor(cfg: Config, sc: Scenario, p: DiskParams, ref: Solution, ana: dict,
+                    conf: dict, t_end: float, periods: float, repeats: int, budget: float,
+                    rms_window: float, tol: float, agree_tol: float, segmentwise_all: bool,
+                    log: _Log) -> dict:
     from ..check.numeric import solve_ode
 
-    def job():
+    def job() -> Solution:
         return solve_ode(p, t_end, **cfg.solver_options())
     row = cfg.to_dict()
     try:
@@ -146,7 +153,7 @@ def _run_competitor(cfg: Config, sc: Scenario, p, ref, ana: dict, conf: dict, t_
     return row
 
 
-def _summary(runs: list, ana: dict, ref, t_end: float) -> dict | None:
+def _summary(runs: list, ana: dict, ref: Solution, t_end: float) -> dict | None:
     """The headline comparison; ``None`` if the headline was not run, ``{"failed": ...}``
     if it (or its comparison) failed."""
     head = next((r for r in runs if r.get("headline")), None)
@@ -168,7 +175,7 @@ def _summary(runs: list, ana: dict, ref, t_end: float) -> dict | None:
 
 
 def _run_scenario(sc: Scenario, periods: float, configs: Sequence[Config], repeats: int,
-                  budget: float, rms_window: float, segmentwise_all: bool, log) -> dict:
+                  budget: float, rms_window: float, segmentwise_all: bool, log: _Log) -> dict:
     p = sc.params()
     T = p.period
     t_end = periods * T
@@ -207,7 +214,7 @@ def _run_scenario(sc: Scenario, periods: float, configs: Sequence[Config], repea
 
 
 def _run_scaling(sc: Scenario, horizons: Sequence[float], cfg: Config, repeats: int,
-                 budget: float, log) -> dict:
+                 budget: float, log: _Log) -> dict:
     from ..check.numeric import solve_ode
     p = sc.params()
     rows = []
@@ -222,7 +229,7 @@ def _run_scaling(sc: Scenario, horizons: Sequence[float], cfg: Config, repeats: 
         log(f"   {h:8g} periods {n:6d} segments  analytic {1e3 * min(wa):9.2f} ms  "
             f"ODE {min(wo):8.3f} s")
 
-    def slope(key, lo=0.0):
+    def slope(key: str, lo: float = 0.0) -> float | None:
         sel = [r for r in rows if r["periods"] >= lo]
         if len(sel) < 2:
             return None
@@ -318,19 +325,22 @@ def run_benchmark(full: bool = False, repeats: int = 3, out_dir: str | None = "b
     if out_dir is not None:
         check_out_dir(out_dir)
     if command is None:
-        call = {"full": full, "repeats": repeats, "out_dir": out_dir, "plot": plot}
+        call: dict[str, object] = {"full": full, "repeats": repeats, "out_dir": out_dir,
+                                   "plot": plot}
         extra = {"budget": budget, "scenarios": scenarios, "configs": configs,
                  "scaling": scaling, "segmentwise_all": segmentwise_all, "_mini": _mini}
         defaults = {"budget": None, "scenarios": None, "configs": None, "scaling": True,
                     "segmentwise_all": None, "_mini": False}
         call.update({k: v for k, v in extra.items() if v != defaults[k]})
         command = _call_text(call)
-    log = print if verbose else (lambda *a, **k: None)
+    log: _Log = print if verbose else (lambda *a, **k: None)
     if budget is None:
         budget = 30.0 if full else 10.0
     repeats = int(repeats)
     if segmentwise_all is None:
         segmentwise_all = bool(full)
+    periods_of: dict[str, float]
+    rms_frac: float | None
     if _mini:
         cfgs = list(configs) if configs is not None else mini_configs()
         periods_of = {s.name: (45 if s.sensitive else 20 if s.thesis else 4) for s in SCENARIOS}
@@ -383,18 +393,19 @@ def run_benchmark(full: bool = False, repeats: int = 3, out_dir: str | None = "b
             "the analytic solution; rollslip_analytic.check.highprec not available, so "
             "confirmed by the analytic solver with refine='brentq' (error estimate) and by the "
             "tightest DOP853 run (upper bound)")
-    out = {"meta": meta, "scenarios": results, "scaling": scal, "files": {}}
+    files: dict[str, str] = {}
+    out = {"meta": meta, "scenarios": results, "scaling": scal, "files": files}
 
     log("\n" + format_tables(out))
     if out_dir is not None:
         jpath = os.path.join(out_dir, JSON_NAME)
         mpath = os.path.join(out_dir, MD_NAME)
-        out["files"]["json"] = jpath
-        out["files"]["markdown"] = mpath
+        files["json"] = jpath
+        files["markdown"] = mpath
         if plot:
             png = os.path.join(out_dir, PNG_NAME)
             if plot_work_precision(out, png):
-                out["files"]["png"] = png
+                files["png"] = png
                 log(f"work-precision plot: {png}")
             else:
                 log("matplotlib not installed: no plot")
