@@ -37,7 +37,7 @@ __all__ = ["add_bench_parser", "cmd_bench", "main"]
 SCRIPT_COMMAND = "python benchmarks/bench_vs_ode.py"
 
 
-def add_bench_parser(subparsers) -> argparse.ArgumentParser:
+def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the ``bench`` subcommand on an ``argparse`` subparsers object.
 
     Parameters
@@ -73,7 +73,7 @@ def _add_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--mini", action="store_true", help=argparse.SUPPRESS)
 
 
-def _command(args) -> str:
+def _command(args: argparse.Namespace) -> str:
     """The command line that reproduces this run, every effective option spelled out."""
     parts = [getattr(args, "bench_command", "rollslip bench")]
     if args.full:

@@ -20,7 +20,7 @@ import os
 import sqlite3
 import sys
 import traceback
-from typing import Callable
+from typing import Callable, TypeVar
 
 from ..model.errors import SolverError
 from ..model.params import PARAM_FIELDS, DiskParams
@@ -108,7 +108,10 @@ def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argp
 
 
 # ---------------------------------------------------------------------- option types
-def _number(text: str, kind: type) -> float | int:
+_Num = TypeVar("_Num", int, float)
+
+
+def _number(text: str, kind: type[_Num]) -> _Num:
     try:
         value = kind(text)
     except ValueError:

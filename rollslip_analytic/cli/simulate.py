@@ -30,7 +30,7 @@ _CSV_HEADER = ["index", "regime", "t_start", "t_end", "end_reason",
                "x_end", "x_dot_end", "theta_end", "theta_dot_end"]
 
 
-def add_simulate_parser(subparsers) -> argparse.ArgumentParser:
+def add_simulate_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``simulate`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``).
 
     Parameters
@@ -63,7 +63,7 @@ def add_simulate_parser(subparsers) -> argparse.ArgumentParser:
     return ap
 
 
-def _write(path: str, writer: Callable[[TextIO], None]) -> None:
+def _write(path: str, writer: Callable[[TextIO], object]) -> None:
     if path == "-":
         writer(sys.stdout)
     else:

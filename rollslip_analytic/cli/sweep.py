@@ -19,10 +19,12 @@ Examples
 from __future__ import annotations
 
 import argparse
+import concurrent.futures as cf
 import math
 import shlex
 import sys
 import time
+from typing import cast
 
 import numpy as np
 
@@ -44,7 +46,7 @@ __all__ = ["add_sweep_parser", "add_figures_parser", "cmd_sweep", "cmd_figures",
 DEFAULT_FIGURES_DIR = "rollslip-figures"
 
 
-def _executor_for(workers: int | None):
+def _executor_for(workers: int | None) -> cf.Executor | str | None:
     """``--workers``: omitted -> the default process pool, 1 -> in-process."""
     if workers is None:
         return None
@@ -53,13 +55,13 @@ def _executor_for(workers: int | None):
     return process_pool(workers)
 
 
-def _release(store: SweepStore | None, executor) -> None:
+def _release(store: SweepStore | None, executor: cf.Executor | str | None) -> None:
     """Close the store and shut down a pool made by :func:`_executor_for` (the command's
     own resources: ``None`` and ``"serial"`` hold none)."""
     if store is not None:
         store.close()
     if executor not in (None, "serial"):
-        executor.shutdown(wait=True, cancel_futures=True)
+        cast(cf.Executor, executor).shutdown(wait=True, cancel_futures=True)  # made by _executor_for
 
 
 def _add_common(ap: argparse.ArgumentParser) -> None:
@@ -75,7 +77,7 @@ def _add_common(ap: argparse.ArgumentParser) -> None:
                      help="never show a progress bar")
 
 
-def add_sweep_parser(subparsers) -> argparse.ArgumentParser:
+def add_sweep_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``sweep`` to ``subparsers`` (from ``ArgumentParser.add_subparsers``).
 
     Parameters
@@ -115,7 +117,7 @@ def add_sweep_parser(subparsers) -> argparse.ArgumentParser:
     return ap
 
 
-def add_figures_parser(subparsers) -> argparse.ArgumentParser:
+def add_figures_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``figures`` to ``subparsers``.
 
     Parameters

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Sequence
 
 from ..check.properties import PROPERTIES
 from ..check.verify import verify
@@ -28,7 +29,7 @@ from .common import (CommandError, check_output_path, non_negative_int, positive
 __all__ = ["add_verify_parser", "cmd_verify", "main"]
 
 
-def add_verify_parser(subparsers) -> argparse.ArgumentParser:
+def add_verify_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``rollslip verify`` on an argparse subparsers object.
 
     Parameters
@@ -64,7 +65,7 @@ def add_verify_parser(subparsers) -> argparse.ArgumentParser:
     return ap
 
 
-def cmd_verify(args) -> int:
+def cmd_verify(args: argparse.Namespace) -> int:
     """Run ``rollslip verify`` for parsed arguments.
 
     Parameters
@@ -99,7 +100,7 @@ def cmd_verify(args) -> int:
     return report.exit_code
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     """``python -m rollslip_analytic.cli.verify [options]``: the same as ``rollslip verify``.
 
     Parameters
