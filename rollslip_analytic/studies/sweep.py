@@ -14,13 +14,12 @@ sweep resumes where it stopped.  The defaults are the thesis's design
 from __future__ import annotations
 
 import concurrent.futures as cf
+import os
 import sys
 import time
 import traceback as _traceback
 from types import MappingProxyType
 from typing import Callable, TypeAlias
-
-import os
 
 import numpy as np
 from numpy.typing import ArrayLike
