@@ -28,10 +28,18 @@ so the same formula serves float64, arrays and arbitrary precision.
 from __future__ import annotations
 
 import math
+from types import ModuleType
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .params import DiskParams
+
+#: A value of the scalar functions: a ``float`` (``lib=math``), an ``ndarray``
+#: (``lib=numpy``) or an ``mpmath.mpf`` (``lib=mpmath``).  ``Any`` because the
+#: three share no static protocol for their arithmetic.
+Real = Any
 
 __all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
            "rolling_force_rate",
@@ -41,23 +49,27 @@ __all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_
 
 
 # ------------------------------------------------------------------ scalars (float in, float out)
-def _forcing_and_applied(params: DiskParams, wt, x, x_dot, lib):
+def _forcing_and_applied(params: DiskParams, wt: Real, x: Real, x_dot: Real,
+                         lib: ModuleType) -> tuple[Real, Real]:
     """``(F sin(omega t), Q)`` at phase ``wt = omega t``: the one place ``Q`` is written."""
     fs = params.F * lib.sin(wt)
     return fs, fs - params.c * x_dot - params.k * (x - params.L)
 
 
-def applied_force(params: DiskParams, t, x, x_dot, lib=math):
+def applied_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
+                  lib: ModuleType = math) -> Real:
     """``Q = F sin(omega t) - c x' - k (x - L)`` [N] at one instant."""
     return _forcing_and_applied(params, params.omega * t, x, x_dot, lib)[1]
 
 
-def rolling_force(params: DiskParams, t, x, x_dot, lib=math):
+def rolling_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
+                  lib: ModuleType = math) -> Real:
     """``P_r = (1 - gamma) Q`` [N]: the contact force rolling would need."""
     return params.one_minus_gamma * applied_force(params, t, x, x_dot, lib)
 
 
-def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
+def rolling_force_and_rate(params: DiskParams, t: Real, x: Real, x_dot: Real,
+                           lib: ModuleType = math) -> tuple[Real, Real]:
     """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics,
     ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
     p = params
@@ -68,7 +80,8 @@ def rolling_force_and_rate(params: DiskParams, t, x, x_dot, lib=math):
     return omg * Q, omg * Qd
 
 
-def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
+def rolling_force_rates(params: DiskParams, t: Real, x: Real, x_dot: Real,
+                        lib: ModuleType = math) -> tuple[Real, Real, Real]:
     """``(P_r, dP_r/dt, d2P_r/dt2)`` at one instant under the rolling dynamics,
     with ``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` (rolling has
     ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
@@ -82,12 +95,13 @@ def rolling_force_rates(params: DiskParams, t, x, x_dot, lib=math):
     return omg * Q, omg * Qd, omg * Qdd
 
 
-def rolling_force_rate(params: DiskParams, t, x, x_dot, lib=math):
+def rolling_force_rate(params: DiskParams, t: Real, x: Real, x_dot: Real,
+                       lib: ModuleType = math) -> Real:
     """``dP_r/dt`` [N/s] under the rolling dynamics at one instant."""
     return rolling_force_and_rate(params, t, x, x_dot, lib)[1]
 
 
-def contact_velocity(params: DiskParams, x_dot, theta_dot):
+def contact_velocity(params: DiskParams, x_dot: Real, theta_dot: Real) -> Real:
     """``vc = x' - R theta'`` [m/s]."""
     return x_dot - params.R * theta_dot
 
@@ -100,49 +114,57 @@ def contact_force(params: DiskParams, slip_sign: int, t: float, x: float, x_dot:
     return slip_sign * params.kinetic_force
 
 
-def slip_velocity_rate(params: DiskParams, s: int, t, x, x_dot, lib=math):
+def slip_velocity_rate(params: DiskParams, s: int, t: Real, x: Real, x_dot: Real,
+                       lib: ModuleType = math) -> Real:
     """``vc' = x'' - R theta''`` [m/s^2] while slipping in direction ``s``, with
     ``m x'' = Q - s mu_k m g`` and ``I theta'' = s mu_k m g R``."""
     fk = params.kinetic_force
     return (applied_force(params, t, x, x_dot, lib) - s * fk) / params.m \
-        - s * fk * params.R ** 2 / params.I
+        - s * fk * params.R ** 2 / cast(float, params.I)
 
 
-def mechanical_energy(params: DiskParams, x, x_dot, theta_dot):
+def mechanical_energy(params: DiskParams, x: Real, x_dot: Real, theta_dot: Real) -> Real:
     """``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2`` [J]."""
-    return 0.5 * (params.m * x_dot ** 2 + params.I * theta_dot ** 2 + params.k * (x - params.L) ** 2)
+    return 0.5 * (params.m * x_dot ** 2 + cast(float, params.I) * theta_dot ** 2
+                  + params.k * (x - params.L) ** 2)
 
 
 # ------------------------------------------------------------------ arrays (elementwise)
-def _arr(v):
+def _arr(v: ArrayLike) -> np.ndarray:
     return np.asarray(v, dtype=float)
 
 
-def applied_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+def applied_force_array(params: DiskParams,
+                        t: ArrayLike, x: ArrayLike, x_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`applied_force`."""
     return applied_force(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
-def rolling_force_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+def rolling_force_array(params: DiskParams,
+                        t: ArrayLike, x: ArrayLike, x_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`rolling_force`."""
     return rolling_force(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
-def rolling_force_rate_array(params: DiskParams, t, x, x_dot) -> np.ndarray:
+def rolling_force_rate_array(params: DiskParams,
+                             t: ArrayLike, x: ArrayLike, x_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`rolling_force_rate`."""
     return rolling_force_rate(params, _arr(t), _arr(x), _arr(x_dot), np)
 
 
-def contact_velocity_array(params: DiskParams, x_dot, theta_dot) -> np.ndarray:
+def contact_velocity_array(params: DiskParams,
+                           x_dot: ArrayLike, theta_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`contact_velocity`."""
     return contact_velocity(params, _arr(x_dot), _arr(theta_dot))
 
 
-def slip_velocity_rate_array(params: DiskParams, s: int, t, x, x_dot) -> np.ndarray:
+def slip_velocity_rate_array(params: DiskParams, s: int,
+                             t: ArrayLike, x: ArrayLike, x_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`slip_velocity_rate`."""
     return slip_velocity_rate(params, s, _arr(t), _arr(x), _arr(x_dot), np)
 
 
-def mechanical_energy_array(params: DiskParams, x, x_dot, theta_dot) -> np.ndarray:
+def mechanical_energy_array(params: DiskParams,
+                            x: ArrayLike, x_dot: ArrayLike, theta_dot: ArrayLike) -> np.ndarray:
     """Elementwise :func:`mechanical_energy`."""
     return mechanical_energy(params, _arr(x), _arr(x_dot), _arr(theta_dot))

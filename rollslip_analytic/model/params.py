@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, cast
 
 import numpy as np
 
@@ -154,8 +154,9 @@ class DiskParams:
     mu_k: float
     I: float | None = None
     g: float = 9.81
-    _derived: dict[str, float] = field(default=None, init=False, repr=False, compare=False,
-                                       hash=False)
+    # set in __post_init__; the class-level default stays None as before
+    _derived: dict[str, float] = field(default=cast("dict[str, float]", None), init=False,
+                                       repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         values: dict[str, float] = {}
@@ -369,7 +370,7 @@ class DiskParams:
     @property
     def beta(self) -> float:
         """``m^2 g R / (k I)``."""
-        return self.m * self.m * self.g * self.R / (self.k * self.I)
+        return self.m * self.m * self.g * self.R / (self.k * cast(float, self.I))
 
     @property
     def a(self) -> float:

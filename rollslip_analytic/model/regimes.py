@@ -17,7 +17,7 @@ follow from the model; it knows nothing about how a solution is computed.
 from __future__ import annotations
 
 import enum
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 import numpy as np
 
@@ -129,7 +129,7 @@ def linear_coefficients(params: DiskParams, regime: Regime | str) -> LinearCoeff
     m = params.m
     return LinearCoefficients(params.c / m, params.k / m, params.F / m,
                               -s * params.mu_k * params.g, params.omega,
-                              s * params.mu_k * m * params.g * params.R / params.I)
+                              s * params.mu_k * m * params.g * params.R / cast(float, params.I))
 
 
 #: Elementwise aliases kept for the modules that still import them from here

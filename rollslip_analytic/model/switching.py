@@ -57,11 +57,19 @@ from __future__ import annotations
 
 import enum
 import math
+from typing import TYPE_CHECKING, Sequence, Union, cast
 
 from .errors import EventSearchError, SegmentLimitError
 from .forces import rolling_force_and_rate, rolling_force_rates
 from .params import DiskParams
 from .regimes import Regime
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    #: A state ``(x, x', theta, theta')``: a tuple, list or array of four floats.
+    State = Union[Sequence[float], np.ndarray]
+    State4 = tuple[float, float, float, float]
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
            "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
@@ -274,7 +282,7 @@ def touch_rel(rtol: float | None = None) -> float:
     return exact if rtol is None else max(exact, TOUCH_RTOL_FACTOR * rtol)
 
 
-def initial_regime(params: DiskParams, t: float, y) -> Regime:
+def initial_regime(params: DiskParams, t: float, y: State) -> Regime:
     """The regime a run starting at time ``t`` in state ``y = (x, x', theta, theta')``
     begins in."""
     x, xd, _, thd = y
@@ -283,13 +291,13 @@ def initial_regime(params: DiskParams, t: float, y) -> Regime:
     return contact_decision(params, t, x, xd)
 
 
-def start_state(params: DiskParams, y) -> tuple[float, float, float, float]:
+def start_state(params: DiskParams, y: State) -> State4:
     """The start state of a segment that begins at ``vc = 0`` (a switch, or an
     initial state whose ``vc0`` counts as zero): ``theta' = x'/R`` exactly."""
     return (y[0], y[1], y[2], y[1] / params.R)
 
 
-def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
+def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
                 rel: float = TOUCH_ULPS * EPS) -> tuple[Regime, EndReason | None]:
     """The regime after an exit event of ``regime`` at time ``t`` and state ``y``,
     and the segment's end reason.
@@ -320,8 +328,8 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y, *,
     return new, EndReason.REVERSAL
 
 
-def after_event(params: DiskParams, regime: Regime, t: float, y, *,
-                rel: float = TOUCH_ULPS * EPS):
+def after_event(params: DiskParams, regime: Regime, t: float, y: State, *,
+                rel: float = TOUCH_ULPS * EPS) -> tuple[Regime, EndReason | None, tuple[float, ...]]:
     """:func:`next_regime` plus the start state of what follows.
 
     Returns ``(regime, end_reason, y_next)``: ``y_next`` is :func:`start_state`
@@ -333,7 +341,7 @@ def after_event(params: DiskParams, regime: Regime, t: float, y, *,
     return new, reason, start_state(params, y)
 
 
-def run_start(params: DiskParams, t: float, y) -> tuple[Regime, tuple[float, float, float, float], bool]:
+def run_start(params: DiskParams, t: float, y: State) -> tuple[Regime, State4, bool]:
     """How a run that starts at time ``t`` in state ``y`` begins.
 
     Returns
@@ -349,7 +357,7 @@ def run_start(params: DiskParams, t: float, y) -> tuple[Regime, tuple[float, flo
     """
     regime = initial_regime(params, t, y)
     vc_zero = vc_is_zero(params, y[1], y[3])
-    return regime, (start_state(params, y) if vc_zero else tuple(y)), vc_zero
+    return regime, (start_state(params, y) if vc_zero else cast("State4", tuple(y))), vc_zero
 
 
 class RunGuard:
@@ -367,14 +375,14 @@ class RunGuard:
         self.n = 0
         self.zero_run = 0
 
-    def before_segment(self, t: float, regime: Regime, y) -> None:
+    def before_segment(self, t: float, regime: Regime, y: State) -> None:
         """Call before computing a segment that starts at ``(t, y)`` in ``regime``."""
         if self.n >= self.max_segments:
             raise SegmentLimitError(
                 f"more than max_segments={self.max_segments} segments: stopped at t={t!r} in "
                 f"regime {regime.value} with state {y!r}")
 
-    def after_segment(self, t_start: float, t_end: float, regime: Regime, y_end) -> None:
+    def after_segment(self, t_start: float, t_end: float, regime: Regime, y_end: State) -> None:
         """Call after each segment that a switch follows."""
         self.n += 1
         self.zero_run = self.zero_run + 1 if t_end == t_start else 0
