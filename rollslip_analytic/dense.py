@@ -13,6 +13,7 @@ from __future__ import annotations
 import abc
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["DenseOutput"]
 
@@ -32,7 +33,7 @@ class DenseOutput(abc.ABC):
     t_start: float
 
     @abc.abstractmethod
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
         """State ``(x, x_dot, theta, theta_dot)`` at time(s) ``t``.
 
         Parameters

@@ -14,8 +14,12 @@ Wi``) and its regime constants.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Callable
 
 from .constants import CRITICAL, UNDER
+
+if TYPE_CHECKING:
+    from .constants import RegimeConstants
 
 __all__ = ["BOUND_SAFETY", "BoundsMixin"]
 
@@ -62,6 +66,23 @@ class BoundsMixin:
 
     __slots__ = ()
 
+    if TYPE_CHECKING:
+        # The host class's slots (ClosedForm's), declared for the type checker only.
+        _rc: RegimeConstants
+        _cs: Callable[[float], tuple[float, float, float, float, float]]
+        _env: tuple[complex, complex, complex] | None
+        _bc: GenericBound | None
+        _sigrep: SignalBound | None
+        y0: float
+        v0: float
+        vc_start: float
+        sphi: float
+        cphi: float
+        Wr: float
+        Wi: float
+        al0: float
+        al1: float
+
     def probe(self, sig: float, H: float) -> tuple[float, float, float, float, float]:
         """Exit quantity with rigorous bounds of its derivatives on a window.
 
@@ -99,7 +120,7 @@ class BoundsMixin:
             # analytic-signal bound: y^(k) = Re(e^{i w s} (F_k + B_k e^{-a1 s})), so on
             # [sig, sig+H]: |y^(k)| <= |F_k + B_k z| + |B_k| |a1| E H, z = e^{-a1 sig}
             if sig == 0.0:
-                z = 1.0
+                z: complex = 1.0
             else:
                 bs = sr.beat * sig
                 z = complex(E * math.cos(bs), -E * math.sin(bs))
@@ -107,7 +128,8 @@ class BoundsMixin:
             Ma = abs(sr.Fa + sr.Ba * z) + sr.La * EH + sr.ra
             Mb = abs(sr.Fb + sr.Bb * z) + sr.Lb * EH + sr.rb
         else:
-            Ma, Mb = self._generic_bounds(bc, sig, H, E)
+            # bc is not None here: _bound_constants sets _bc whenever it leaves _sigrep None
+            Ma, Mb = self._generic_bounds(bc, sig, H, E)  # type: ignore[arg-type]
         k = rc.k_exit
         ks = k * BOUND_SAFETY
         s = rc.s
@@ -117,7 +139,8 @@ class BoundsMixin:
         vc = self.vc_start + (yd - self.v0) - rc.taR * sig
         return s * vc, s * (ydd - rc.taR), s * yddd, ks * Ma, ks * Mb
 
-    def _generic_bounds(self, bc: GenericBound, sig, H, E):
+    def _generic_bounds(self, bc: GenericBound, sig: float, H: float,
+                        E: float) -> tuple[float, float]:
         """Bounds valid in every damping case (sum of the parts' magnitudes)."""
         s2 = sig + H
         lim = bc.lim_inf if s2 > bc.lim_inf else s2
@@ -160,7 +183,9 @@ class BoundsMixin:
             pw, pr, lip, fmag, rmag = rc.sig_powers(ka, kb)
             ab = abs(beta)
             # the rounding terms cover a few ulps of the parts' sizes in the complex sums
-            self._sigrep = SignalBound(rc.beat, pw[0] * Fc, pr[0] * beta, lip[0] * ab,
+            # (type: ignore: _sigrep is a slot of the host class, ClosedForm)
+            self._sigrep = SignalBound(rc.beat, pw[0] * Fc, pr[0] * beta,  # type: ignore[misc]
+                                       lip[0] * ab,
                                        pw[1] * Fc, pr[1] * beta, lip[1] * ab,
                                        1e-14 * (fmag[0] + rmag[0] * ab),
                                        1e-14 * (fmag[1] + rmag[1] * ab))
@@ -195,10 +220,10 @@ class BoundsMixin:
                            for j in range(1, k + 1))
                 dd += [c0, A * abs(rc.invd) * rest]
             bc.dd_a0, bc.dd_a1, bc.dd_b0, bc.dd_b1 = dd
-        self._bc = bc
+        self._bc = bc  # type: ignore[misc]  # a slot of the host class (ClosedForm)
 
     # ------------------------------------------------------------------ rigorous bounds
-    def _hom_ic(self, k: int):
+    def _hom_ic(self, k: int) -> tuple[float, float]:
         """``(h^(k)(0), h^(k+1)(0))`` of the homogeneous part of the representation."""
         h0, h1 = self.al0, self.al1
         p, q = self._rc.p, self._rc.q
@@ -206,7 +231,7 @@ class BoundsMixin:
             h0, h1 = h1, -p * h1 - q * h0
         return h0, h1
 
-    def _phi_max(self, s1: float, s2: float):
+    def _phi_max(self, s1: float, s2: float) -> tuple[float, float]:
         """Upper bounds of ``|Phi0|`` and ``|Phi1|`` on ``[s1, s2]``."""
         rc = self._rc
         hp = rc.hp
@@ -299,7 +324,7 @@ class BoundsMixin:
         a = k * 1j * rc.A * w * w * complex(self.Wr, self.Wi)
         b = k * r1 * r1 * beta
         a1 = complex(hp, w - Om)
-        self._env = (a, b, a1)
+        self._env = (a, b, a1)  # type: ignore[misc]  # a slot of the host class (ClosedForm)
         return self._env
 
     def global_exit_bound(self, s1: float) -> float:

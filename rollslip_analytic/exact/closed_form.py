@@ -53,8 +53,11 @@ from __future__ import annotations
 
 import functools
 import math
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..dense import DenseOutput
 from ..model.forces import contact_velocity
@@ -63,6 +66,10 @@ from ..model.regimes import Regime
 from .bounds import BoundsMixin
 from .constants import CRITICAL as _CRITICAL, RESONANCE_SWITCH, UNDER as _UNDER, regime_constants
 from .phases import PHASE_EXACT_ABOVE, product_error as _product_error, reduced_phase
+
+if TYPE_CHECKING:
+    from ..model.regimes import LinearCoefficients
+    from .constants import SigPowers
 
 __all__ = ["ClosedForm", "RESONANCE_SWITCH", "reduced_phase"]
 
@@ -100,7 +107,46 @@ class ClosedForm(BoundsMixin):
         "_env", "_bc", "_sigrep", "_rc", "_cs",
     )
 
-    def __init__(self, params: DiskParams, regime: Regime, t_start: float, y_start,
+    if TYPE_CHECKING:
+        # the regime constants forwarded as properties below (_FORWARDED), for the checker
+        s: int
+        inv_R: float
+        I_R2: float
+        coeffs: LinearCoefficients
+        p: float
+        q: float
+        A: float
+        C: float
+        omega: float
+        theta_acc: float
+        R: float
+        taR: float
+        k_exit: float
+        hp: float
+        Om: float
+        kappa: float
+        kind: str
+        lam_slow: float
+        lam_fast: float
+        yc: float
+        dd: bool
+        a1: complex
+        a2: complex
+        invd: complex
+        om_minus: float
+        om_plus: float
+        invZr: float
+        invZi: float
+        beat: float
+        w_split: tuple[float, float]
+        Om_split: tuple[float, float]
+        step_cap: float
+        force_terms: float
+        scan_factor: float
+        sig_powers: Callable[[int, int], SigPowers]
+
+    def __init__(self, params: DiskParams, regime: Regime, t_start: float,
+                 y_start: Sequence[float] | np.ndarray,
                  vc_start: float | None = None) -> None:
         rc = regime_constants(params, regime)
         x0, v0, th0, thd0 = y_start
@@ -142,7 +188,7 @@ class ClosedForm(BoundsMixin):
             self._cs = functools.partial(self._core, M=math)
 
     # ------------------------------------------------------------------ evaluation core
-    def _core(self, sig, M):
+    def _core(self, sig: Any, M: ModuleType) -> tuple[Any, Any, Any, Any, Any]:
         """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig`` using the
         function module ``M`` (``math`` for floats, ``numpy`` for arrays); ``E`` is
         the slowest homogeneous decay factor at ``sig`` (used by the bounds)."""
@@ -205,7 +251,10 @@ class ClosedForm(BoundsMixin):
             yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
         return y, yd, s_abs, c_abs, E
 
-    def _core_under(self, sig, exp=math.exp, cos=math.cos, sin=math.sin):
+    def _core_under(self, sig: float, exp: Callable[[float], float] = math.exp,
+                    cos: Callable[[float], float] = math.cos,
+                    sin: Callable[[float], float] = math.sin
+                    ) -> tuple[float, float, float, float, float]:
         """Scalar fast path of :meth:`_core` for the underdamped particular+homogeneous
         form (the common case); same arithmetic, fewer lookups."""
         rc = self._rc
@@ -229,7 +278,8 @@ class ClosedForm(BoundsMixin):
         sphi, cphi = self.sphi, self.cphi
         return y, yd, sphi * cw + cphi * sw, cphi * cw - sphi * sw, E
 
-    def _theta(self, sig, y, yd):
+    def _theta(self, sig: Any, y: Any, yd: Any) -> tuple[Any, Any]:
+        """``(theta, theta')`` at local time(s) ``sig`` from ``y`` and ``y'`` there."""
         rc = self._rc
         if rc.s == 0:
             inv_R = rc.inv_R
@@ -237,7 +287,7 @@ class ClosedForm(BoundsMixin):
         ta = rc.theta_acc
         return (self.theta0 + sig * (self.thetad0 + 0.5 * ta * sig), self.thetad0 + ta * sig)
 
-    def __call__(self, t) -> np.ndarray:
+    def __call__(self, t: ArrayLike) -> np.ndarray:
         """The state at absolute times.
 
         Parameters
@@ -261,11 +311,11 @@ class ClosedForm(BoundsMixin):
         return out
 
     @property
-    def coefficients(self) -> dict:
+    def coefficients(self) -> dict[str, Any]:
         """The closed-form coefficients of this segment, for inspection and export
         (names as in ``docs/model.md``, section 5): regime, damping case, ODE
         coefficients, the start phase, the representation used and its coefficients."""
-        d = {
+        d: dict[str, Any] = {
             "regime": self.regime.value, "t_start": self.t_start, "damping": self.kind,
             "p": self.p, "q": self.q, "A": self.A, "C": self.C, "omega": self.omega,
             "phase": math.atan2(self.sphi, self.cphi), "u0": self.u0, "u1": self.u1,
@@ -351,7 +401,7 @@ _FORWARDED = ("s", "inv_R", "I_R2", "coeffs", "p", "q", "A", "C", "omega", "thet
 
 
 def _forward(name: str) -> property:
-    def get(self):
+    def get(self: ClosedForm) -> Any:
         return getattr(self._rc, name)
     get.__doc__ = (f"The regime constant ``{name}`` (see "
                    ":class:`~rollslip_analytic.exact.constants.RegimeConstants`).")

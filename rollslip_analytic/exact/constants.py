@@ -12,10 +12,15 @@ costs only its state-dependent part.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 from ..model.params import DiskParams
 from ..model.regimes import Regime, linear_coefficients
 from .phases import split
+
+#: :meth:`RegimeConstants.sig_powers`: ``(i w)^k``, ``r1^k`` (complex), then three real families.
+SigPowers = tuple[tuple[complex, ...], tuple[complex, ...], tuple[float, ...], tuple[float, ...],
+                  tuple[float, ...]]
 
 __all__ = ["RESONANCE_SWITCH", "UNDER", "CRITICAL", "OVER", "RegimeConstants", "regime_constants"]
 
@@ -54,7 +59,7 @@ class RegimeConstants:
         self.regime = regime
         self.s = regime.sign
         self.inv_R = 1.0 / params.R
-        self.I_R2 = params.I / (params.R * params.R)
+        self.I_R2 = cast(float, params.I) / (params.R * params.R)
         co = linear_coefficients(params, regime)
         self.coeffs = co
         p, q, A, C, w = co.p, co.q, co.A, co.C, co.omega
@@ -95,7 +100,7 @@ class RegimeConstants:
         else:
             iz = 1.0 / Z
             self.invZr, self.invZi = iz.real, iz.imag
-        self._powers = None
+        self._powers: SigPowers | None = None
         self.beat = w - self.Om
         self.w_split = split(w)
         self.Om_split = split(self.Om)
@@ -106,7 +111,7 @@ class RegimeConstants:
         self.force_terms = abs(A) + abs(C) + abs(self.taR)
         self.scan_factor = max(1.0, self.k_exit) * max(1.0, w, math.sqrt(q), p) ** 3
 
-    def sig_powers(self, ka: int, kb: int) -> tuple[tuple, tuple, tuple, tuple, tuple]:
+    def sig_powers(self, ka: int, kb: int) -> SigPowers:
         """Regime constants of the analytic-signal bounds for derivative orders
         ``ka``, ``kb``: ``(i w)^k``, ``r1^k``, ``|r1|^k |a1|``, ``|A/Z| w^k``, ``|r1|^k``.
 
@@ -145,7 +150,7 @@ def regime_constants(params: DiskParams, regime: Regime) -> RegimeConstants:
     RegimeConstants
         One object per parameter set and regime, kept in ``params._derived``.
     """
-    cache = params._derived.setdefault("_regime_constants", {})
+    cache: dict[Regime, RegimeConstants] = params._derived.setdefault("_regime_constants", {})
     rc = cache.get(regime)
     if rc is None:
         rc = cache[regime] = RegimeConstants(params, regime)

@@ -12,6 +12,13 @@ and applied to first order, ``sin(hi + lo) = sin hi + lo cos hi`` with
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, TypeVar
+
+if TYPE_CHECKING:
+    import numpy as np
+
+#: ``float`` or ``numpy.ndarray``, the same type in and out.
+FloatOrArray = TypeVar("FloatOrArray", float, "np.ndarray")
 
 __all__ = ["PHASE_EXACT_ABOVE", "reduced_phase", "split", "product_error"]
 
@@ -39,7 +46,7 @@ def split(a: float) -> tuple[float, float]:
     return hi, a - hi
 
 
-def product_error(a, ah, al, b):
+def product_error(a: float, ah: float, al: float, b: FloatOrArray) -> FloatOrArray:
     """The rounding error ``a*b - fl(a*b)``, exactly.
 
     Parameters

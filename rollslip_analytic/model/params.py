@@ -154,8 +154,9 @@ class DiskParams:
     mu_k: float
     I: float | None = None
     g: float = 9.81
-    # set in __post_init__; the class-level default stays None as before
-    _derived: dict[str, float] = field(default=cast("dict[str, float]", None), init=False,
+    # set in __post_init__ (the class-level default stays None); holds the derived
+    # floats and, under "_regime_constants", the cache of rollslip_analytic.exact.constants
+    _derived: dict[str, Any] = field(default=cast("dict[str, Any]", None), init=False,
                                        repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
