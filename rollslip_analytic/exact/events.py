@@ -73,6 +73,7 @@ start time and start state, and why.
 from __future__ import annotations
 
 import math
+from typing import Callable, Literal, Sequence
 
 from scipy.optimize import brentq
 
@@ -83,6 +84,11 @@ from .taylor import SAFE as _SAFE, first_root as _first_root, start_step as _sta
     steps as _steps
 
 __all__ = ["find_exit", "EventSearchError", "ScanStats"]
+
+#: An exit function: ``z -> (value, first derivative, second derivative)``.
+ExitFunction = Callable[[float], tuple[float, float, float]]
+#: What :func:`_both_sides` returns: ``(True, event or None)`` or ``(False, next local time)``.
+BothSides = tuple[Literal[True], float | None] | tuple[Literal[False], float]
 
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 _MAX_ITER = 200_000       # scan points per segment before giving up
@@ -125,7 +131,8 @@ def _where(cf: ClosedForm) -> str:
             f"{cf.y_start!r}")
 
 
-def _stalled(cf: ClosedForm, sig: float, what: str, step: float, values) -> Exception:
+def _stalled(cf: ClosedForm, sig: float, what: str, step: float,
+             values: tuple[float, ...]) -> Exception:
     """The error for a scan step that is not positive: FloatingPointError when the
     exit function, its slope or its bounds ``values`` (or the step) are not finite,
     EventSearchError when they are (the step underflowed: the scan cannot advance)."""
@@ -149,7 +156,7 @@ def _scale(cf: ClosedForm) -> float:
             * rc.scan_factor)
 
 
-def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
+def _refine(fun: ExitFunction, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
             M2: float, M3: float, cf: ClosedForm, method: str, stats: ScanStats) -> float:
     """Root of ``fun`` in the proven bracket ``[lo, hi]`` (the first crossing).
 
@@ -180,7 +187,7 @@ def _refine(fun, x: float, f: float, d1: float, d2: float, lo: float, hi: float,
             if fhi == 0.0:
                 return hi
 
-            def g(z):
+            def g(z: float) -> float:
                 stats.n_refine += 1
                 return fun(z)[0]
             try:
@@ -292,8 +299,8 @@ def _start_noise(cf: ClosedForm, H: float) -> float:
     return 16.0 * EPS * (abs(cf.v0) + abs(cf.vc_start) + (abs(rc.A) + abs(rc.taR)) * H)
 
 
-def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: ScanStats,
-          on_boundary: bool, sig0: float = 0.0):
+def _scan(cf: ClosedForm, smax: float, thr: float, sides: Sequence[tuple[float, float]],
+          refine: str, stats: ScanStats, on_boundary: bool, sig0: float = 0.0) -> float | None:
     """The proven scan (see the module docstring) for one or two exit functions
     ``side * v - level`` of the exit quantity ``v``: ``sides`` is
     ``((+1, thr), (-1, thr))`` for rolling (``|P_r|`` reaching ``thr``) and
@@ -380,7 +387,8 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
             if sure != inf:
                 lo, hi = sig + safe * _SAFE, sig + sure
 
-                def fun(x, side=side, level=level):
+                def fun(x: float, side: float = side,
+                        level: float = level) -> tuple[float, float, float]:
                     a, b, c = cf.exit3(x)
                     return side * a - level, side * b, side * c
                 if hi > smax:
@@ -406,7 +414,9 @@ def _scan(cf: ClosedForm, smax: float, thr: float, sides, refine: str, stats: Sc
         f"{smax - sig!r} s before the end of the span, {_where(cf)}")
 
 
-def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
+def _both_sides(cf: ClosedForm, sig: float, v: float, v1: float, v2: float, M2: float,
+                M3: float, H: float, thr: float, smax: float, refine: str, stats: ScanStats,
+                sig0: float) -> BothSides:
     """One rolling scan step analysing both exit functions ``+-P_r - thr`` (when
     ``|P_r|`` can swing across its whole range within the window).  Returns
     ``(True, event_or_None)`` when the scan is over, else ``(False, next_sig)``."""
@@ -431,7 +441,7 @@ def _both_sides(cf, sig, v, v1, v2, M2, M3, H, thr, smax, refine, stats, sig0):
         safe, sure, side, f, d1, d2 = cross
         lo, hi = sig + safe * _SAFE, sig + sure
 
-        def fun(x, side=side):
+        def fun(x: float, side: float = side) -> tuple[float, float, float]:
             a, b, c = cf.exit3(x)
             return side * a - thr, side * b, side * c
         if hi > smax:
