@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import TYPE_CHECKING
 
 from .closed_form import ClosedForm
 from .events import ScanStats, find_exit
@@ -58,16 +59,22 @@ from ..model.switching import (EPS, MAX_RESUME, RunGuard, frictionless_rest, nex
                                resume_window, run_start, slip_onset_regime, start_state)
 from ..solution import EndReason, Segment, Solution
 
+if TYPE_CHECKING:
+    from ..model.switching import State, State4
+
 __all__ = ["solve", "advance_segment"]
 
 # ---------------------------------------------------------------------- one segment
-def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start, t_max: float,
+def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start: State,
+                    t_max: float,
                     *, vc_start: float | None = None, refine: str = "newton",
                     stats: ScanStats | None = None) -> Segment:
     """Integrate one regime exactly from ``(t_start, y_start)`` to its first exit
     event or to ``t_max``.  The returned segment's ``end_reason`` says what
     comes next (:func:`next_regime` gives the regime)."""
-    return _advance(params, Regime(regime), t_start, tuple(float(v) for v in y_start), t_max,
+    # (type: ignore: a state has four entries, which a generator's type cannot say)
+    return _advance(params, Regime(regime), t_start,
+                    tuple(float(v) for v in y_start), t_max,  # type: ignore[arg-type]
                     vc_start, refine, stats)[0]
 
 
@@ -75,7 +82,7 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start,
 _MAX_RESUME = MAX_RESUME
 
 
-def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
+def _rising_through_zero(cf: ClosedForm, sig: float, y_end: State) -> bool:
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the
     end of the slip: ``s vc`` must be decreasing there (the event is directional),
     but its exact derivative says it is increasing by more than the derivative's
@@ -90,12 +97,14 @@ def _rising_through_zero(cf: ClosedForm, sig: float, y_end) -> bool:
     return dv > noise
 
 
-def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
+def _advance(params: DiskParams, regime: Regime, t_start: float, y_start: State4, t_max: float,
+             vc_start: float | None, refine: str,
+             stats: ScanStats | None) -> tuple[Segment, Regime | None]:
     cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
     span = t_max - t_start
     sig_from = sig_last = 0.0
     resumes = 0
-    window = None
+    window: float | None = None
     # mu_s = 0 at the unforced equilibrium: P_r = 0 identically, the roll has no exit
     # (the exit function |P_r| - 0 would be zero, not negative, from the start)
     no_exit = regime is Regime.ROLL and frictionless_rest(params, t_start, y_start[0],
@@ -126,7 +135,8 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
         # no slip end may be passed over; a no-end event it cannot leave at once ends it
         moved = sig > sig_from
         if not (regime.is_slip and moved and _rising_through_zero(cf, sig, y_end)):
-            new, reason = next_regime(params, regime, t_end, y_end)
+            # (type: ignore: reason may be None here, but only a non-None one leaves the loop)
+            new, reason = next_regime(params, regime, t_end, y_end)  # type: ignore[assignment]
             if reason is not None:
                 break
             if not moved:
@@ -149,14 +159,15 @@ def _advance(params, regime, t_start, y_start, t_max, vc_start, refine, stats):
     return Segment._trusted(regime, t_start, t_end, y_start, y_end, reason, cf), new
 
 
-def _touch_skip(params: DiskParams, t: float, y) -> float:
+def _touch_skip(params: DiskParams, t: float, y: State) -> float:
     """Time from a tangential touch to its mirror point, ``2 |dP_r/dt| / |d2P_r/dt2|``
     (the stretch where ``|P_r|`` stays within its rounding of ``mu_s m g``)."""
     _, dP, d2P = rolling_force_rates(params, t, y[0], y[1])
     return 2.0 * abs(dP) / abs(d2P)
 
 
-def _forced_end(params: DiskParams, regime: Regime, t: float, y):
+def _forced_end(params: DiskParams, regime: Regime, t: float,
+                y: State) -> tuple[Regime, EndReason]:
     """The end taken when a no-end event cannot be passed (the scan cannot leave it):
     a slip sticks (the rolling scan leaves at once in turn if ``|P_r|`` is outside the
     friction cone); a rolling touch slips in direction ``sign(P_r)``."""
@@ -166,7 +177,7 @@ def _forced_end(params: DiskParams, regime: Regime, t: float, y):
 
 
 # ---------------------------------------------------------------------- the run
-def solve(params: DiskParams, t_end: float, y0=None, t0: float = 0.0, *,
+def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float = 0.0, *,
           max_segments: int | None = None, refine: str = "newton") -> Solution:
     """Exact motion of the roll-slip disk on ``[t0, t_end]``.
 
