@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import TYPE_CHECKING, Any, Callable, Mapping
 
 import numpy as np
 
@@ -205,11 +205,15 @@ class Solution:
     t_end: float
     method: str = "analytic"
     stats: Mapping[str, Any] = field(default_factory=dict, compare=False)
+    if TYPE_CHECKING:   # set in __post_init__; declared (not as fields) for the checker only
+        _starts: np.ndarray = field(init=False, repr=False, compare=False)
+        _ends: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.params, DiskParams):
             raise ValueError(f"params must be a DiskParams, got {type(self.params).__name__}")
-        segs = tuple(self.segments) if hasattr(self.segments, "__iter__") else (self.segments,)
+        segs: tuple[Any, ...] = (tuple(self.segments) if hasattr(self.segments, "__iter__")
+                                 else (self.segments,))   # a lone Segment is accepted too
         if not segs:
             raise ValueError("a Solution needs at least one segment")
         for i, seg in enumerate(segs):
