@@ -329,7 +329,8 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
 
 
 def after_event(params: DiskParams, regime: Regime, t: float, y: State, *,
-                rel: float = TOUCH_ULPS * EPS) -> tuple[Regime, EndReason | None, tuple[float, ...]]:
+                rel: float = TOUCH_ULPS * EPS
+                ) -> tuple[Regime, EndReason | None, tuple[float, ...]]:
     """:func:`next_regime` plus the start state of what follows.
 
     Returns ``(regime, end_reason, y_next)``: ``y_next`` is :func:`start_state`
