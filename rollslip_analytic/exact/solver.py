@@ -45,7 +45,6 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING
 
 from .closed_form import ClosedForm
 from .events import ScanStats, find_exit
@@ -55,12 +54,10 @@ from ..model.inputs import (check_max_segments, check_params, check_state, check
 from ..model.params import DiskParams
 from ..model.forces import rolling_force_rates
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, RunGuard, frictionless_rest, next_regime,
-                               resume_window, run_start, slip_onset_regime, start_state)
+from ..model.switching import (EPS, MAX_RESUME, RunGuard, State, State4, frictionless_rest,
+                               next_regime, resume_window, run_start, slip_onset_regime,
+                               start_state)
 from ..solution import EndReason, Segment, Solution
-
-if TYPE_CHECKING:
-    from ..model.switching import State, State4
 
 __all__ = ["solve", "advance_segment"]
 

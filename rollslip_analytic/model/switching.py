@@ -67,9 +67,10 @@ from .regimes import Regime
 if TYPE_CHECKING:
     import numpy as np
 
-    #: A state ``(x, x', theta, theta')``: a tuple, list or array of four floats.
-    State = Union[Sequence[float], np.ndarray]
-    State4 = tuple[float, float, float, float]
+#: A state ``(x, x', theta, theta')``: a tuple, list or array of four floats.
+State = Union[Sequence[float], "np.ndarray"]
+#: A state as a tuple of four floats.
+State4 = tuple[float, float, float, float]
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
            "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
@@ -358,7 +359,7 @@ def run_start(params: DiskParams, t: float, y: State) -> tuple[Regime, State4, b
     """
     regime = initial_regime(params, t, y)
     vc_zero = vc_is_zero(params, y[1], y[3])
-    return regime, (start_state(params, y) if vc_zero else cast("State4", tuple(y))), vc_zero
+    return regime, (start_state(params, y) if vc_zero else cast(State4, tuple(y))), vc_zero
 
 
 class RunGuard:
