@@ -331,7 +331,7 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
 
 def after_event(params: DiskParams, regime: Regime, t: float, y: State, *,
                 rel: float = TOUCH_ULPS * EPS
-                ) -> tuple[Regime, EndReason | None, tuple[float, ...]]:
+                ) -> tuple[Regime, EndReason | None, State4]:
     """:func:`next_regime` plus the start state of what follows.
 
     Returns ``(regime, end_reason, y_next)``: ``y_next`` is :func:`start_state`
@@ -339,7 +339,7 @@ def after_event(params: DiskParams, regime: Regime, t: float, y: State, *,
     itself when the event is no end (``end_reason is None``)."""
     new, reason = next_regime(params, regime, t, y, rel=rel)
     if reason is None:
-        return new, None, tuple(float(v) for v in y)
+        return new, None, (float(y[0]), float(y[1]), float(y[2]), float(y[3]))
     return new, reason, start_state(params, y)
 
 
