@@ -30,21 +30,11 @@ except ImportError:   # run from a source checkout without installing
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from rollslip_analytic import DiskParams, solve
+from rollslip_analytic.cli.common import positive_float, positive_int
+from rollslip_analytic.studies.thesis import THESIS_PERIODS
 from rollslip_analytic.bench.provenance import check_out_file, git_commit, machine_info
 
 CASES = [(0.815, 0.004), (0.815, 0.01), (0.83, 0.004), (0.83, 0.01)]
-
-
-def _positive(kind):
-    def parse(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not value > 0:
-            raise argparse.ArgumentTypeError(f"expected a value > 0, got {text}")
-        return value
-    return parse
 
 
 def run(repeats: int, periods: float) -> list[dict]:
@@ -75,8 +65,8 @@ def run(repeats: int, periods: float) -> list[dict]:
 def main(argv=None) -> int:
     """Command line: parse, check the output path, run, print, write; returns the exit code."""
     ap = argparse.ArgumentParser(prog="bench_segments.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=_positive(int), default=15, help="runs per case (15)")
-    ap.add_argument("--periods", type=_positive(float), default=1400,
+    ap.add_argument("--repeats", type=positive_int, default=15, help="runs per case (15)")
+    ap.add_argument("--periods", type=positive_float, default=THESIS_PERIODS,
                     help="horizon in forcing periods (1400)")
     ap.add_argument("--json", default=None, metavar="PATH",
                     help="write the rows as JSON to this path (its folder must exist)")

@@ -38,24 +38,26 @@ except ImportError:   # run from a source checkout without installing
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from rollslip_analytic import DiskParams
-from rollslip_analytic.bench.provenance import check_out_file, make_out_dir
+from rollslip_analytic.bench.provenance import check_out_file, loadavg, make_out_dir
 from rollslip_analytic.cli.common import positive_int
 from rollslip_analytic.studies.provenance import git_commit, modified_files
 from rollslip_analytic.studies.metrics import METRIC_NAMES
 from rollslip_analytic.studies.sweep import sweep
-from rollslip_analytic.studies.thesis import THESIS_MU_S
+from rollslip_analytic.studies.thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_OMEGA_RANGE,
+                                               THESIS_PERIODS)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_JSON = os.path.join(HERE, "out", "bench_sweep.json")
 
 
-def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -> dict:
+def run(n_omega: int, worker_counts, periods: int = THESIS_PERIODS,
+        discard: int = THESIS_DISCARD) -> dict:
     """Time the sweep once per worker count; the document written as JSON."""
     base = DiskParams.thesis()
-    omegas = np.linspace(0.78, 0.86, n_omega)
+    omegas = np.linspace(*THESIS_OMEGA_RANGE, n_omega)
     rows, reference = [], None
     for n in worker_counts:
-        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+        load = (loadavg() or [float("nan")])[0]
         t0 = time.perf_counter()
         with cf.ProcessPoolExecutor(max_workers=n) as ex:
             result = sweep(base, omegas, THESIS_MU_S, periods=periods, discard=discard,
@@ -72,7 +74,7 @@ def run(n_omega: int, worker_counts, periods: int = 1400, discard: int = 1000) -
     for row in rows:
         row["speedup"] = rows[0]["wall_s"] / row["wall_s"]
     return {"benchmark": "bench_sweep", "n_omega": n_omega, "mu_s": list(THESIS_MU_S),
-            "omega_range": [0.78, 0.86], "periods": periods, "discard": discard,
+            "omega_range": list(THESIS_OMEGA_RANGE), "periods": periods, "discard": discard,
             "python": sys.version.split()[0], "numpy": np.__version__,
             "machine": platform.machine(), "cpu_count": os.cpu_count(), "rows": rows}
 

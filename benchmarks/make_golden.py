@@ -41,7 +41,6 @@ import datetime
 import json
 import os
 import platform
-import subprocess
 import sys
 import time
 
@@ -57,6 +56,7 @@ from rollslip_analytic.check.highprec import DEFAULT_DPS, HPSegment, time_scale 
 from rollslip_analytic.model.params import DiskParams  # noqa: E402
 from rollslip_analytic.model.regimes import Regime  # noqa: E402
 from rollslip_analytic.model.switching import EndReason, initial_regime, next_regime  # noqa: E402
+from rollslip_analytic.studies.provenance import git_commit, modified_files  # noqa: E402
 
 mpf = mpmath.mpf
 
@@ -276,21 +276,10 @@ def _rolling_samples(params, t_end, dps):
     return out
 
 
-def _git_commit():
-    try:
-        return subprocess.run(["git", "-C", ROOT, "rev-parse", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except Exception:
-        return "unknown"
-
-
-def _git_dirty():
-    try:
-        out = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--", "rollslip_analytic"],
-                             capture_output=True, text=True, check=True).stdout
-        return bool(out.strip())
-    except Exception:
-        return None
+def _package_modified():
+    """Whether the package differs from its commit (``None`` outside a checkout)."""
+    m = modified_files(("rollslip_analytic",))
+    return None if m is None else bool(m)
 
 
 def _float64_report(params, t_end, segs):
@@ -331,8 +320,8 @@ def main(argv=None) -> int:
                             f"from rest (x=L, theta=0, at t0=0), {periods} forcing periods"),
             "provenance": {
                 "package_version": __version__,
-                "git_commit": _git_commit(),
-                "package_modified_since_commit": _git_dirty(),
+                "git_commit": git_commit(),
+                "package_modified_since_commit": _package_modified(),
                 "command": f"python benchmarks/make_golden.py --out {args.out} --dps {args.dps}",
                 "dps": args.dps,
                 "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),

@@ -36,15 +36,15 @@ from typing import TYPE_CHECKING, Any, Callable, Mapping
 import numpy as np
 
 from .dense import DenseOutput
-from .model.inputs import check_member as _member, check_times as _real_times, state_tuple as _state
+from .model.inputs import check_params, check_member as _member, check_times as _real_times, state_tuple as _state
 from .model.params import DiskParams, finite_real
-from .model.switching import EndReason
-from .model.regimes import Regime, contact_velocity as _vc, rolling_force as _rolling_force
+from .model.forces import contact_velocity_array as _vc, rolling_force_array as _rolling_force
+from .model.regimes import Regime
+from .model.switching import EndReason, State4 as State
 
 __all__ = ["EndReason", "DenseOutput", "Segment", "Solution"]
 
 
-State = tuple[float, float, float, float]          # (x, x_dot, theta, theta_dot)
 Dense = Callable[[np.ndarray], np.ndarray]          # times (n,) -> states (4, n)
 
 
@@ -73,7 +73,7 @@ class Segment:
     dense : callable
         ``dense(t)`` maps an array of times in ``[t_start, t_end]`` to an array
         of shape ``(4, n)``.  For the exact solver it is a
-        :class:`~rollslip_analytic.closed_form.ClosedForm` holding the
+        :class:`~rollslip_analytic.exact.closed_form.ClosedForm` holding the
         segment's closed-form coefficients; for ``solve_ode`` it wraps scipy's
         dense output.
 
@@ -190,13 +190,9 @@ class Solution:
     Raises
     ------
     ValueError
-        On construction, naming what is wrong: ``params`` not a
-        :class:`DiskParams`, no segments or an element that is not a
-        :class:`Segment`, ``t0``/``t_end`` not finite reals with
-        ``t0 < t_end``, and segments that do not tile ``[t0, t_end]`` in order
-        without gaps or overlaps.  Methods taking times: naming ``t`` for times
-        that are not real numbers, NaN or outside ``[t0, t_end]``; naming
-        ``side`` for anything but ``"left"`` and ``"right"``.
+        Naming what is wrong: on construction, bad ``params``, segments,
+        ``t0``/``t_end`` or segments that do not tile ``[t0, t_end]``; in the
+        methods, bad times ``t`` (module docstring, "Times") or ``side``.
     """
 
     params: DiskParams
@@ -210,8 +206,7 @@ class Solution:
         _ends: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.params, DiskParams):
-            raise ValueError(f"params must be a DiskParams, got {type(self.params).__name__}")
+        check_params(self.params)
         segs: tuple[Any, ...] = (tuple(self.segments) if hasattr(self.segments, "__iter__")
                                  else (self.segments,))   # a lone Segment is accepted too
         if not segs:
@@ -307,12 +302,15 @@ class Solution:
         if side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
         t_arr = self._as_times(t)
-        if side == "right":
-            idx = np.searchsorted(self._starts, t_arr, side="right") - 1
-        else:
-            idx = np.searchsorted(self._starts, t_arr, side="left") - 1
-        idx = np.clip(idx, 0, len(self.segments) - 1)
+        idx = self._index(t_arr, side)
         return int(idx) if t_arr.ndim == 0 else idx
+
+    def _index(self, t_arr: np.ndarray, side: str) -> np.ndarray:
+        """:meth:`segment_index` of times already checked by :meth:`_as_times`."""
+        if side not in ("left", "right"):
+            raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+        idx = np.searchsorted(self._starts, t_arr, side="right" if side == "right" else "left") - 1
+        return np.clip(idx, 0, len(self.segments) - 1)
 
     def _grouped(self, t: Any, side: str,
                  func: Callable[[Segment, np.ndarray], np.ndarray], rows: int) -> np.ndarray:
@@ -322,7 +320,7 @@ class Solution:
         so each segment is evaluated on one contiguous slice."""
         t_arr = self._as_times(t)
         flat = np.atleast_1d(t_arr).ravel()
-        idx = np.atleast_1d(self.segment_index(flat, side=side))
+        idx = np.atleast_1d(self._index(flat, side))
         out = np.empty((rows, flat.size), dtype=float)
         if flat.size:
             ordered = bool(np.all(idx[1:] >= idx[:-1]))
@@ -367,10 +365,8 @@ class Solution:
 
         Parameters
         ----------
-        t : real number or array_like of real numbers
-            Time(s) [s] in ``[t0, t_end]`` (module docstring, "Times").
-        side : {"right", "left"}
-            The limit taken at a breakpoint (module docstring, breakpoint rule).
+        t, side
+            Time(s) [s] in ``[t0, t_end]`` and the breakpoint side, as for :meth:`__call__`.
 
         Returns
         -------
@@ -427,21 +423,10 @@ class Solution:
         return out[0]
 
     def contact_force(self, t: Any, side: str = "right") -> float | np.ndarray:
-        """The contact force ``P`` [N] at time(s) ``t``, positive toward ``-x``.
-
+        """The contact force ``P`` [N] at time(s) ``t``, positive toward ``-x``:
         ``P_r`` while rolling, ``s mu_k m g`` while slipping in direction ``s``
-        (``docs/model.md`` section 3).  It jumps at switches (see ``side``).
-
-        Parameters
-        ----------
-        t, side
-            Time(s) [s] in ``[t0, t_end]`` and the breakpoint side, as for :meth:`__call__`.
-
-        Returns
-        -------
-        numpy.ndarray
-            A NumPy float for a scalar ``t``, else an array of ``t``'s shape.
-        """
+        (``docs/model.md`` section 3); it jumps at switches.  Arguments and return
+        as for :meth:`contact_velocity`."""
         p = self.params
 
         def f(seg: Segment, tt: np.ndarray) -> np.ndarray:
@@ -453,23 +438,19 @@ class Solution:
         return self._grouped(t, side, f, 1)[0]
 
     def power(self, t: Any, side: str = "right") -> float | np.ndarray:
-        """Power dissipated at the contact, ``P vc`` [W], at time(s) ``t``.
+        """Power dissipated at the contact, ``P vc`` [W], at time(s) ``t``:
+        ``mu_k m g |vc|`` while slipping (``P = s mu_k m g``, ``sign(vc) = s``), 0
+        while rolling; it jumps at switches.  Arguments and return as for
+        :meth:`contact_velocity`."""
+        p = self.params
 
-        ``mu_k m g |vc|`` while slipping (``P = s mu_k m g``, ``sign(vc) = s``),
-        0 while rolling; it jumps at switches (see ``side``).
+        def f(seg: Segment, tt: np.ndarray) -> np.ndarray:
+            if seg.regime is Regime.ROLL:
+                return np.zeros((1, tt.size))
+            y = seg.dense(tt)
+            return ((p.kinetic_force * seg.regime.sign) * _vc(p, y[1], y[3]))[None, :]
 
-        Parameters
-        ----------
-        t, side
-            Time(s) [s] in ``[t0, t_end]`` and the breakpoint side, as for :meth:`__call__`.
-
-        Returns
-        -------
-        numpy.ndarray
-            A NumPy float for a scalar ``t``, else an array of ``t``'s shape.
-        """
-        return (self.params.kinetic_force * self.slip_sign(t, side=side)
-                * self.contact_velocity(t, side=side))
+        return self._grouped(t, side, f, 1)[0]
 
     # ------------------------------------------------------------------ export
     def to_records(self) -> list[dict[str, Any]]:

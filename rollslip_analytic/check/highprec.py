@@ -193,10 +193,8 @@ class HPSegment:
         with mpmath.workdps(self.work_dps):
             self.t0 = mpf(t_start)
             x0, v0, th0, thd0 = (mpf(v) for v in y_start)
-            self.L = mpf(params.L)
-            self.R = mpf(params.R)
             self.x0, self.v0, self.th0 = x0, v0, th0
-            self.thd0 = v0 / self.R if self.regime is Regime.ROLL else thd0
+            self.thd0 = v0 / self.mq.R if self.regime is Regime.ROLL else thd0
             p, q, A, w = co.p, co.q, co.A, co.w
             D = (q - w * w) ** 2 + (p * w) ** 2
             self.resonant = (D == 0)
@@ -208,20 +206,12 @@ class HPSegment:
                 self.a_c = -A * p * w / D
                 self.a_sec = mpf(0)
             yp0, ypd0 = self._particular(mpf(0))
-            h0 = (x0 - self.L) - yp0
-            h0d = v0 - ypd0
-            self.h0 = h0
-            self.B = h0d + p / 2 * h0
+            self.h0 = h0 = (x0 - self.mq.L) - yp0
+            self.B = (v0 - ypd0) + p / 2 * h0
             self.Om2 = q - p * p / 4
-            if self.Om2 > 0:
-                self.kind = "underdamped"
-                self.W = mpmath.sqrt(self.Om2)
-            elif self.Om2 < 0:
-                self.kind = "overdamped"
-                self.W = mpmath.sqrt(-self.Om2)
-            else:
-                self.kind = "critical"
-                self.W = mpf(0)
+            self.kind = ("underdamped" if self.Om2 > 0 else
+                         "overdamped" if self.Om2 < 0 else "critical")
+            self.W = mpmath.sqrt(abs(self.Om2))   # 0 when critical
 
     # -- pieces (all at the working precision, sigma an mpf) --
     def _particular(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
@@ -262,9 +252,9 @@ class HPSegment:
         with mpmath.workdps(self.work_dps):
             s = mpf(t) - self.t0
             y, yd = self._y(s)
-            x = y + self.L
+            x = y + self.mq.L
             if self.regime is Regime.ROLL:
-                return x, yd, self.th0 + (x - self.x0) / self.R, yd / self.R
+                return x, yd, self.th0 + (x - self.x0) / self.mq.R, yd / self.mq.R
             a = self.co.theta_acc
             return x, yd, self.th0 + self.thd0 * s + a * s * s / 2, self.thd0 + a * s
 

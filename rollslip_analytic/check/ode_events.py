@@ -70,13 +70,19 @@ from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..model.switching import EPS, vc_is_zero
 
-__all__ = ["SUBSTEPS_MIN", "SUBSTEPS_PER_PERIOD", "exit_events", "scan_for_crossing"]
+__all__ = ["SUBSTEPS_MIN", "SUBSTEPS_PER_PERIOD", "exit_events", "scan_dt_cap", "scan_for_crossing"]
 
 #: Minimum number of grazing-scan sub-intervals per accepted step.
 SUBSTEPS_MIN = 4
 
 #: Grazing-scan sub-intervals per shortest period ``2 pi / max(omega, sqrt(k/m))``.
 SUBSTEPS_PER_PERIOD = 16
+
+
+def scan_dt_cap(p: DiskParams) -> float:
+    """The grazing scan's grid spacing [s]: ``2 pi / max(omega, sqrt(k/m)) /
+    SUBSTEPS_PER_PERIOD`` (the guarantee of the module docstring is stated on it)."""
+    return 2.0 * math.pi / max(p.omega, p.w_n) / SUBSTEPS_PER_PERIOD
 
 _BRENT_XTOL = 4.0 * EPS
 _BRENT_RTOL = 4.0 * EPS

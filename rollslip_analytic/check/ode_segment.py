@@ -34,10 +34,11 @@ from ..model.errors import EventSearchError, IntegrationError
 from ..model.forces import applied_force
 from ..model.params import DiskParams
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, after_event, frictionless_rest, resume_window,
-                               slip_onset_regime, start_state)
+from ..model.switching import (EPS, MAX_RESUME, after_event, forced_end, frictionless_rest,
+                               resume_window, start_state)
 from ..solution import DenseOutput, EndReason, Segment, State
-from .ode_events import SUBSTEPS_PER_PERIOD, exit_events, scan_for_crossing
+from .ode_events import exit_events, scan_dt_cap, scan_for_crossing
+from .scales import time_scale
 
 __all__ = ["CHUNK_PERIODS", "OdeSegmentDense", "integrate_regime"]
 
@@ -56,14 +57,13 @@ class _Const(NamedTuple):
     I: float
     m_eff: float
     fk: float       # mu_k m g
-    w_max: float    # max(omega, sqrt(k/m)) for the scan grid
+    dt_cap: float   # spacing of the grazing scan's grid [s] (ode_events.scan_dt_cap)
     chunk: float    # longest solve_ivp call with grazing detection [s]
 
 
 def _const(p: DiskParams) -> _Const:
     return _Const(params=p, m=p.m, R=p.R, I=cast(float, p.I), m_eff=p.m_eff, fk=p.kinetic_force,
-                  w_max=max(p.omega, math.sqrt(p.k / p.m)),
-                  chunk=CHUNK_PERIODS * 2.0 * math.pi / max(p.omega, p.w_roll))
+                  dt_cap=scan_dt_cap(p), chunk=CHUNK_PERIODS * time_scale(p))
 
 
 def _rhs(C: _Const, regime: Regime) -> Callable[[float, np.ndarray], list[float]]:
@@ -177,7 +177,7 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
     """
     C = _const(params) if C is None else C
     fun = _rhs(C, regime)
-    dt_cap = 2.0 * math.pi / C.w_max / SUBSTEPS_PER_PERIOD
+    dt_cap = C.dt_cap
     ts_all, interps = [t_start], []
     nfev = njev = nlu = nsteps = 0
     t_a, y_a = t_start, y_start
@@ -242,11 +242,7 @@ def integrate_regime(params: DiskParams, regime: Regime, t_start: float, y_start
                 break
             if t_stop <= t_a:
                 # a no-end event the integration cannot leave: a real end after all
-                if regime.is_slip:
-                    nxt, reason = Regime.ROLL, EndReason.STICK
-                else:
-                    nxt, reason = slip_onset_regime(params, t_stop, y_end[0], y_end[1]), \
-                        EndReason.SLIP_ONSET
+                nxt, reason = forced_end(params, regime, t_stop, y_end)
                 y_next = start_state(params, y_end)
                 break
             if t_stop - t_last > window:

@@ -54,8 +54,8 @@ from ..model.inputs import (check_max_segments, check_params, check_state, check
 from ..model.params import DiskParams
 from ..model.forces import rolling_force_rates
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, RunGuard, State, State4, frictionless_rest,
-                               next_regime, resume_window, run_start, slip_onset_regime,
+from ..model.switching import (EPS, MAX_RESUME, RunGuard, State, State4, forced_end,
+                               frictionless_rest, next_regime, resume_window, run_start,
                                start_state)
 from ..solution import EndReason, Segment, Solution
 
@@ -137,7 +137,7 @@ def _advance(params: DiskParams, regime: Regime, t_start: float, y_start: State4
             if reason is not None:
                 break
             if not moved:
-                new, reason = _forced_end(params, regime, t_end, y_end)
+                new, reason = forced_end(params, regime, t_end, y_end)
                 break
         if window is None:
             window = resume_window(params)
@@ -161,16 +161,6 @@ def _touch_skip(params: DiskParams, t: float, y: State) -> float:
     (the stretch where ``|P_r|`` stays within its rounding of ``mu_s m g``)."""
     _, dP, d2P = rolling_force_rates(params, t, y[0], y[1])
     return 2.0 * abs(dP) / abs(d2P)
-
-
-def _forced_end(params: DiskParams, regime: Regime, t: float,
-                y: State) -> tuple[Regime, EndReason]:
-    """The end taken when a no-end event cannot be passed (the scan cannot leave it):
-    a slip sticks (the rolling scan leaves at once in turn if ``|P_r|`` is outside the
-    friction cone); a rolling touch slips in direction ``sign(P_r)``."""
-    if regime.is_slip:
-        return Regime.ROLL, EndReason.STICK
-    return slip_onset_regime(params, t, y[0], y[1]), EndReason.SLIP_ONSET
 
 
 # ---------------------------------------------------------------------- the run

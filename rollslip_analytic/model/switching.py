@@ -76,7 +76,7 @@ __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR",
            "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
            "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
            "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
-           "resume_window", "run_start", "RunGuard"]
+           "resume_window", "run_start", "RunGuard", "forced_end"]
 
 #: float64 machine epsilon, the unit of every rounding-level tolerance of the package.
 EPS = 2.220446049250313e-16
@@ -182,7 +182,7 @@ def frictionless_decision(params: DiskParams, t: float, x: float, x_dot: float) 
     p = params
     P, dP, d2P = rolling_force_rates(p, t, x, x_dot)
     rel = TOUCH_ULPS * EPS * p.one_minus_gamma
-    if abs(P) > rel * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L))):
+    if abs(P) > _p_noise(p, x, x_dot, TOUCH_ULPS * EPS):
         return Regime.slip(1 if P > 0.0 else -1)
     Q = P / p.one_minus_gamma
     if abs(dP) > rel * (abs(p.F * p.omega) + abs(p.c * Q) / p.m_eff + p.k * abs(x_dot)):
@@ -252,8 +252,22 @@ def _touch(params: DiskParams, P: float, dP: float, d2P: float, x: float, x_dot:
     if (P > 0.0 and dP <= 0.0) or (P < 0.0 and dP >= 0.0):
         return True
     p = params
-    noise = rel * p.one_minus_gamma * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L)))
-    return dP * dP <= 2.0 * abs(d2P) * noise
+    return dP * dP <= 2.0 * abs(d2P) * _p_noise(p, x, x_dot, rel)
+
+
+def _p_noise(p: DiskParams, x: float, x_dot: float, rel: float) -> float:
+    """The evaluation error of ``P_r`` at a state: ``rel (1 - gamma)`` times the
+    sizes of its terms, ``|F| + |c x'| + k (|x| + |L|)`` (``x - L`` carries the
+    rounding of ``x``)."""
+    return rel * p.one_minus_gamma * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L)))
+
+
+def _onset(P: float, dP: float) -> Regime:
+    """Slip direction ``sign(P_r)`` of a slip onset; ``sign(dP_r/dt)`` when
+    ``P_r = 0`` (``+1`` if both vanish)."""
+    if P == 0.0:
+        return Regime.slip(-1 if dP < 0.0 else 1)
+    return Regime.slip(1 if P > 0.0 else -1)
 
 
 def slip_onset_regime(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
@@ -263,10 +277,7 @@ def slip_onset_regime(params: DiskParams, t: float, x: float, x_dot: float) -> R
     if params.static_limit == 0.0:
         new = frictionless_decision(params, t, x, x_dot)
         return new if new.is_slip else Regime.SLIP_POS
-    P, dP = rolling_force_and_rate(params, t, x, x_dot)
-    if P == 0.0:
-        return Regime.slip(-1 if dP < 0.0 else 1)
-    return Regime.slip(1 if P > 0.0 else -1)
+    return _onset(*rolling_force_and_rate(params, t, x, x_dot))
 
 
 def resume_window(params: DiskParams) -> float:
@@ -298,6 +309,17 @@ def start_state(params: DiskParams, y: State) -> State4:
     return (y[0], y[1], y[2], y[1] / params.R)
 
 
+def forced_end(params: DiskParams, regime: Regime, t: float, y: State
+               ) -> tuple[Regime, EndReason]:
+    """The end taken when a no-end event cannot be passed (the solver's scan or
+    integration cannot leave it): a slip sticks (the rolling scan leaves at once
+    in turn if ``|P_r|`` is outside the friction cone); a rolling touch slips in
+    direction ``sign(P_r)``, so no segment has zero length."""
+    if regime.is_slip:
+        return Regime.ROLL, EndReason.STICK
+    return slip_onset_regime(params, t, y[0], y[1]), EndReason.SLIP_ONSET
+
+
 def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
                 rel: float = TOUCH_ULPS * EPS) -> tuple[Regime, EndReason | None]:
     """The regime after an exit event of ``regime`` at time ``t`` and state ``y``,
@@ -318,9 +340,7 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
         P, dP, d2P = rolling_force_rates(params, t, x, xd)
         if _touch(params, P, dP, d2P, x, xd, rel):
             return Regime.ROLL, None
-        if P == 0.0:
-            return Regime.slip(-1 if dP < 0.0 else 1), EndReason.SLIP_ONSET
-        return Regime.slip(1 if P > 0.0 else -1), EndReason.SLIP_ONSET
+        return _onset(P, dP), EndReason.SLIP_ONSET
     new = contact_decision(params, t, x, xd)
     if new is Regime.ROLL:
         return Regime.ROLL, EndReason.STICK

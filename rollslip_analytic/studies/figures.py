@@ -1,10 +1,8 @@
 """The thesis's Figs. 3-1 to 3-6 as PNG files, with their data as CSV beside them.
 
-matplotlib is an optional dependency (``pip install rollslip_analytic[figures]``);
-it is imported inside the plotting functions, which raise :class:`ImportError`
-with an explanation when it is missing.  Plots are drawn with matplotlib's
-object-oriented API on an Agg canvas, so no global ``pyplot`` state or GUI
-backend is touched.
+matplotlib is optional (``pip install rollslip_analytic[figures]``): imported
+inside the plotting functions (an explained :class:`ImportError` without it),
+used through its object-oriented API on an Agg canvas (no ``pyplot`` state).
 
 ========  ==============================================================  ==================
 file      content                                                          data
@@ -18,15 +16,11 @@ fig3_6    RMS contact power ``P vc`` against omega                          ``fi
 sweep     every metric of every point of the sweep                           ``sweep.csv``
 ========  ==============================================================  ==================
 
-Provenance: every file states the package version, the commit of the
-checkout (``"unknown"`` outside one; "dirty" with the modified tracked files
-when they differ from it), the command that made it and the date (UTC): the
-PNGs in their metadata (``Software``, ``Source``, ``Description``,
-``Comment``) and in a footer line under the plot, the CSVs in a first line
-beginning with ``#`` (skipped by :func:`~rollslip_analytic.studies.points_csv.read_points_csv`;
-other readers skip one line, e.g. pandas ``skiprows=1``), and
-``PROVENANCE.md`` lists every file with what it shows
-(:mod:`rollslip_analytic.studies.provenance`).
+Provenance: every file states the package version, the commit of the checkout
+(``"unknown"`` outside one; "dirty" with the modified tracked files), the command
+and the date (UTC): PNGs in their metadata and a footer line, CSVs in a first
+``#`` line (skipped by :func:`~rollslip_analytic.studies.points_csv.read_points_csv`;
+pandas: ``skiprows=1``), and ``PROVENANCE.md`` lists every file.
 
 Time series cover the retained window, forcing periods 1000 to 1400 of a
 1400-period run from rest.  Their CSV columns are ``t, x, x_dot, theta,
@@ -47,6 +41,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import provenance as prov_mod
+from .outputs import make_output_dir as _make_out_dir
 from .result import SweepResult
 from .sweep import ExecutorArg, StoreArg, sweep
 from .thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
@@ -225,12 +220,10 @@ def _save(fig: Figure, png_path: str, provenance: dict | None, title: str, descr
     fig.canvas.draw()
     h = foot.get_window_extent().height / fig.bbox.height
     fig.tight_layout(rect=(0, min(0.1, h + 0.012), 1, 1))
-    commit = provenance["commit"] + (" (dirty: " + ", ".join(provenance["modified"]) + ")"
-                                     if provenance["dirty"] else "")
     meta = {"Title": title.replace("\n", "; ") or os.path.basename(png_path),
             "Software": f"rollslip_analytic {provenance['version']} "
                         f"(matplotlib {matplotlib.__version__})",
-            "Source": f"commit {commit}",
+            "Source": f"commit {prov_mod.commit_text(provenance)}",
             "Description": description,
             "Comment": prov_mod.csv_comment(provenance).lstrip("# ")}
     fig.savefig(png_path, metadata=meta)
@@ -358,18 +351,6 @@ def _response_columns(result: SweepResult, metric: str, mask: np.ndarray | None 
     return cols
 
 
-def _make_out_dir(out_dir: str) -> None:
-    """Create ``out_dir`` itself if missing, never its parents."""
-    if os.path.isdir(out_dir):
-        return
-    if os.path.exists(out_dir):
-        raise NotADirectoryError(f"{out_dir} exists and is not a directory")
-    parent = os.path.dirname(os.path.abspath(out_dir))
-    if not os.path.isdir(parent):
-        raise FileNotFoundError(f"the parent directory {parent} of {out_dir} does not exist")
-    os.mkdir(out_dir)
-
-
 def make_figures(out_dir: str | os.PathLike, n_omega: int = THESIS_N_OMEGA,
                  executor: ExecutorArg = None, store: StoreArg = None, progress: bool | None = None,
                  *, omega_range: tuple[float, float] = THESIS_OMEGA_RANGE,
@@ -443,14 +424,11 @@ def make_figures(out_dir: str | os.PathLike, n_omega: int = THESIS_N_OMEGA,
     finite_mu = np.asarray(result.mu_s_values) < 1.0
     sub = (f"{periods} forcing periods from rest, RMS over periods {discard}-{periods}")
 
-    def response(name: str, metric: str, title: str, **kw: Any) -> None:
+    def response(name: str, metric: str, title: str, mask: np.ndarray | None = None,
+                 **kw: Any) -> None:
         png = plot_response(result, metric, os.path.join(out_dir, f"{name}.png"),
                             f"{title}\n{sub}", provenance=prov, description=FIGURE_FILES[name],
                             **kw)
-        mask = None
-        if kw.get("omega_range") is not None:
-            lo, hi = kw["omega_range"]
-            mask = (result.omegas >= lo) & (result.omegas <= hi)
         csv_path = _write_columns(os.path.join(out_dir, f"{name}.csv"),
                                   _response_columns(result, metric, mask), comment)
         paths.extend([png, csv_path])
@@ -464,10 +442,10 @@ def make_figures(out_dir: str | os.PathLike, n_omega: int = THESIS_N_OMEGA,
     capped = result.rms_displacement[finite_mu][:, in_zoom] if finite_mu.any() else np.array([])
     y_max = 1.3 * float(np.nanmax(capped)) if np.isfinite(capped).any() else None
     response("fig3_4", "rms_displacement", "Fig. 3-4: RMS response near resonance",
-             omega_range=zoom, y_max=y_max, caps=True)
+             mask=in_zoom, omega_range=zoom, y_max=y_max, caps=True)
     response("fig3_5", "rms_slip_velocity", "Fig. 3-5: RMS slip velocity")
     response("fig3_6", "rms_power", "Fig. 3-6: RMS contact power")
-    paths.append(prov_mod.prepend_line(result.to_csv(os.path.join(out_dir, "sweep.csv")), comment))
+    paths.append(result.to_csv(os.path.join(out_dir, "sweep.csv"), comment=comment))
     paths.append(_write_provenance_md(out_dir, prov, paths, result))
     return paths
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["check_output_path"]
+__all__ = ["check_output_path", "make_output_dir"]
 
 
 def check_output_path(label: str, path: str | None, *, directory: bool = False,
@@ -56,3 +56,23 @@ def check_output_path(label: str, path: str | None, *, directory: bool = False,
     target = path if os.path.isdir(path) else parent
     if not os.access(target, os.W_OK):
         raise ValueError(f"{label} {path}: the directory {target} is not writable")
+
+
+def make_output_dir(out_dir: str) -> None:
+    """Create the output directory ``out_dir`` itself if it is missing, never its parents.
+
+    Raises
+    ------
+    NotADirectoryError
+        If ``out_dir`` exists and is not a directory.
+    FileNotFoundError
+        If its parent directory does not exist.
+    """
+    if os.path.isdir(out_dir):
+        return
+    if os.path.exists(out_dir):
+        raise NotADirectoryError(f"{out_dir} exists and is not a directory")
+    parent = os.path.dirname(os.path.abspath(out_dir))
+    if not os.path.isdir(parent):
+        raise FileNotFoundError(f"the parent directory {parent} of {out_dir} does not exist")
+    os.mkdir(out_dir)

@@ -202,6 +202,14 @@ def stamp_line(prov: dict) -> str:
             f"{prov['command']} \u2014 {prov['date']}")
 
 
+def commit_text(prov: dict) -> str:
+    """The commit of :func:`provenance`, with `` (dirty: <files>)`` when the tree was."""
+    commit = prov["commit"]
+    if prov["dirty"]:
+        commit += " (dirty: " + ", ".join(prov["modified"]) + ")"
+    return commit
+
+
 def csv_comment(prov: dict) -> str:
     """The first line of a CSV file (without the newline).
 
@@ -216,10 +224,7 @@ def csv_comment(prov: dict) -> str:
         ``# made by <command> at commit <sha>[ (dirty: ...: files)] (<date>),
         rollslip_analytic <version>``.
     """
-    commit = prov["commit"]
-    if prov["dirty"]:
-        commit += " (dirty: " + ", ".join(prov["modified"]) + ")"
-    return (f"{CSV_COMMENT_PREFIX} made by {prov['command']} at commit {commit} "
+    return (f"{CSV_COMMENT_PREFIX} made by {prov['command']} at commit {commit_text(prov)} "
             f"({prov['date']}), rollslip_analytic {prov['version']}")
 
 

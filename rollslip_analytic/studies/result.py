@@ -117,13 +117,15 @@ slips_per_period, theta_drift : ndarray
                     row[name] = float(getattr(self, name)[i, j])
                 yield row
 
-    def to_csv(self, path: str | os.PathLike) -> str:
+    def to_csv(self, path: str | os.PathLike, comment: str | None = None) -> str:
         """Write the grid as CSV, one row per point, ``mu_s`` major and ``omega`` minor.
 
         Parameters
         ----------
         path : str or os.PathLike
             The file; its directory must exist.
+        comment : str, optional
+            A first line (e.g. a provenance stamp), written as a ``#`` comment.
 
         Returns
         -------
@@ -136,7 +138,7 @@ slips_per_period, theta_drift : ndarray
         every parameter field, ``periods``, ``discard``, ``status``, the seven
         metrics, ``error``; floats exact.
         """
-        return write_points_csv(path, self._rows())
+        return write_points_csv(path, self._rows(), comment)
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike) -> "SweepResult":

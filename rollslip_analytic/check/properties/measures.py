@@ -52,7 +52,7 @@ def rate_max(p: DiskParams) -> float:
     float
         [1/s]
     """
-    return max(p.omega, math.sqrt(p.k / p.m), p.c / p.m)
+    return max(p.omega, p.w_n, p.c / p.m)
 
 
 def time_err(p: DiskParams, ta: float, tb: float) -> float:

@@ -35,7 +35,7 @@ from ...model.regimes import Regime
 from ...model.switching import TIE_BAND
 from ...solution import EndReason, Segment, Solution
 from ..highprec import HPSegment, MPNumber, hp_event_time
-from ..numeric import SUBSTEPS_PER_PERIOD
+from ..ode_events import scan_dt_cap
 from .measures import shift_state, sol_scales, state_err, t_allow, time_err
 from .outcomes import fail
 
@@ -210,7 +210,7 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start: Seq
     # the exact exit function exceeds the band between the two ends: the later solver
     # (w2) missed a real crossing at about t1 -- unless it is the numeric arming case
     if w2 == "numeric":
-        dt_cap = 2.0 * math.pi / max(p.omega, math.sqrt(p.k / p.m)) / SUBSTEPS_PER_PERIOD
+        dt_cap = scan_dt_cap(p)
         f0 = float(hp.exit_function(t_start)[0])
         if abs(f0) <= band and t1 - t_start <= dt_cap:
             return EventVerdict(True, "numeric-arming", time_error=terr)
