@@ -23,6 +23,7 @@ from typing import Sequence
 from ..check.properties import PROPERTIES
 from ..check.verify import verify
 from ..exact.solver import solve
+from ..studies.provenance import command_line, provenance
 from .common import (CommandError, check_output_path, non_negative_int, positive_float,
                      positive_int, run_command)
 
@@ -60,7 +61,7 @@ def add_verify_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
                     help="properties run in parallel (default 1)")
     ap.add_argument("--no-progress", dest="progress", action="store_false",
                     help="no progress display")
-    ap.add_argument("--json", metavar="PATH", default=None, help="also write the report as JSON")
+    ap.add_argument("--json", metavar="PATH", default=None, help="also write the report as JSON (with the commit and command)")
     ap.set_defaults(func=cmd_verify)
     return ap
 
@@ -87,6 +88,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         report that cannot be written.
     """
     check_output_path("--json", args.json)
+    meta = provenance(command_line())     # gathered before the run: the code that ran
     report = verify(examples=args.examples, seed=args.seed, time_budget=args.budget,
                     properties=args.properties, progress=args.progress, jobs=args.jobs,
                     method=solve)
@@ -94,7 +96,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if args.json:
         try:
             with open(args.json, "w") as fh:
-                json.dump(report.to_dict(), fh, indent=1, default=str)
+                json.dump({"meta": meta, **report.to_dict()}, fh, indent=1, default=str)
         except OSError as exc:
             raise CommandError(f"cannot write --json {args.json}: {exc.strerror}") from exc
     return report.exit_code

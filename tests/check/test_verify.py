@@ -103,7 +103,10 @@ def test_cli_runs_and_writes_json(tmp_path, capsys):
                     "--no-progress", "--json", str(out)])
     assert code == 0
     assert "all properties held" in capsys.readouterr().out
-    assert json.loads(out.read_text())["properties"]["continuity"]["examples"] == 2
+    doc = json.loads(out.read_text())
+    assert doc["properties"]["continuity"]["examples"] == 2
+    # the report states the code and the command that made it
+    assert doc["meta"]["commit"] and doc["meta"]["command"] and doc["meta"]["version"]
 
 
 def test_cli_missing_output_directory_is_refused_before_any_work(tmp_path, capsys,
