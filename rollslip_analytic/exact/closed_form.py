@@ -43,38 +43,44 @@ most 37 ulps where the bound is 64 (overdamped, near-critical), 183 ulps at
 ``1/rho = 227`` (the thesis rolling case), 10 ulps next to resonance.
 
 The class also provides rigorous upper bounds on ``|y^(k)|`` over an interval
-(:meth:`ClosedForm.derivative_bound`, from :mod:`rollslip_analytic.exact.bounds`),
-which the event scan uses to *prove* steps free of crossings.  The compensated
-phases live in :mod:`rollslip_analytic.exact.phases`, the per-regime constants
-in :mod:`rollslip_analytic.exact.constants`.
+(:meth:`ClosedForm.derivative_bound`), which the event scan uses to *prove*
+steps free of crossings.
+
+Implementation: the formulas are compiled once (:mod:`rollslip_analytic.exact._core`
+and ``_bounds``: plain float arrays, numba); :class:`ClosedForm` is the
+interpreter's view of one segment record.  The compensated phases live in
+:mod:`rollslip_analytic.exact.phases`, the per-regime constants in
+:mod:`rollslip_analytic.exact.constants` (packed by :mod:`rollslip_analytic.exact.layout`).
 """
 
 from __future__ import annotations
 
-import functools
 import math
-from types import ModuleType
-from typing import TYPE_CHECKING, Any, Callable, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..dense import DenseOutput
-from ..model.forces import contact_velocity
+from ..model.packed import params_vector
 from ..model.params import DiskParams
 from ..model.regimes import Regime
-from .bounds import BoundsMixin
-from .constants import CRITICAL as _CRITICAL, RESONANCE_SWITCH, UNDER as _UNDER, regime_constants
-from .phases import PHASE_EXACT_ABOVE, product_error as _product_error, reduced_phase
-
-if TYPE_CHECKING:
-    from ..model.regimes import LinearCoefficients
-    from .constants import SigPowers
+from . import _bounds, _core
+from . import layout as _L
+from .constants import RESONANCE_SWITCH, RegimeConstants, regime_constants
+from .phases import reduced_phase
 
 __all__ = ["ClosedForm", "RESONANCE_SWITCH", "reduced_phase"]
 
+_CODE = {Regime.ROLL: 0, Regime.SLIP_POS: 1, Regime.SLIP_NEG: 2}
+#: The segment-record columns exposed as attributes (name -> column).
+_COLUMNS = {"x0": _L.CF_X0, "v0": _L.CF_V0, "theta0": _L.CF_TH0, "thetad0": _L.CF_THD0,
+            "vc_start": _L.CF_VC0, "sphi": _L.CF_SPHI, "cphi": _L.CF_CPHI, "y0": _L.CF_Y0,
+            "u0": _L.CF_U0, "u1": _L.CF_U1, "al0": _L.CF_AL0, "al1": _L.CF_AL1,
+            "Wr": _L.CF_WR, "Wi": _L.CF_WI}
 
-class ClosedForm(BoundsMixin):
+
+class ClosedForm:
     """The exact motion in one regime from a start state (``docs/model.md``, section 5).
 
     Parameters
@@ -94,199 +100,58 @@ class ClosedForm(BoundsMixin):
     Notes
     -----
     Calling the object with an array of absolute times returns the state,
-    shape ``(4, n)``; :meth:`state_scalar` and :meth:`exit_scalar` are the fast
-    scalar paths used by the event scan, :meth:`probe` and
-    :meth:`derivative_bound` its rigorous bounds (``docs/model.md``, section 7).
-    The regime-level constants (``p, q, A, C, omega, kind, dd, ...``) are
-    read-only attributes.
+    shape ``(4, n)``; :meth:`state_scalar` and :meth:`exit_scalar` are the
+    scalar paths of the event scan, :meth:`probe` and :meth:`derivative_bound`
+    its rigorous bounds (``docs/model.md``, section 7).  The regime-level
+    constants (``p, q, A, C, omega, kind, dd, ...``) are read-only attributes
+    (:class:`~rollslip_analytic.exact.constants.RegimeConstants`); so are the
+    segment's coefficients (``u0, u1, al0, al1, Wr, Wi, sphi, cphi``).
     """
 
-    __slots__ = (
-        "params", "regime", "t_start", "y_start", "vc_start", "u0", "u1", "al0", "al1",
-        "Wr", "Wi", "sphi", "cphi", "theta0", "thetad0", "x0", "v0", "y0",
-        "_env", "_bc", "_sigrep", "_rc", "_cs",
-    )
-
-    if TYPE_CHECKING:
-        # the regime constants forwarded as properties below (_FORWARDED), for the checker
-        s: int
-        inv_R: float
-        I_R2: float
-        coeffs: LinearCoefficients
-        p: float
-        q: float
-        A: float
-        C: float
-        omega: float
-        theta_acc: float
-        R: float
-        taR: float
-        k_exit: float
-        hp: float
-        Om: float
-        kappa: float
-        kind: str
-        lam_slow: float
-        lam_fast: float
-        yc: float
-        dd: bool
-        a1: complex
-        a2: complex
-        invd: complex
-        om_minus: float
-        om_plus: float
-        invZr: float
-        invZi: float
-        beat: float
-        w_split: tuple[float, float]
-        Om_split: tuple[float, float]
-        step_cap: float
-        force_terms: float
-        scan_factor: float
-        sig_powers: Callable[[int, int], SigPowers]
+    __slots__ = ("params", "regime", "t_start", "y_start", "_rc", "_row", "_cf", "_P", "_RC")
 
     def __init__(self, params: DiskParams, regime: Regime, t_start: float,
                  y_start: Sequence[float] | np.ndarray,
                  vc_start: float | None = None) -> None:
-        rc = regime_constants(params, regime)
-        x0, v0, th0, thd0 = y_start
-        x0, v0, th0, thd0 = float(x0), float(v0), float(th0), float(thd0)
-        self._rc = rc
+        regime = Regime(regime)
+        x0, v0, th0, thd0 = (float(v) for v in y_start)
+        self._setup(params, regime, float(t_start), (x0, v0, th0, thd0))
+        _core.cf_init(self._P, self._RC, _CODE[regime], self.t_start, x0, v0, th0, thd0,
+                      0.0 if vc_start is None else float(vc_start), vc_start is not None,
+                      self._cf)
+
+    def _setup(self, params: DiskParams, regime: Regime, t_start: float,
+               y_start: tuple[float, float, float, float]) -> None:
         self.params = params
-        self.regime = rc.regime
-        self.t_start = t_start = float(t_start)
-        self.y_start = (x0, v0, th0, thd0)
-        self.x0, self.v0 = x0, v0
-        self.theta0, self.thetad0 = th0, thd0
-        if rc.s == 0:
-            vc0 = 0.0
-        else:
-            vc0 = contact_velocity(params, v0, thd0) if vc_start is None else float(vc_start)
-        self.vc_start = vc0
-        A, w = rc.A, rc.omega
-        phi = reduced_phase(w, t_start, rc.w_split)
-        self.sphi, self.cphi = sphi, cphi = math.sin(phi), math.cos(phi)
-        yc = rc.yc
-        self.y0 = y0 = x0 - params.L
-        self.u0 = u0 = y0 - yc
-        self.u1 = v0
-        if rc.dd:
-            self.Wr = self.Wi = Wr = Wi = 0.0
-            self.al0, self.al1 = al0, al1 = u0, v0
-        else:
-            zr, zi = rc.invZr, rc.invZi           # W = e^{i phi} / Z
-            self.Wr = Wr = cphi * zr - sphi * zi
-            self.Wi = Wi = cphi * zi + sphi * zr
-            self.al0 = al0 = u0 - A * Wi
-            self.al1 = al1 = v0 - A * w * Wr
-        self._env = None
-        self._bc = None
-        self._sigrep = None
-        if rc.kind == _UNDER and not rc.dd:
-            self._cs = self._core_under
-        else:
-            self._cs = functools.partial(self._core, M=math)
+        self.regime = regime
+        self.t_start = t_start
+        self.y_start = y_start
+        self._rc: RegimeConstants = regime_constants(params, regime)
+        self._P = params_vector(params)
+        self._RC = _L.regime_table(params)
+        self._row = self._RC[_CODE[regime]]
+        self._cf = np.empty(_L.N_CF)
 
-    # ------------------------------------------------------------------ evaluation core
-    def _core(self, sig: Any, M: ModuleType) -> tuple[Any, Any, Any, Any, Any]:
-        """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig`` using the
-        function module ``M`` (``math`` for floats, ``numpy`` for arrays); ``E`` is
-        the slowest homogeneous decay factor at ``sig`` (used by the bounds)."""
-        rc = self._rc                      # regime constants: read once, not per use
-        hp, q, w, p, A, yc = rc.hp, rc.q, rc.omega, rc.p, rc.A, rc.yc
-        kind, dd = rc.kind, rc.dd
-        if kind == _UNDER:
-            if dd:
-                em1 = M.expm1(-hp * sig)
-                E = em1 + 1.0
-            else:
-                E = M.exp(-hp * sig)
-            Om = rc.Om
-            x = Om * sig
-            cO, sO = M.cos(x), M.sin(x)
-            if M is not math or abs(x) > PHASE_EXACT_ABOVE:
-                lo = _product_error(Om, *rc.Om_split, sig)
-                cO, sO = cO - lo * sO, sO + lo * cO
-            phi1 = E * (sO / Om)
-            phi0 = E * cO + hp * phi1
-        elif kind == _CRITICAL:
-            E = M.exp(-hp * sig)
-            phi1 = E * sig
-            phi0 = E + hp * phi1
-        else:
-            e1 = M.exp(-rc.lam_slow * sig)
-            phi1 = e1 * (-M.expm1(-2.0 * rc.kappa * sig)) / (2.0 * rc.kappa)
-            e2 = M.exp(-rc.lam_fast * sig)
-            phi0 = 0.5 * (e1 + e2) + hp * phi1
-            E = e1
-        xw = w * sig
-        cw, sw = M.cos(xw), M.sin(xw)
-        if M is not math or abs(xw) > PHASE_EXACT_ABOVE:
-            lo = _product_error(w, *rc.w_split, sig)
-            cw, sw = cw - lo * sw, sw + lo * cw
-        sphi, cphi = self.sphi, self.cphi
-        s_abs = sphi * cw + cphi * sw          # sin(omega t)
-        c_abs = cphi * cw - sphi * sw          # cos(omega t)
-        if dd:
-            # divided-difference form of the forced response (near resonance)
-            ym = -rc.om_minus * sig
-            cy, sy, s2 = M.cos(ym), M.sin(ym), M.sin(0.5 * ym)
-            ex1 = (em1 * cy - 2.0 * s2 * s2) + 1j * (E * sy)      # expm1(-a1 sigma)
-            a1 = rc.a1
-            if a1 == 0:
-                f1 = sig + 0j
-            else:
-                f1 = -ex1 / a1
-            cpl = cw * cO - sw * sO
-            spl = sw * cO + cw * sO
-            f2 = (1.0 - E * (cpl - 1j * spl)) / rc.a2
-            eG = (c_abs + 1j * s_abs) * (f1 - f2) * rc.invd
-            y = yc + self.u0 * phi0 + self.u1 * phi1 + A * eG.imag
-            yd = (-q * self.u0 * phi1 + self.u1 * (phi0 - p * phi1)
-                  + A * (w * eG.real + sphi * phi1))
-        else:
-            Wr, Wi = self.Wr, self.Wi
-            al0, al1 = self.al0, self.al1
-            y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
-            yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
-        return y, yd, s_abs, c_abs, E
+    @classmethod
+    def _from_record(cls, params: DiskParams, regime: Regime, cf: np.ndarray) -> "ClosedForm":
+        """A view of (a copy of) a segment record the kernel filled."""
+        self = object.__new__(cls)
+        self._setup(params, regime, float(cf[_L.CF_T0]),
+                    (float(cf[_L.CF_X0]), float(cf[_L.CF_V0]), float(cf[_L.CF_TH0]),
+                     float(cf[_L.CF_THD0])))
+        self._cf[:] = cf
+        return self
 
-    def _core_under(self, sig: float, exp: Callable[[float], float] = math.exp,
-                    cos: Callable[[float], float] = math.cos,
-                    sin: Callable[[float], float] = math.sin
-                    ) -> tuple[float, float, float, float, float]:
-        """Scalar fast path of :meth:`_core` for the underdamped particular+homogeneous
-        form (the common case); same arithmetic, fewer lookups."""
-        rc = self._rc
-        hp, Om, w, A = rc.hp, rc.Om, rc.omega, rc.A
-        E = exp(-hp * sig)
-        x = Om * sig
-        cO, sO = cos(x), sin(x)
-        if x > PHASE_EXACT_ABOVE:
-            lo = _product_error(Om, *rc.Om_split, sig)
-            cO, sO = cO - lo * sO, sO + lo * cO
-        phi1 = E * (sO / Om)
-        phi0 = E * cO + hp * phi1
-        xw = w * sig
-        cw, sw = cos(xw), sin(xw)
-        if xw > PHASE_EXACT_ABOVE:
-            lo = _product_error(w, *rc.w_split, sig)
-            cw, sw = cw - lo * sw, sw + lo * cw
-        al0, al1, Wr, Wi = self.al0, self.al1, self.Wr, self.Wi
-        y = rc.yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
-        yd = -rc.q * al0 * phi1 + al1 * (phi0 - rc.p * phi1) + A * w * (Wr * cw - Wi * sw)
-        sphi, cphi = self.sphi, self.cphi
-        return y, yd, sphi * cw + cphi * sw, cphi * cw - sphi * sw, E
+    def __getattr__(self, name: str) -> Any:
+        # segment coefficients from the record, regime constants from RegimeConstants
+        col = _COLUMNS.get(name)
+        if col is not None:
+            return float(self._cf[col])
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return getattr(self._rc, name)
 
-    def _theta(self, sig: Any, y: Any, yd: Any) -> tuple[Any, Any]:
-        """``(theta, theta')`` at local time(s) ``sig`` from ``y`` and ``y'`` there."""
-        rc = self._rc
-        if rc.s == 0:
-            inv_R = rc.inv_R
-            return self.theta0 + (y - self.y0) * inv_R, yd * inv_R
-        ta = rc.theta_acc
-        return (self.theta0 + sig * (self.thetad0 + 0.5 * ta * sig), self.thetad0 + ta * sig)
-
+    # ------------------------------------------------------------------ evaluation
     def __call__(self, t: ArrayLike) -> np.ndarray:
         """The state at absolute times.
 
@@ -300,117 +165,95 @@ class ClosedForm(BoundsMixin):
         numpy.ndarray
             ``(x, x_dot, theta, theta_dot)`` rows, shape ``(4,) + shape(t)``.
         """
-        sig = np.asarray(t, dtype=float) - self.t_start
-        y, yd, _, _, _ = self._core(sig, np)
-        th, thd = self._theta(sig, y, yd)
-        out = np.empty((4,) + sig.shape)
-        out[0] = y + self.params.L
-        out[1] = yd
-        out[2] = th
-        out[3] = thd
-        return out
+        tt = np.asarray(t, dtype=float)
+        flat = np.ascontiguousarray(tt.ravel())
+        out = np.empty((4, flat.size))
+        _core.evaluate(self._P, self._RC, np.array([_CODE[self.regime]], dtype=np.int8),
+                       np.array([self.t_start]), np.array([self.y_start]),
+                       np.array([self._cf[_L.CF_VC0]]), np.zeros(flat.size, dtype=np.int64),
+                       flat, out)
+        return out.reshape((4,) + tt.shape)
 
     @property
     def coefficients(self) -> dict[str, Any]:
         """The closed-form coefficients of this segment, for inspection and export
         (names as in ``docs/model.md``, section 5): regime, damping case, ODE
         coefficients, the start phase, the representation used and its coefficients."""
+        rc = self._rc
         d: dict[str, Any] = {
-            "regime": self.regime.value, "t_start": self.t_start, "damping": self.kind,
-            "p": self.p, "q": self.q, "A": self.A, "C": self.C, "omega": self.omega,
+            "regime": self.regime.value, "t_start": self.t_start, "damping": rc.kind,
+            "p": rc.p, "q": rc.q, "A": rc.A, "C": rc.C, "omega": rc.omega,
             "phase": math.atan2(self.sphi, self.cphi), "u0": self.u0, "u1": self.u1,
-            "theta0": self.theta0, "theta_dot0": self.thetad0, "theta_acc": self.theta_acc,
-            "form": "divided-difference" if self.dd else "particular+homogeneous",
+            "theta0": self.theta0, "theta_dot0": self.thetad0, "theta_acc": rc.theta_acc,
+            "form": "divided-difference" if rc.dd else "particular+homogeneous",
         }
-        if not self.dd:
+        if not rc.dd:
             d["particular_W"] = (self.Wr, self.Wi)
             d["homogeneous_alpha"] = (self.al0, self.al1)
         return d
 
-    # ------------------------------------------------------------------ scalar fast paths
     def state_scalar(self, sig: float) -> tuple[float, float, float, float]:
-        """The state at one local time (the scalar fast path).
-
-        Parameters
-        ----------
-        sig : float
-            Local time ``t - t_start`` [s].
-
-        Returns
-        -------
-        (x, x_dot, theta, theta_dot) : floats
-        """
-        y, yd, _, _, _ = self._cs(sig)
-        th, thd = self._theta(sig, y, yd)
-        return (y + self.params.L, yd, th, thd)
+        """The state ``(x, x_dot, theta, theta_dot)`` at one local time
+        ``sig = t - t_start`` [s]."""
+        return _core.state(self._row, self._cf, float(sig))
 
     def derivatives_scalar(self, sig: float) -> tuple[float, float, float, float, float]:
         """``y = x - L`` and its first four derivatives at local time ``sig`` [s] (the
         higher ones from the regime's ODE, ``docs/model.md`` section 5)."""
-        y, yd, s_abs, c_abs, _ = self._cs(sig)
-        A, p, q, w = self.A, self.p, self.q, self.omega
-        ydd = A * s_abs - p * yd - q * y + self.C
-        yddd = A * w * c_abs - p * ydd - q * yd
-        y4 = -A * w * w * s_abs - p * yddd - q * ydd
-        return y, yd, ydd, yddd, y4
+        return _core.derivatives(self._row, self._cf, float(sig))
 
     def exit_scalar(self, sig: float) -> tuple[float, float]:
-        """The regime's exit quantity and its time derivative (``docs/model.md``, section 6).
-
-        Parameters
-        ----------
-        sig : float
-            Local time [s].
-
-        Returns
-        -------
-        (float, float)
-            Rolling: ``(P_r, dP_r/dt)``, the rolling contact force [N] and its rate.
-            Slip ``s``: ``(s vc, s dvc/dt)``, which is positive during the slip.
-        """
-        v, v1, _ = self.exit3(sig)
+        """The regime's exit quantity and its time derivative (``docs/model.md``,
+        section 6): rolling ``(P_r, dP_r/dt)`` [N, N/s]; slip ``s``:
+        ``(s vc, s dvc/dt)``, positive during the slip."""
+        v, v1, _ = _core.exit3(self._row, self._cf, float(sig))
         return v, v1
 
     def exit3(self, sig: float) -> tuple[float, float, float]:
         """The exit quantity of :meth:`exit_scalar` with its first and second time
         derivatives at local time ``sig`` [s]."""
-        y, yd, s_abs, c_abs, _ = self._cs(sig)
-        rc = self._rc
-        A, p, q, w = rc.A, rc.p, rc.q, rc.omega
-        ydd = A * s_abs - p * yd - q * y + rc.C
-        yddd = A * w * c_abs - p * ydd - q * yd
-        s = rc.s
-        if s == 0:
-            k = rc.k_exit
-            return k * ydd, k * yddd, k * (-A * w * w * s_abs - p * yddd - q * ydd)
-        # vc carried from its start value, not x' - R theta': a slip started at a
-        # switch has vc = 0 exactly at sig = 0 (the exit function is not a residue)
-        taR = rc.taR
-        vc = self.vc_start + (yd - self.v0) - taR * sig
-        return s * vc, s * (ydd - taR), s * yddd
+        return _core.exit3(self._row, self._cf, float(sig))
+
+    # ------------------------------------------------------------------ rigorous bounds
+    def probe(self, sig: float, H: float) -> tuple[float, float, float, float, float]:
+        """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
+        at local time ``sig``, and upper bounds ``M2``, ``M3`` of the second and third
+        derivatives' magnitudes on ``[sig, sig + H]`` (``docs/model.md``, section 7)."""
+        return _bounds.probe(self._row, self._cf, float(sig), float(H))
+
+    def derivative_bound(self, k: int, s1: float, s2: float) -> float:
+        """A rigorous upper bound of ``|y^(k)(sigma)|`` for local times ``sigma`` in
+        ``[s1, s2]`` (``k >= 1``; ``s2`` may be ``inf``), with the safety factor
+        :data:`~rollslip_analytic.exact._bounds.BOUND_SAFETY`."""
+        return _bounds.derivative_bound(self._row, self._cf, int(k), float(s1), float(s2))
+
+    def exit_second_derivative_bound(self, s1: float, s2: float) -> float:
+        """Bound of the exit quantity's second time derivative (magnitude) on ``[s1, s2]``."""
+        if self._rc.s == 0:
+            return self._rc.I_R2 * self.derivative_bound(4, s1, s2)
+        return self.derivative_bound(3, s1, s2)
+
+    def exit_third_derivative_bound(self, s1: float, s2: float) -> float:
+        """Bound of the exit quantity's third time derivative (magnitude) on ``[s1, s2]``."""
+        if self._rc.s == 0:
+            return self._rc.I_R2 * self.derivative_bound(5, s1, s2)
+        return self.derivative_bound(4, s1, s2)
+
+    def rolling_envelope(self) -> tuple[complex, complex, complex] | None:
+        """``(a, b, a1)`` with ``P_r(sigma) = Re(e^{i omega sigma} (a + b e^{-a1 sigma}))``
+        for an underdamped rolling segment in the particular+homogeneous form, else
+        ``None``; ``|a + b e^{-a1 sigma}|`` changes at the beat frequency ``|omega - W|``
+        and decays at ``p/2`` (``docs/model.md``, section 7)."""
+        if not _bounds.envelope(self._row, self._cf):
+            return None
+        c = self._cf
+        return (complex(c[_L.CF_EAR], c[_L.CF_EAI]), complex(c[_L.CF_EBR], c[_L.CF_EBI]),
+                complex(c[_L.CF_EA1R], c[_L.CF_EA1I]))
+
+    def global_exit_bound(self, s1: float) -> float:
+        """Bound of ``|P_r|`` (rolling) for all local times ``sigma >= s1``."""
+        return _bounds.global_exit_bound(self._row, self._cf, float(s1))
 
 
-# The regime-level constants (p, q, A, C, omega, hp, kind, Om, kappa, dd, s, theta_acc,
-# I_R2, ...) live in the regime's shared RegimeConstants and are read through properties.
-# (Not through __getattr__: a class with __getattr__ gets no specialised attribute
-# loads in CPython 3.11, which made every slot read on the hot paths several times slower.)
-_FORWARDED = ("s", "inv_R", "I_R2", "coeffs", "p", "q", "A", "C", "omega", "theta_acc", "R",
-              "taR", "k_exit", "hp", "Om", "kappa", "kind", "lam_slow", "lam_fast", "yc", "dd",
-              "a1", "a2", "invd", "om_minus", "om_plus", "invZr", "invZi", "beat", "w_split",
-              "Om_split", "step_cap", "force_terms", "scan_factor", "sig_powers")
-
-
-def _forward(name: str) -> property:
-    def get(self: ClosedForm) -> Any:
-        return getattr(self._rc, name)
-    get.__doc__ = (f"The regime constant ``{name}`` (see "
-                   ":class:`~rollslip_analytic.exact.constants.RegimeConstants`).")
-    return property(get)
-
-
-for _name in _FORWARDED:
-    setattr(ClosedForm, _name, _forward(_name))
-del _name
-
-# the closed form is the exact solver's dense output (registered, so its __slots__ stay lean)
+# the closed form is the exact solver's dense output
 DenseOutput.register(ClosedForm)

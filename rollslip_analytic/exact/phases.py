@@ -12,15 +12,16 @@ and applied to first order, ``sin(hi + lo) = sin hi + lo cos hi`` with
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, TypeVar
+from typing import TypeVar
 
-if TYPE_CHECKING:
-    import numpy as np
+import numpy as np
+
+from ..model.jit import kernel
 
 #: ``float`` or ``numpy.ndarray``, the same type in and out.
 FloatOrArray = TypeVar("FloatOrArray", float, "np.ndarray")
 
-__all__ = ["PHASE_EXACT_ABOVE", "reduced_phase", "split", "product_error"]
+__all__ = ["PHASE_EXACT_ABOVE", "reduced_phase", "reduced_phase_parts", "split", "product_error"]
 
 _SPLIT = 134217729.0                     # 2^27 + 1
 _TWO_PI = 2.0 * math.pi
@@ -29,6 +30,7 @@ _TWO_PI_LO = 2.4492935982947064e-16     # 2 pi - fl(2 pi)
 PHASE_EXACT_ABOVE = 8.0
 
 
+@kernel
 def split(a: float) -> tuple[float, float]:
     """Veltkamp split ``a = hi + lo``, each part with at most 26 significant bits.
 
@@ -46,6 +48,7 @@ def split(a: float) -> tuple[float, float]:
     return hi, a - hi
 
 
+@kernel
 def product_error(a: float, ah: float, al: float, b: FloatOrArray) -> FloatOrArray:
     """The rounding error ``a*b - fl(a*b)``, exactly.
 
@@ -87,11 +90,17 @@ def reduced_phase(w: float, t: float, w_split: tuple[float, float] | None = None
         The phase in ``(-2 pi, 2 pi)`` up to rounding, with an absolute error of
         about ``1e-16`` rad for ``|w t|`` up to ``1e15``.
     """
+    wh, wl = split(w) if w_split is None else w_split
+    return reduced_phase_parts(w, wh, wl, t)
+
+
+@kernel
+def reduced_phase_parts(w: float, wh: float, wl: float, t: float) -> float:
+    """:func:`reduced_phase` with the split ``(wh, wl)`` of ``w`` given (compiled)."""
     x = w * t
-    r = math.fmod(x, _TWO_PI)              # exact: x - k fl(2 pi)
+    r = float(np.fmod(x, _TWO_PI))         # exact: x - k fl(2 pi) (C fmod)
     if not abs(x) > PHASE_EXACT_ABOVE:
         return r
-    wh, wl = split(w) if w_split is None else w_split
     lo = product_error(w, wh, wl, t)
-    k = round((x - r) / _TWO_PI)
+    k = math.floor((x - r) / _TWO_PI + 0.5)     # (x - r) / 2 pi is an integer up to rounding
     return r + (lo - k * _TWO_PI_LO)

@@ -39,27 +39,61 @@ the events:
   ``MAX_ZERO_RUN`` zero-length segments in a row (``model.switching.RunGuard``), raise
   :class:`EventSearchError`; a non-finite state raises ``FloatingPointError``.
   Each message gives the time, regime and state.
+
+Implementation: the loop is compiled (:mod:`._run`, numba) and fills arrays in
+chunks; this module checks the arguments, applies ``keep`` between chunks and
+builds the :class:`~rollslip_analytic.solution.Solution`.  Faults come back as
+status codes and are raised here as the documented exceptions.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import time
+import warnings
+from typing import Any, Callable
 
+import numpy as np
+
+from . import _run
 from .closed_form import ClosedForm
-from .events import ScanStats, find_exit
-from ..model.errors import EventSearchError
+from .events import REFINE_METHODS, ScanStats, fault
+from .layout import COEF_COLUMNS, N_CF, regime_table
+from ..model.errors import EventSearchError, RunTooLargeError, SegmentLimitError
 from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
                             default_max_segments)
-from ..model.params import DiskParams
-from ..model.forces import rolling_force_rates
+from ..model.packed import params_vector
+from ..model.params import DiskParams, finite_real
 from ..model.regimes import Regime
-from ..model.switching import (EPS, MAX_RESUME, RunGuard, State, State4, forced_end,
-                               frictionless_rest, next_regime, resume_window, run_start,
-                               start_state)
+from ..model.switching import MAX_RESUME, MAX_ZERO_RUN, State, run_start
 from ..solution import EndReason, Segment, Solution
 
-__all__ = ["solve", "advance_segment"]
+__all__ = ["solve", "advance_segment", "BYTES_PER_SEGMENT"]
+
+#: The rulebook's progress guard (a module global, so tests can lower it).
+_MAX_RESUME = MAX_RESUME
+
+_REGIMES = (Regime.ROLL, Regime.SLIP_POS, Regime.SLIP_NEG)
+_REASONS = (EndReason.SLIP_ONSET, EndReason.STICK, EndReason.REVERSAL, EndReason.T_END)
+_CODE = {r: i for i, r in enumerate(_REGIMES)}
+#: Memory a kept segment takes in a Solution: times, start and end states, the
+#: closed-form coefficients (float64) and the regime and end-reason codes.
+BYTES_PER_SEGMENT = 8 * (2 + 4 + 4 + len(COEF_COLUMNS)) + 2
+_FIRST_CHUNK, _LARGEST_CHUNK = 1024, 1 << 16
+#: Fraction of the available memory a run with ``keep="all"`` may plan to fill.
+_MEMORY_SHARE = 0.5
+
+#: The output arrays of one chunk of segments.
+Chunk = dict[str, np.ndarray]
+
+
+def _method(refine: str) -> int:
+    method = REFINE_METHODS.get(refine) if isinstance(refine, str) else None
+    if method is None:
+        raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
+    return method
+
 
 # ---------------------------------------------------------------------- one segment
 def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start: State,
@@ -68,104 +102,63 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start:
                     stats: ScanStats | None = None) -> Segment:
     """Integrate one regime exactly from ``(t_start, y_start)`` to its first exit
     event or to ``t_max``.  The returned segment's ``end_reason`` says what
-    comes next (:func:`next_regime` gives the regime)."""
-    # (type: ignore: a state has four entries, which a generator's type cannot say)
-    return _advance(params, Regime(regime), t_start,
-                    tuple(float(v) for v in y_start), t_max,  # type: ignore[arg-type]
-                    vc_start, refine, stats)[0]
-
-
-#: The rulebook's progress guards (module globals, so tests can lower them).
-_MAX_RESUME = MAX_RESUME
-
-
-def _rising_through_zero(cf: ClosedForm, sig: float, y_end: State) -> bool:
-    """Whether a located slip end is a rounding-level zero of ``vc`` rather than the
-    end of the slip: ``s vc`` must be decreasing there (the event is directional),
-    but its exact derivative says it is increasing by more than the derivative's
-    own rounding error.  This happens only where ``vc`` itself is at rounding
-    level, next to a slip start with ``mu_s ~ mu_k`` (``vc`` grows quadratically)."""
-    rc = cf._rc
-    dv = cf.exit3(sig)[1]
-    if dv <= 0.0:
-        return False
-    y, yd = y_end[0] - cf.params.L, y_end[1]
-    noise = 16.0 * EPS * (abs(rc.A) + abs(rc.p * yd) + abs(rc.q * y) + abs(rc.C) + abs(rc.taR))
-    return dv > noise
-
-
-def _advance(params: DiskParams, regime: Regime, t_start: float, y_start: State4, t_max: float,
-             vc_start: float | None, refine: str,
-             stats: ScanStats | None) -> tuple[Segment, Regime | None]:
-    cf = ClosedForm(params, regime, t_start, y_start, vc_start=vc_start)
-    span = t_max - t_start
-    sig_from = sig_last = 0.0
-    resumes = 0
-    window: float | None = None
-    # mu_s = 0 at the unforced equilibrium: P_r = 0 identically, the roll has no exit
-    # (the exit function |P_r| - 0 would be zero, not negative, from the start)
-    no_exit = regime is Regime.ROLL and frictionless_rest(params, t_start, y_start[0],
-                                                          y_start[1])
-    while True:
-        sig = None if no_exit else find_exit(cf, span, params.static_limit, refine=refine,
-                                             stats=stats, sigma_from=sig_from)
-        if sig is None:
-            t_end, y_end, reason, new = t_max, cf.state_scalar(span), EndReason.T_END, None
-        else:
-            # the end state is taken at the local time the absolute end time stands for
-            # (t_end - t_start, as the dense output computes it), not at the unrounded
-            # root: otherwise segment end state and dense output differ by up to half
-            # an ulp of t in time (1e-9 of a 7e-4 s segment at t = 9e3 s).  Rounded to
-            # nearest (rounding up would bias every switch the same way)
-            t_end = t_start + sig
-            sig = t_end - t_start
-            y_end = cf.state_scalar(sig)
-        for v in y_end:
-            if not math.isfinite(v):
-                raise FloatingPointError(
-                    f"non-finite state {y_end!r} at t={t_end!r} at the end of a "
-                    f"{regime.value} segment that started at t={t_start!r} from "
-                    f"{tuple(y_start)!r}")
-        if sig is None:
-            break
-        # the scan moved on from where it started (or resumed): a zero of vc that is
-        # no slip end may be passed over; a no-end event it cannot leave at once ends it
-        moved = sig > sig_from
-        if not (regime.is_slip and moved and _rising_through_zero(cf, sig, y_end)):
-            # (type: ignore: reason may be None here, but only a non-None one leaves the loop)
-            new, reason = next_regime(params, regime, t_end, y_end)  # type: ignore[assignment]
-            if reason is not None:
-                break
-            if not moved:
-                new, reason = forced_end(params, regime, t_end, y_end)
-                break
-        if window is None:
-            window = resume_window(params)
-        if sig - sig_last > window:
-            resumes = 0
-        resumes += 1
-        if resumes > _MAX_RESUME:
-            raise EventSearchError(
-                f"a {regime.value} segment that started at t={t_start!r} from "
-                f"{tuple(y_start)!r} met more than {_MAX_RESUME} rounding-level zeros of vc "
-                f"or tangential touches in a row; last at t={t_end!r}")
-        sig_last = sig
-        # a no-end event inside the segment: scan on from it; past a tangential touch,
-        # from its mirror point, where |P_r| is back at its level and moving inward
-        sig_from = sig if regime.is_slip else sig + _touch_skip(params, t_end, y_end)
-    return Segment._trusted(regime, t_start, t_end, y_start, y_end, reason, cf), new
-
-
-def _touch_skip(params: DiskParams, t: float, y: State) -> float:
-    """Time from a tangential touch to its mirror point, ``2 |dP_r/dt| / |d2P_r/dt2|``
-    (the stretch where ``|P_r|`` stays within its rounding of ``mu_s m g``)."""
-    _, dP, d2P = rolling_force_rates(params, t, y[0], y[1])
-    return 2.0 * abs(dP) / abs(d2P)
+    comes next (:func:`~rollslip_analytic.model.switching.next_regime` gives the regime)."""
+    regime = Regime(regime)
+    method = _method(refine)
+    x0, v0, th0, thd0 = (float(v) for v in y_start)
+    err = np.zeros(_run.N_ERR)
+    cf = np.empty(N_CF)
+    y_end = np.empty(4)
+    counts = (stats or ScanStats()).counts
+    status, t_end, reason, _ = _run.advance(
+        params_vector(params), regime_table(params), _CODE[regime], float(t_start), x0, v0,
+        th0, thd0, float(t_max), 0.0 if vc_start is None else float(vc_start),
+        vc_start is not None, method, _MAX_RESUME, counts, err, cf, y_end)
+    if status != _run.OK:
+        raise fault(status, err, regime.value, float(t_start), (x0, v0, th0, thd0),
+                    _MAX_RESUME)
+    return Segment._trusted(regime, float(t_start), float(t_end), (x0, v0, th0, thd0),
+                            tuple(float(v) for v in y_end), _REASONS[reason],
+                            ClosedForm._from_record(params, regime, cf))
 
 
 # ---------------------------------------------------------------------- the run
+def _new_chunk(n: int) -> Chunk:
+    return {"t_start": np.empty(n), "t_end": np.empty(n), "regime": np.empty(n, np.int8),
+            "end_reason": np.empty(n, np.int8), "y_start": np.empty((n, 4)),
+            "y_end": np.empty((n, 4)), "coef": np.empty((n, len(COEF_COLUMNS)))}
+
+
+def _trim(chunk: Chunk, n: int, start: int = 0) -> Chunk:
+    return {k: v[start:n] for k, v in chunk.items()}
+
+
+def _available_memory() -> float | None:
+    try:
+        return float(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):   # not a POSIX system that says
+        return None
+
+
+def _check_keep(keep: Any, params: DiskParams) -> float | Callable[[Chunk], Any] | None:
+    """``keep`` as ``None`` (everything), a window length [s] or a callable."""
+    if isinstance(keep, str):
+        if keep == "all":
+            return None
+        raise ValueError(f"keep must be 'all', a number of periods or a callable, got {keep!r}")
+    if callable(keep):
+        return keep
+    n = finite_real("keep", keep)
+    if not n > 0.0:
+        raise ValueError(f"keep must be a positive number of periods, got {keep!r}")
+    if not math.isfinite(params.period):
+        raise ValueError("keep as a number of forcing periods needs omega > 0, got omega = 0")
+    return n * params.period
+
+
 def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float = 0.0, *,
-          max_segments: int | None = None, refine: str = "newton") -> Solution:
+          max_segments: int | None = None, refine: str = "newton", keep: Any = "all",
+          progress: Callable[[float], Any] | None = None) -> Solution:
     """Exact motion of the roll-slip disk on ``[t0, t_end]``.
 
     Parameters
@@ -184,17 +177,29 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
         plus 100 per period of the fastest time scale in the span).
     refine : {"newton", "brentq"}
         Root refinement of event brackets (see :mod:`rollslip_analytic.exact.events`).
+    keep : "all", float or callable
+        Which segments the returned solution keeps: ``"all"`` (default); a number
+        ``N``: the segments that reach into the last ``N`` forcing periods (the
+        solution then starts at the first kept segment's start); or a callable,
+        which receives every chunk of segments as it is computed (a dict of arrays
+        ``t_start, t_end, regime, end_reason, y_start, y_end, coef``; regime and end
+        reason as the integer codes of :mod:`rollslip_analytic.model.packed`) and the
+        returned solution keeps only the last segment.  With ``"all"``, a run whose
+        segments are estimated (after the first chunk) to need more than half of the
+        available memory raises :class:`~rollslip_analytic.model.errors.RunTooLargeError`.
+    progress : callable, optional
+        Called with the fraction of the time span done after every chunk of segments.
 
     Returns
     -------
     Solution
         ``segments`` hold :class:`~rollslip_analytic.exact.closed_form.ClosedForm`
-        objects (a :class:`~rollslip_analytic.solution.DenseOutput`) as their dense output.
+        objects (a :class:`~rollslip_analytic.dense.DenseOutput`) as their dense output.
 
     Raises
     ------
     ValueError
-        For a bad ``t0``, ``t_end``, ``y0``, ``max_segments`` or ``refine``,
+        For a bad ``t0``, ``t_end``, ``y0``, ``max_segments``, ``refine`` or ``keep``,
         before any work.
     SegmentLimitError
         More than ``max_segments`` segments (time, regime and state in the message).
@@ -202,36 +207,116 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
         The event search or the switching rules cannot make progress.
     FloatingPointError
         A non-finite state (time, regime and state in the message).
+    RunTooLargeError
+        The kept segments would not fit in memory (see ``keep``).
     """
     check_params(params)
     t0f, tef = check_time_span(t0, t_end)
     y = check_state(params, y0)
-    if refine not in ("newton", "brentq"):
-        raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
+    method = _method(refine)
+    window = _check_keep(keep, params)
     if max_segments is None:
         max_segments = default_max_segments(params, tef - t0f)
     else:
         max_segments = check_max_segments(max_segments)
 
     wall = time.perf_counter()
-    stats = ScanStats()
-    regime, y, vc_zero = run_start(params, t0f, y)
-    vc_start = 0.0 if (vc_zero and regime.is_slip) else None
-    segments = []
-    t = t0f
-    guard = RunGuard(max_segments)
+    P, RC = params_vector(params), regime_table(params)
+    regime, ys, vc_zero = run_start(params, t0f, y)
+    run = np.zeros(_run.N_RUNSTATE)
+    run[0], run[1:5] = t0f, ys
+    run[6] = 1.0 if (vc_zero and regime.is_slip) else 0.0
+    run[7] = _CODE[regime]
+    counts = np.zeros(3, dtype=np.int64)
+    err = np.zeros(_run.N_ERR)
+    cf = np.empty(N_CF)
+    parts: list[Chunk] = []
+    size = _FIRST_CHUNK
+    n_total = 0
     while True:
-        guard.before_segment(t, regime, y)
-        seg, new = _advance(params, regime, t, y, tef, vc_start, refine, stats)
-        segments.append(seg)
-        if new is None:
+        chunk = _new_chunk(size)
+        status, n = _run.run_chunk(P, RC, method, tef, max_segments, _MAX_RESUME, run,
+                                   chunk["t_start"], chunk["t_end"], chunk["regime"],
+                                   chunk["end_reason"], chunk["y_start"], chunk["y_end"],
+                                   chunk["coef"], counts, err, cf)
+        part = _trim(chunk, n)
+        n_total += n
+        if status not in (_run.DONE, _run.FULL):
+            _raise(status, err, max_segments)
+        if callable(window):
+            window(part)
+            parts = [_trim(part, n, n - 1)] if n else parts
+        else:
+            parts.append(part)
+            if window is not None:
+                parts = _keep_window(parts, float(run[0]) - window)
+        if progress is not None:
+            progress((float(run[0]) - t0f) / (tef - t0f) if status == _run.FULL else 1.0)
+        if status == _run.DONE:
             break
-        guard.after_segment(seg.t_start, seg.t_end, regime, seg.y_end)
-        t = seg.t_end
-        y = start_state(params, seg.y_end)    # every switch happens at vc = 0: make it exact
-        vc_start = 0.0 if new.is_slip else None
-        regime = new
+        if window is None and len(parts) == 1:
+            _check_memory(n_total, float(run[0]), t0f, tef)
+        size = min(2 * size, _LARGEST_CHUNK)
     wall = time.perf_counter() - wall
-    return Solution(params, tuple(segments), t0f, tef, method="analytic",
-                    stats={"n_eval": stats.n_eval, "n_skip": stats.n_skip,
-                           "n_refine": stats.n_refine, "wall_time": wall})
+    table = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    return _solution(params, table, tef, wall, counts)
+
+
+def _keep_window(parts: list[Chunk], t_from: float) -> list[Chunk]:
+    """The chunks' segments that end after ``t_from`` (a window of the last periods)."""
+    out = []
+    for p in parts:
+        if p["t_end"].size and p["t_end"][-1] > t_from:
+            first = int(np.searchsorted(p["t_end"], t_from, side="right"))
+            out.append(_trim(p, p["t_end"].size, first))
+    return out
+
+
+def _check_memory(n_done: int, t_now: float, t0: float, t_end: float) -> None:
+    """Raise :class:`RunTooLargeError` when the run's segments, extrapolated from the
+    first chunk, would need more than :data:`_MEMORY_SHARE` of the available memory."""
+    avail = _available_memory()
+    if avail is None or not t_now > t0:
+        return
+    estimate = n_done * (t_end - t0) / (t_now - t0)
+    need = estimate * BYTES_PER_SEGMENT * 2.0     # the chunks and their concatenation
+    if need > _MEMORY_SHARE * avail:
+        raise RunTooLargeError(
+            f"this run would keep about {estimate:.3g} segments ({need / 1e9:.3g} GB with "
+            f"the copy made at the end; extrapolated from the first {n_done} segments, which "
+            f"reach t={t_now!r} of [{t0!r}, {t_end!r}]), more than half of the "
+            f"{avail / 1e9:.3g} GB of memory available; keep fewer with keep=<periods> or "
+            f"stream them with keep=<callable>")
+
+
+def _raise(status: int, err: np.ndarray, max_segments: int) -> None:
+    r = _REGIMES[int(err[8])].value
+    t, y = float(err[9]), (float(err[10]), float(err[11]), float(err[12]), float(err[13]))
+    if status == _run.E_SEGLIMIT:
+        raise SegmentLimitError(
+            f"more than max_segments={max_segments} segments: stopped at t={t!r} in "
+            f"regime {r} with state {y!r}")
+    if status == _run.E_CHATTER:
+        raise EventSearchError(
+            f"the switching rules chatter: {int(err[0])} zero-length segments in a row "
+            f"at t={t!r}, last regime {r}, state {y!r}")
+    raise fault(status, err, r, t, y, _MAX_RESUME)
+
+
+def _solution(params: DiskParams, table: Chunk, t_end: float, wall: float,
+              counts: np.ndarray) -> Solution:
+    n = table["t_start"].size
+    segs = []
+    for i in range(n):
+        regime = _REGIMES[table["regime"][i]]
+        ys = tuple(table["y_start"][i].tolist())
+        vc = float(table["coef"][i, 0])
+        cf = ClosedForm(params, regime, float(table["t_start"][i]), ys, vc_start=vc)
+        segs.append(Segment._trusted(regime, float(table["t_start"][i]),
+                                     float(table["t_end"][i]), ys,
+                                     tuple(table["y_end"][i].tolist()),
+                                     _REASONS[table["end_reason"][i]], cf))
+    return Solution(params, tuple(segs), float(table["t_start"][0]), t_end, method="analytic",
+                    stats={"n_eval": int(counts[0]), "n_skip": int(counts[1]),
+                           "n_refine": int(counts[2]), "wall_time": wall,
+                           "n_segments_computed": n})

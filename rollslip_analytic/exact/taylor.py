@@ -5,12 +5,14 @@ curvature ``f''``, with rigorous bounds ``M2 >= |f''|`` and ``M3 >= |f^(3)|`` on
 a window ``[0, H]``, Taylor's theorem bounds the function from above and below
 by quadratics; their first roots give a step proven free of crossings and a
 distance at which a crossing is proven (``docs/model.md``, section 7; the scan
-itself is :mod:`rollslip_analytic.exact.events`).
+itself is :mod:`rollslip_analytic.exact.events`).  Compiled (:mod:`rollslip_analytic.model.jit`).
 """
 
 from __future__ import annotations
 
 import math
+
+from ..model.jit import kernel
 
 __all__ = ["SAFE", "first_root", "steps", "start_step"]
 
@@ -18,6 +20,7 @@ __all__ = ["SAFE", "first_root", "steps", "start_step"]
 SAFE = 1.0 - 1e-9
 
 
+@kernel
 def first_root(f: float, d1: float, c2: float) -> float:
     """First ``h > 0`` where ``f + d1 h + c2 h^2`` reaches 0 (``f < 0``), or inf."""
     af = -f
@@ -34,6 +37,7 @@ def first_root(f: float, d1: float, c2: float) -> float:
     return (root - d1) / (2.0 * c2)
 
 
+@kernel
 def steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float) -> tuple[float, float]:
     """Proven step and proven-crossing distance for ``f < 0`` on a window ``H``.
 
@@ -70,6 +74,7 @@ def steps(f: float, d1: float, d2: float, M2: float, M3: float, H: float) -> tup
     return safe, (sure if sure <= H else math.inf)
 
 
+@kernel
 def start_step(d1: float, d2: float, M2: float, M3: float, H: float, noise: float) -> float:
     """Length of a first interval ``(0, h]`` on which an exit function that is 0
     at the start (a segment starting on the boundary) is proven negative; 0 if

@@ -7,7 +7,8 @@ Each message says where (time, regime, state) and why.
 
 from __future__ import annotations
 
-__all__ = ["SolverError", "SegmentLimitError", "EventSearchError", "IntegrationError"]
+__all__ = ["SolverError", "SegmentLimitError", "EventSearchError", "IntegrationError",
+           "RunTooLargeError"]
 
 
 class SolverError(RuntimeError):
@@ -24,3 +25,8 @@ class EventSearchError(SolverError):
 
 class IntegrationError(SolverError):
     """The numerical integrator of the cross-check failed (reported with time and regime)."""
+
+
+class RunTooLargeError(SolverError, MemoryError):
+    """A run whose kept segments would not fit in memory (estimated early in the run,
+    before most of the work; keep fewer segments with ``keep=``)."""

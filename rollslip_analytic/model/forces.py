@@ -41,19 +41,42 @@ from .params import DiskParams
 #: three share no static protocol for their arithmetic.
 Real = Any
 
-__all__ = ["applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
+__all__ = ["applied_from", "applied_rate_from", "applied_accel_from", "applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
            "rolling_force_rate",
            "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
            "applied_force_array", "rolling_force_array", "rolling_force_rate_array",
            "contact_velocity_array", "slip_velocity_rate_array", "mechanical_energy_array"]
 
 
+# ------------------------------------------------------------------ the formulas, once
+# Plain arithmetic of numbers (no ``lib``): the interpreter runs them on floats,
+# arrays and ``mpf``; the compiled rulebook (:mod:`.rules`) runs the same source
+# through numba.
+def applied_from(fs: Real, c: float, k: float, L: float, x: Real, x_dot: Real) -> Real:
+    """``Q = F sin(omega t) - c x' - k (x - L)`` from ``fs = F sin(omega t)``: the one
+    place ``Q`` is written."""
+    return fs - c * x_dot - k * (x - L)
+
+
+def applied_rate_from(F: float, w: float, cw: Real, c: float, k: float, m_eff: float,
+                      Q: Real, x_dot: Real) -> Real:
+    """``Q' = F omega cos(omega t) - c Q/m_eff - k x'`` under the rolling dynamics
+    (``m_eff x'' = Q``), from ``cw = cos(omega t)``."""
+    return F * w * cw - c * (Q / m_eff) - k * x_dot
+
+
+def applied_accel_from(fs: Real, w: float, c: float, k: float, m_eff: float, Q: Real,
+                       Qd: Real) -> Real:
+    """``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` under the rolling dynamics."""
+    return -fs * (w * w) - c * (Qd / m_eff) - k * (Q / m_eff)
+
+
 # ------------------------------------------------------------------ scalars (float in, float out)
 def _forcing_and_applied(params: DiskParams, wt: Real, x: Real, x_dot: Real,
                          lib: ModuleType) -> tuple[Real, Real]:
-    """``(F sin(omega t), Q)`` at phase ``wt = omega t``: the one place ``Q`` is written."""
+    """``(F sin(omega t), Q)`` at phase ``wt = omega t``."""
     fs = params.F * lib.sin(wt)
-    return fs, fs - params.c * x_dot - params.k * (x - params.L)
+    return fs, applied_from(fs, params.c, params.k, params.L, x, x_dot)
 
 
 def applied_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
@@ -75,7 +98,7 @@ def rolling_force_and_rate(params: DiskParams, t: Real, x: Real, x_dot: Real,
     p = params
     wt = p.omega * t
     Q = _forcing_and_applied(p, wt, x, x_dot, lib)[1]
-    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / p.m_eff) - p.k * x_dot
+    Qd = applied_rate_from(p.F, p.omega, lib.cos(wt), p.c, p.k, p.m_eff, Q, x_dot)
     omg = p.one_minus_gamma
     return omg * Q, omg * Qd
 
@@ -89,8 +112,8 @@ def rolling_force_rates(params: DiskParams, t: Real, x: Real, x_dot: Real,
     wt = p.omega * t
     fs, Q = _forcing_and_applied(p, wt, x, x_dot, lib)
     me = p.m_eff
-    Qd = p.F * p.omega * lib.cos(wt) - p.c * (Q / me) - p.k * x_dot
-    Qdd = -fs * p.omega ** 2 - p.c * (Qd / me) - p.k * (Q / me)
+    Qd = applied_rate_from(p.F, p.omega, lib.cos(wt), p.c, p.k, me, Q, x_dot)
+    Qdd = applied_accel_from(fs, p.omega, p.c, p.k, me, Q, Qd)
     omg = p.one_minus_gamma
     return omg * Q, omg * Qd, omg * Qdd
 

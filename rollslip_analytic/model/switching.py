@@ -59,8 +59,10 @@ import enum
 import math
 from typing import TYPE_CHECKING, Sequence, Union, cast
 
+from . import rules as _rules
 from .errors import EventSearchError, SegmentLimitError
-from .forces import rolling_force_and_rate, rolling_force_rates
+from . import packed as _packed
+from .packed import NO_END, params_vector as _pv
 from .params import DiskParams
 from .regimes import Regime
 
@@ -78,27 +80,25 @@ __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR",
            "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
            "resume_window", "run_start", "RunGuard", "forced_end"]
 
+# The rulebook's tolerances (defined in the compiled rulebook, :mod:`.rules`):
 #: float64 machine epsilon, the unit of every rounding-level tolerance of the package.
-EPS = 2.220446049250313e-16
-
+EPS = _rules.EPS
 #: Relative width of the boundary tie band: at ``vc = 0`` a rolling force with
 #: ``| |P_r| - mu_s m g | <= TIE_BAND * mu_s m g`` is "on the boundary" and the
 #: tie rule decides.  Far wider than the float64 error of an analytic event
 #: (~1e-15 relative), narrower than any physical margin.
-TIE_BAND = 1e-9
-
+TIE_BAND = _rules.TIE_BAND
 #: ``vc = x' - R theta'`` counts as zero within this many ulps of its terms,
 #: ``|vc| <= VC_ZERO_ULPS * EPS * max(|x'|, R |theta'|)``: the rounding of the
 #: subtraction ``x' - R (x'/R)`` is at most ~2 ulps, so 4 ulps is zero, and any
 #: larger ``vc0`` is a real (if tiny) slip velocity.
-VC_ZERO_ULPS = 4.0
-
+VC_ZERO_ULPS = _rules.VC_ZERO_ULPS
 #: Evaluation error of ``P_r`` in exact arithmetic, in ulps of the sum of its
 #: terms' magnitudes (:func:`is_tangential_touch`): the same 16 ulps the exact
 #: event scan allows for the exit function next to a segment start.  A real
 #: overshoot of relative size ``d`` is at least ``d`` above this (the grazing
 #: guarantee is tested down to ``d = 1e-10``).
-TOUCH_ULPS = 16.0
+TOUCH_ULPS = _rules.TOUCH_ULPS
 
 #: Evaluation error of ``P_r`` for a numerical integration with relative tolerance
 #: ``rtol`` (:func:`touch_rel`), in units of ``rtol``: the state (``x`` included, whose
@@ -138,23 +138,23 @@ class EndReason(str, enum.Enum):
         return self.value
 
 
+#: The regimes and end reasons by their compiled codes (:mod:`.packed`).
+_REGIMES = (Regime.ROLL, Regime.SLIP_POS, Regime.SLIP_NEG)
+_REASONS = (EndReason.SLIP_ONSET, EndReason.STICK, EndReason.REVERSAL, EndReason.T_END)
+_CODE = {r: i for i, r in enumerate(_REGIMES)}
+_RESUME = _packed.RESUME
+
+
 def vc_is_zero(params: DiskParams, x_dot: float, theta_dot: float) -> bool:
     """Whether ``vc = x' - R theta'`` is zero to within :data:`VC_ZERO_ULPS` ulps."""
-    rt = params.R * theta_dot
-    return abs(x_dot - rt) <= VC_ZERO_ULPS * EPS * max(abs(x_dot), abs(rt))
+    return bool(_rules.vc_is_zero(_pv(params), float(x_dot), float(theta_dot)))
 
 
 def tie_decision(P: float, dP: float) -> Regime:
     """The tie rule from ``P_r`` and ``dP_r/dt``: slip ``sign(P_r)`` when ``|P_r|``
     moves outward (``sign(dP_r/dt)`` when ``P_r = 0``), roll otherwise (signs
     compared, never products)."""
-    if P == 0.0:
-        if dP == 0.0:
-            return Regime.ROLL
-        return Regime.slip(1 if dP > 0.0 else -1)
-    if (P > 0.0 and dP > 0.0) or (P < 0.0 and dP < 0.0):
-        return Regime.slip(1 if P > 0.0 else -1)
-    return Regime.ROLL
+    return _REGIMES[_rules.tie_decision(float(P), float(dP))]
 
 
 def frictionless_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
@@ -179,45 +179,22 @@ def frictionless_decision(params: DiskParams, t: float, x: float, x_dot: float) 
     -------
     Regime
     """
-    p = params
-    P, dP, d2P = rolling_force_rates(p, t, x, x_dot)
-    rel = TOUCH_ULPS * EPS * p.one_minus_gamma
-    if abs(P) > _p_noise(p, x, x_dot, TOUCH_ULPS * EPS):
-        return Regime.slip(1 if P > 0.0 else -1)
-    Q = P / p.one_minus_gamma
-    if abs(dP) > rel * (abs(p.F * p.omega) + abs(p.c * Q) / p.m_eff + p.k * abs(x_dot)):
-        return Regime.slip(1 if dP > 0.0 else -1)
-    if p.F == 0.0 or p.omega == 0.0:
-        return Regime.ROLL          # P_r = 0 for ever (to rounding): rest at the equilibrium
-    if d2P != 0.0:
-        return Regime.slip(1 if d2P > 0.0 else -1)
-    # Q = Q' = Q'' = 0 leave Q''' = -F omega^3 cos(omega t), omega > 0 here
-    up = (p.F > 0.0) != (math.cos(p.omega * t) > 0.0)
-    return Regime.slip(1 if up else -1)
+    return _REGIMES[_rules.frictionless_decision(_pv(params), float(t), float(x),
+                                                  float(x_dot))]
 
 
 def frictionless_rest(params: DiskParams, t: float, x: float, x_dot: float) -> bool:
     """Whether a rolling segment from ``(t, x, x')`` has no exit because ``mu_s = 0``
     and ``P_r`` vanishes identically (:func:`frictionless_decision` rolls): the disk
     rests at the equilibrium for ever.  False whenever ``mu_s > 0``."""
-    return params.static_limit == 0.0 and \
-        frictionless_decision(params, t, x, x_dot) is Regime.ROLL
+    return bool(_rules.frictionless_rest(_pv(params), float(t), float(x), float(x_dot)))
 
 
 def contact_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
     """The regime at an instant with ``vc = 0``: :func:`frictionless_decision` for
     ``mu_s = 0``; otherwise the tie rule inside the band (tested first), rolling
     below it, slip ``sign(P_r)`` above it."""
-    thr = params.static_limit
-    if thr == 0.0:
-        return frictionless_decision(params, t, x, x_dot)
-    P, dP = rolling_force_and_rate(params, t, x, x_dot)
-    aP = abs(P)
-    if abs(aP - thr) <= TIE_BAND * thr:
-        return tie_decision(P, dP)
-    if aP < thr:
-        return Regime.ROLL
-    return Regime.slip(1 if P > 0.0 else -1)
+    return _REGIMES[_rules.contact_decision(_pv(params), float(t), float(x), float(x_dot))]
 
 
 def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
@@ -240,50 +217,26 @@ def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
         Relative evaluation error of ``P_r`` (default :data:`TOUCH_ULPS` ulps,
         exact arithmetic; a numerical integration passes its own accuracy).
     """
-    P, dP, d2P = rolling_force_rates(params, t, x, x_dot)
-    return _touch(params, P, dP, d2P, x, x_dot, rel)
+    pv = _pv(params)
+    x, x_dot = float(x), float(x_dot)
+    P, dP, d2P = _rules.rolling_rates(pv, float(t), x, x_dot)
+    return bool(_rules.touch(pv, P, dP, d2P, x, x_dot, float(rel)))
 
 
-def _touch(params: DiskParams, P: float, dP: float, d2P: float, x: float, x_dot: float,
-           rel: float) -> bool:
-    """:func:`is_tangential_touch` from the rates already computed."""
-    if P == 0.0 or not ((P > 0.0 and d2P < 0.0) or (P < 0.0 and d2P > 0.0)):
-        return False
-    if (P > 0.0 and dP <= 0.0) or (P < 0.0 and dP >= 0.0):
-        return True
-    p = params
-    return dP * dP <= 2.0 * abs(d2P) * _p_noise(p, x, x_dot, rel)
 
-
-def _p_noise(p: DiskParams, x: float, x_dot: float, rel: float) -> float:
-    """The evaluation error of ``P_r`` at a state: ``rel (1 - gamma)`` times the
-    sizes of its terms, ``|F| + |c x'| + k (|x| + |L|)`` (``x - L`` carries the
-    rounding of ``x``)."""
-    return rel * p.one_minus_gamma * (abs(p.F) + abs(p.c * x_dot) + p.k * (abs(x) + abs(p.L)))
-
-
-def _onset(P: float, dP: float) -> Regime:
-    """Slip direction ``sign(P_r)`` of a slip onset; ``sign(dP_r/dt)`` when
-    ``P_r = 0`` (``+1`` if both vanish)."""
-    if P == 0.0:
-        return Regime.slip(-1 if dP < 0.0 else 1)
-    return Regime.slip(1 if P > 0.0 else -1)
 
 
 def slip_onset_regime(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
     """The slip that a roll -> slip switch starts: direction ``sign(P_r)``; for
     ``mu_s = 0`` the direction :func:`frictionless_decision` gives (``+1`` where it
     rolls); ``sign(dP_r/dt)`` if ``P_r = 0`` otherwise (``+1`` if both vanish)."""
-    if params.static_limit == 0.0:
-        new = frictionless_decision(params, t, x, x_dot)
-        return new if new.is_slip else Regime.SLIP_POS
-    return _onset(*rolling_force_and_rate(params, t, x, x_dot))
+    return _REGIMES[_rules.slip_onset_regime(_pv(params), float(t), float(x), float(x_dot))]
 
 
 def resume_window(params: DiskParams) -> float:
     """``1/16`` of the shortest period ``2 pi / max(omega, sqrt(k/m))`` [s]: no-end
     events further apart than this do not count as one run for :data:`MAX_RESUME`."""
-    return 2.0 * math.pi / max(params.omega, math.sqrt(params.k / params.m)) / 16.0
+    return float(_pv(params)[_RESUME])
 
 
 def touch_rel(rtol: float | None = None) -> float:
@@ -298,9 +251,8 @@ def initial_regime(params: DiskParams, t: float, y: State) -> Regime:
     """The regime a run starting at time ``t`` in state ``y = (x, x', theta, theta')``
     begins in."""
     x, xd, _, thd = y
-    if not vc_is_zero(params, xd, thd):
-        return Regime.slip(1 if xd - params.R * thd > 0.0 else -1)
-    return contact_decision(params, t, x, xd)
+    return _REGIMES[_rules.initial_regime(_pv(params), float(t), float(x), float(xd),
+                                          float(thd))]
 
 
 def start_state(params: DiskParams, y: State) -> State4:
@@ -315,9 +267,9 @@ def forced_end(params: DiskParams, regime: Regime, t: float, y: State
     integration cannot leave it): a slip sticks (the rolling scan leaves at once
     in turn if ``|P_r|`` is outside the friction cone); a rolling touch slips in
     direction ``sign(P_r)``, so no segment has zero length."""
-    if regime.is_slip:
-        return Regime.ROLL, EndReason.STICK
-    return slip_onset_regime(params, t, y[0], y[1]), EndReason.SLIP_ONSET
+    new, why = _rules.forced_end(_pv(params), _CODE[regime], float(t), float(y[0]),
+                                 float(y[1]))
+    return _REGIMES[new], _REASONS[why]
 
 
 def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
@@ -332,21 +284,9 @@ def next_regime(params: DiskParams, regime: Regime, t: float, y: State, *,
     ``mu_s = 0`` a rolling event is decided by :func:`frictionless_decision`
     (``(ROLL, None)`` only where ``P_r`` vanishes identically, which no solver
     scans: such a roll has no exit, :func:`frictionless_rest`)."""
-    x, xd = y[0], y[1]
-    if regime is Regime.ROLL:
-        if params.static_limit == 0.0:
-            new = frictionless_decision(params, t, x, xd)
-            return new, (None if new is Regime.ROLL else EndReason.SLIP_ONSET)
-        P, dP, d2P = rolling_force_rates(params, t, x, xd)
-        if _touch(params, P, dP, d2P, x, xd, rel):
-            return Regime.ROLL, None
-        return _onset(P, dP), EndReason.SLIP_ONSET
-    new = contact_decision(params, t, x, xd)
-    if new is Regime.ROLL:
-        return Regime.ROLL, EndReason.STICK
-    if new is regime:
-        return regime, None
-    return new, EndReason.REVERSAL
+    new, why = _rules.next_regime(_pv(params), _CODE[Regime(regime)], float(t), float(y[0]),
+                                  float(y[1]), float(rel))
+    return _REGIMES[new], (None if why == NO_END else _REASONS[why])
 
 
 def after_event(params: DiskParams, regime: Regime, t: float, y: State, *,

@@ -188,25 +188,8 @@ def test_equal_friction_slip_near_critical_damping(refine):
     _check_equal_friction_case(solve(p, 5.993104872348941, refine=refine))
 
 
-def test_rounding_level_zeros_of_vc_do_not_end_a_slip(monkeypatch):
-    # fault injection: cripple the proven start step to 1e-9 s, so that the scan of a
-    # slip with mu_s == mu_k walks into the stretch where vc (~ s^2) is below its own
-    # rounding and meets sign changes of noise; the directional check of the solver
-    # must pass over them and give the same motion as the normal run
-    from rollslip_analytic.exact import events
-    p = DiskParams(**EQUAL_FRICTION_NEAR_CRITICAL)
-    ref = solve(p, 5.993104872348941)
-    real = events._start_step
-    monkeypatch.setattr(events, "_start_step", lambda *a: min(real(*a), 1e-9))
-    sol = solve(p, 5.993104872348941)
-    _check_equal_friction_case(sol)
-    for a, b in zip(ref.segments, sol.segments):
-        # the same events to the refinement tolerance (4 eps |t|, a few 1e-15 s)
-        assert abs(a.t_end - b.t_end) <= 1e-12 * max(1.0, abs(a.t_end))
-
-
 def test_start_step_rejects_a_real_outward_slope():
-    from rollslip_analytic.exact.events import _start_step
+    from rollslip_analytic.exact.taylor import start_step as _start_step
     # a rolling start within the tie band with |P_r| moving outward at 0.41 N/s: no
     # interval can be proven free (the regime must be left at once)
     assert _start_step(0.41, -4.5, 5.1, 5.8, 0.73, 1e-15) == 0.0
@@ -217,8 +200,9 @@ def test_start_step_rejects_a_real_outward_slope():
 
 
 # ------------------------------------------------------------------ faults say where and why
-# Every raise of the event search is exercised here, most by fault injection (the faults
-# cannot happen in a healthy run); each test checks the type and that the message names
+# Every raise of the event search is exercised here or, where it needs fault injection
+# into the compiled kernel (the faults cannot happen in a healthy run), in
+# tests/exact/test_faults_nojit.py; each test checks the type and that the message names
 # the segment (regime, start time, start state) and the reason.
 
 def _assert_names_segment(msg, regime, t_start, state):
@@ -245,78 +229,6 @@ def test_state_scale_beyond_float64_is_named():
     assert solve(DiskParams.thesis(F=1e152), 3.0).n_segments >= 1
 
 
-def test_scan_iteration_cap(monkeypatch):
-    from rollslip_analytic.exact import events
-    # a slip started at vc = 10 m/s: friction takes 170 s (181 scan points) to stop it
-    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
-    y0 = (p.L, 0.0, 0.0, -10.0 / p.R)
-    stats = ScanStats()
-    assert find_exit(ClosedForm(p, Regime.SLIP_POS, 0.0, y0), 1000.0, p.static_limit,
-                     stats=stats) == pytest.approx(169.85, abs=0.01)
-    assert stats.n_eval > 5
-    monkeypatch.setattr(events, "_MAX_ITER", 5)
-    with pytest.raises(EventSearchError) as info:
-        find_exit(ClosedForm(p, Regime.SLIP_POS, 0.0, y0), 1000.0, p.static_limit)
-    msg = str(info.value)
-    assert "event scan made no progress after 5 points: at t=" in msg
-    _assert_names_segment(msg, "slip+", 0.0, y0)
-
-
-def test_zero_proven_step_raises_at_once(monkeypatch):
-    # fault injection: the proven step comes out 0 (the scan could only stall)
-    from rollslip_analytic.exact import events
-    monkeypatch.setattr(events, "_steps", lambda *a: (0.0, math.inf))
-    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
-    y0 = (p.L, 0.0, 0.0, -10.0 / p.R)
-    with pytest.raises(EventSearchError) as info:
-        find_exit(ClosedForm(p, Regime.SLIP_POS, 3.0, y0), 100.0, p.static_limit)
-    msg = str(info.value)
-    assert "cannot advance: the proven step is 0.0 at t=3.0" in msg
-    _assert_names_segment(msg, "slip+", 3.0, y0)
-    # the same in the two-sided rolling step (forced: the far side is never cleared by
-    # its quadratic bound), in a rolling segment next to resonance (no envelope skips)
-    monkeypatch.setattr(events, "_first_root", lambda *a: -1.0)
-    pr = p.replace(c=1e-9, omega=math.sqrt(2 / 3) * (1 - 1e-8))
-    yr = (p.L + 0.01, 0.0, 0.0, 0.0)
-    with pytest.raises(EventSearchError) as info:
-        find_exit(ClosedForm(pr, Regime.ROLL, 3.0, yr), 100.0, pr.static_limit)
-    msg = str(info.value)
-    assert "proven step of the two-sided rolling scan is 0.0 at t=3.0" in msg
-    _assert_names_segment(msg, "roll", 3.0, yr)
-
-
-@pytest.mark.parametrize("refine", ["newton", "brentq"])
-def test_refinement_iteration_cap(monkeypatch, refine):
-    from rollslip_analytic.exact import events
-    p, y0, _ = steady_rolling(delta=1e-2)
-    cf = ClosedForm(p, Regime.ROLL, 0.0, y0)
-    assert find_exit(cf, 2 * p.period, p.static_limit, refine=refine) is not None
-    if refine == "newton":
-        monkeypatch.setattr(events, "_MAX_REFINE", 0)
-        expect = "event refinement did not converge in 0 iterations: bracket [t="
-    else:
-        def no_convergence(*a, **k):
-            raise RuntimeError("Failed to converge after 100 iterations, value is 0.5")
-        monkeypatch.setattr(events, "brentq", no_convergence)
-        expect = "brentq did not converge on the event bracket [t="
-    with pytest.raises(EventSearchError) as info:
-        find_exit(cf, 2 * p.period, p.static_limit, refine=refine)
-    msg = str(info.value)
-    assert expect in msg
-    _assert_names_segment(msg, "roll", 0.0, y0)
-
-
-def test_nan_exit_function_in_refinement(monkeypatch):
-    # the exit function (not the scan's probe) turns NaN: the refinement says so
-    p, y0, _ = steady_rolling(delta=1e-2)
-    monkeypatch.setattr(ClosedForm, "exit3", lambda self, sig: (math.nan, math.nan, math.nan))
-    cf = ClosedForm(p, Regime.ROLL, 0.0, y0)
-    with pytest.raises(FloatingPointError) as info:
-        find_exit(cf, 2 * p.period, p.static_limit)
-    msg = str(info.value)
-    assert "the exit function is nan at t=" in msg and "during the event refinement" in msg
-    _assert_names_segment(msg, "roll", 0.0, y0)
-
 
 @pytest.mark.parametrize("regime", [Regime.ROLL, Regime.SLIP_POS])
 def test_nan_closed_form_in_scan(regime):
@@ -330,27 +242,14 @@ def test_nan_closed_form_in_scan(regime):
     # (the slip at vc = 10 m/s lasts 170 s: no crossing is proven from the start state)
     y0 = (p.L, 0.0, 0.0, -10.0 / p.R) if regime is Regime.SLIP_POS else (p.L + 0.01, 0.0, 0.0, 0.0)
     cf = ClosedForm(p, regime, 7.0, y0)
-    cf._cs = lambda sig: (math.nan, math.nan, math.nan, math.nan, 1.0)
+    # (the record's homogeneous coefficients: the start state is exact, every later value NaN)
+    from rollslip_analytic.exact import layout
+    cf._cf[layout.CF_AL0] = math.nan
     with pytest.raises(FloatingPointError) as info:
         find_exit(cf, 100.0, p.static_limit)
     msg = str(info.value)
     assert "the event scan met a non-finite value: the proven step is nan at t=" in msg
     _assert_names_segment(msg, regime.value, 7.0, y0)
-
-
-def test_nan_local_time_in_scan(monkeypatch):
-    # a NaN step that slips past the step checks (here: a start step of NaN) is caught
-    # when the scan's local time becomes NaN
-    from rollslip_analytic.exact import events
-    monkeypatch.setattr(events, "_start_step", lambda *a: math.nan)
-    p = DiskParams.thesis(omega=0.815, mu_s=0.004)
-    y0 = (p.L + 0.01, 0.02, 0.0, 0.02 / p.R)
-    cf = ClosedForm(p, Regime.SLIP_POS, 7.0, y0, vc_start=0.0)
-    with pytest.raises(FloatingPointError) as info:
-        find_exit(cf, 100.0, p.static_limit)
-    msg = str(info.value)
-    assert "reached a non-finite local time nan (a NaN exit function or bound)" in msg
-    _assert_names_segment(msg, "slip+", 7.0, y0)
 
 
 def test_touch_in_rounding_noise_is_refined_by_bisection():

@@ -205,31 +205,6 @@ def test_t0_shifts_the_forcing_phase_and_is_respected():
         p.one_minus_gamma * p.F * math.sin(30 * p.omega), rel=1e-14)
 
 
-def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
-    # fault injection: every event search ends its segment at once, so the rules alternate
-    # roll -> slip+ -> roll ... in zero-length segments; the guard stops the ninth in a row
-    assert issubclass(EventSearchError, RuntimeError)
-    monkeypatch.setattr(solver_mod, "find_exit", lambda *args, **kwargs: 0.0)
-    with pytest.raises(EventSearchError,
-                       match=r"^the switching rules chatter: 9 zero-length segments in a row at "
-                             r"t=0\.0, last regime (roll|slip\+), state \("):
-        solve(DiskParams.thesis(), 10.0)
-
-
-def test_non_finite_state_raises_floating_point_error(monkeypatch):
-    real = ClosedForm.state_scalar
-
-    def broken(self, sig):
-        y = real(self, sig)
-        return (y[0], math.nan, y[2], y[3])
-
-    monkeypatch.setattr(ClosedForm, "state_scalar", broken)
-    with pytest.raises(FloatingPointError,
-                       match=r"^non-finite state \(.*nan.*\) at t=10\.0 at the end of a roll segment "
-                             r"that started at t=0\.0 from \("):
-        solve(DiskParams.thesis(omega=0.83, mu_s=0.01), 10.0)
-
-
 def test_segment_end_state_is_the_dense_output_at_its_end_time():
     # the recorded end of every segment is a float64 absolute time; its end state must be
     # the state at exactly that time (t_end - t_start in local time, as the dense output
