@@ -48,6 +48,12 @@ Modules
     :func:`run_benchmark`.
 :mod:`~rollslip_analytic.bench.report`, :mod:`~rollslip_analytic.bench.plot`
     Tables, markdown and the work-precision plot.
+:mod:`~rollslip_analytic.bench.plain`, :mod:`~rollslip_analytic.bench.plain_run`
+    The second benchmark (``python benchmarks/plain_ivp.py``): the exact solver
+    against the plain ``solve_ivp`` loop a user would write
+    (:mod:`rollslip_analytic.check.plain_ivp`: terminal events, restart at each
+    event, no grazing scan, no tie band), on the thesis cases; its switch
+    counting and its report (``benchmarks/results/plain_ivp``).
 """
 
 from .compare import compare_switches, match_switches, switch_list
