@@ -143,7 +143,32 @@ def _run_case(sc: Scenario, periods: float, configs: Sequence[PlainConfig], repe
         runs.append(row)
     return {"name": sc.name, "label": sc.label, "params": p.to_dict(), "periods": periods,
             "t_end": t_end, "period": p.period, "sensitive": sc.sensitive, "match_tol": tol,
-            "exact": exact, "runs": runs, "load_start": load0, "load_end": loadavg()}
+            "exact": exact, "runs": runs, "summary": _summary(runs),
+            "load_start": load0, "load_end": loadavg()}
+
+
+def _clean(row: dict) -> bool:
+    """No missed or spurious switch: segment by segment where judged so, else over the run."""
+    g = row.get("local")
+    if g:
+        return g["missed"] + g["spurious"] + g["wrong"] == 0
+    return row["switches"]["missed"] + row["switches"]["spurious"] == 0
+
+
+def _summary(runs: list[dict]) -> dict:
+    """Time ratios over the plain runs, the most missed switches, and the fastest clean run."""
+    ok = [r for r in runs if "failed" not in r]
+    clean = sorted((r for r in ok if _clean(r)), key=lambda r: r["wall_best"])
+    best = clean[0] if clean else None
+    return {"ratio_min": min((r["time_ratio"] for r in ok), default=None),
+            "ratio_max": max((r["time_ratio"] for r in ok), default=None),
+            "missed_max": max((r["switches"]["missed"] for r in ok), default=None),
+            "missed_local_max": max((r["local"]["missed"] + r["local"]["wrong"]
+                                     for r in ok if r.get("local")), default=None),
+            "n_clean": len(clean), "n_runs": len(runs),
+            "fastest_clean": best["name"] if best else None,
+            "fastest_clean_ratio": best["time_ratio"] if best else None,
+            "fastest_clean_error": best["final"]["state"] if best else None}
 
 
 def run_plain_benchmark(periods: float | None = None, repeats: int = 3,
@@ -256,12 +281,32 @@ def format_plain_markdown(doc: dict) -> str:
              f"solution (x, x' in m and m/s, theta, theta' in rad and rad/s). A switch is "
              f"matched if a switch of the same kind lies within the case's tolerance; "
              f"'agree' counts the leading switches matched in order.", ""]
+    lines += ["Summary per case: the plain runs' wall time over the exact solver's (range), the "
+              "most switches a plain run missed (full run; segment by segment in parentheses "
+              "where judged so), and the fastest plain run with no missed, spurious or wrong "
+              "switch (segment by segment where judged so, else over the full run), with its "
+              "final-state error `max(|dx|, |dx'|/w)` [m]:", "",
+              "| case | exact segments | exact wall [s] | t/t_exact | most missed | "
+              "clean runs | fastest clean run | its t/t_exact | its error [m] |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for c in doc["cases"]:
+        sm, ex = c["summary"], c["exact"]
+        loc = "" if sm["missed_local_max"] is None else f" ({sm['missed_local_max']})"
+        rng = ("-" if sm["ratio_min"] is None
+               else f"{sm['ratio_min']:.0f} - {sm['ratio_max']:.0f}")
+        lines.append(f"| {c['name']} | {ex['n_segments']} | {ex['wall_best']:.3g} | {rng} | "
+                     f"{sm['missed_max']}{loc} | {sm['n_clean']}/{sm['n_runs']} | "
+                     f"{sm['fastest_clean'] or 'none'} | "
+                     + ("-" if sm["fastest_clean_ratio"] is None
+                        else f"{sm['fastest_clean_ratio']:.0f}") + " | "
+                     f"{_e(sm['fastest_clean_error'])} |")
+    lines += ["", "Every solver on every case:", ""]
     lines += ["| case | solver | wall [s] | t/t_exact | segments | missed | spurious | agree "
               "| ev dt max [s] | err x | err x' | err theta | err theta' |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for c in doc["cases"]:
         ex = c["exact"]
-        lines.append(f"| {c['name']} | exact `solve` | {ex['wall_best']:.4f} | 1 | "
+        lines.append(f"| {c['name']} | exact `solve` | {ex['wall_best']:.3g} | 1 | "
                      f"{ex['n_segments']} | - | - | - | - | - | - | - | - |")
         for r in c["runs"]:
             if "failed" in r:
@@ -269,7 +314,7 @@ def format_plain_markdown(doc: dict) -> str:
                              + "| " * 10 + "|")
                 continue
             s, f = r["switches"], r["final"]
-            lines.append(f"| {c['name']} | {r['name']} | {r['wall_best']:.3f} | "
+            lines.append(f"| {c['name']} | {r['name']} | {r['wall_best']:.3g} | "
                          f"{r['time_ratio']:.0f} | {r['n_segments']} | {s['missed']} | "
                          f"{s['spurious']} | {s['n_agree']}/{s['n_ref']} | {_e(s['dt_max'])} | "
                          f"{_e(f['x'])} | {_e(f['x_dot'])} | {_e(f['theta'])} | "
