@@ -285,7 +285,9 @@ def format_plain_markdown(doc: dict) -> str:
               "most switches a plain run missed (full run; segment by segment in parentheses "
               "where judged so), and the fastest plain run with no missed, spurious or wrong "
               "switch (segment by segment where judged so, else over the full run), with its "
-              "final-state error `max(|dx|, |dx'|/w)` [m]:", "",
+              "final-state error `max(|dx|, |dx'|/w)` [m] (not shown for the two sensitive "
+              "cases, whose final state no two runs reproduce; their segment-by-segment "
+              "table is below):", "",
               "| case | exact segments | exact wall [s] | t/t_exact | most missed | "
               "clean runs | fastest clean run | its t/t_exact | its error [m] |",
               "|---|---|---|---|---|---|---|---|---|"]
@@ -299,7 +301,8 @@ def format_plain_markdown(doc: dict) -> str:
                      f"{sm['fastest_clean'] or 'none'} | "
                      + ("-" if sm["fastest_clean_ratio"] is None
                         else f"{sm['fastest_clean_ratio']:.0f}") + " | "
-                     f"{_e(sm['fastest_clean_error'])} |")
+                     + ("(sensitive)" if c["sensitive"] and sm["fastest_clean"]
+                        else _e(sm["fastest_clean_error"])) + " |")
     lines += ["", "Every solver on every case:", ""]
     lines += ["| case | solver | wall [s] | t/t_exact | segments | missed | spurious | agree "
               "| ev dt max [s] | err x | err x' | err theta | err theta' |",
