@@ -168,3 +168,27 @@ def test_script_quick_run_and_faults(tmp_path, capsys):
     assert mod.main(["--quick", "--out", str(tmp_path / "x" / "y")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("plain_ivp.py: error:")
+
+
+def test_runaway_switching_is_a_segment_limit_error(ref20):
+    from rollslip_analytic.model.errors import SegmentLimitError
+    p, ref, t, _ = ref20
+    with pytest.raises(SegmentLimitError, match="more than 3 events"):
+        plain_solve_ivp(p, ref.t_end, "RK45", 1e-8, max_events=3)   # the run has 14
+
+
+def test_a_failing_configuration_is_recorded_not_raised(monkeypatch, tmp_path):
+    from rollslip_analytic.bench import plain_run
+    from rollslip_analytic.model.errors import IntegrationError
+
+    def broken(*args, **kwargs):
+        raise IntegrationError("planted failure")
+    monkeypatch.setattr(plain_run, "plain_solve_ivp", broken)
+    doc = run_plain_benchmark(periods=2, repeats=1, cases=[CASE],
+                              configs=[PlainConfig("RK45", 1e-6)], out_dir=str(tmp_path / "f"),
+                              verbose=False)
+    (row,) = doc["cases"][0]["runs"]
+    assert row["failed"] == "IntegrationError: planted failure"
+    assert doc["cases"][0]["summary"]["n_clean"] == 0
+    md = (tmp_path / "f" / "plain_ivp.md").read_text()
+    assert "Failed configurations: thesis_w0.815_mu0.004 plain RK45 1e-06." in md
