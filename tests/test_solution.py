@@ -199,3 +199,256 @@ def test_solution_names_a_span_that_is_not_t0_to_t_end():
         Solution(P, segs, -1.0, end)                                 # starts late
     with pytest.raises(ValueError, match="segments span"):
         Solution(P, segs, SOL.t0, segs[1].t_end)                     # last segment runs past t_end
+
+
+# ---------------------------------------------------------------------- the table-backed Solution
+from rollslip_analytic import Solution, solve_ode  # noqa: E402
+from rollslip_analytic.dense import TableDense, table_dense  # noqa: E402
+from rollslip_analytic.solution import SegmentTable, SegmentViews  # noqa: E402
+
+#: Times that hit every kind of point: random ones (unsorted), every breakpoint, the ends.
+RNG_T = np.random.default_rng(10).uniform(0.0, SOL.t_end, 3000)
+BPS = SOL.breakpoints
+QUANTITIES = ("__call__", "contact_velocity", "contact_force", "power", "regime_at",
+              "slip_sign", "segment_index")
+
+
+def _same_everywhere(a, b):
+    """Every time method of ``a`` and ``b`` agrees bit for bit, both sides of every breakpoint."""
+    for name in QUANTITIES:
+        for side in ("right", "left"):
+            for t in (RNG_T, BPS, float(BPS[5]), SOL.t0, SOL.t_end):
+                ra, rb = getattr(a, name)(t, side=side), getattr(b, name)(t, side=side)
+                assert np.array_equal(ra, rb), (name, side)
+
+
+def test_exact_solution_is_table_backed():
+    assert isinstance(SOL.table, SegmentTable) and SOL.dense is table_dense("closed-form")
+    assert isinstance(SOL.segments, SegmentViews) and len(SOL.segments) == SOL.n_segments
+    tab = SOL.table
+    assert tab.t_start.dtype == np.float64 and tab.regime.dtype == np.int8
+    assert tab.y_start.shape == (SOL.n_segments, 4) and tab.coef.shape == (SOL.n_segments, 7)
+    with pytest.raises(ValueError):
+        tab.t_start[0] = 1.0                    # frozen arrays
+    with pytest.raises(AttributeError, match="frozen"):
+        SOL.method = "other"
+    # the structure through the arrays equals the structure read from the segments
+    segs = tuple(SOL.segments)
+    assert SOL.regimes == tuple(s.regime for s in segs)
+    counts = {r.value: sum(s.regime is r for s in segs) for r in Regime}
+    assert SOL.regime_counts() == counts and sum(counts.values()) == SOL.n_segments
+    assert np.array_equal(SOL.breakpoints, [s.t_start for s in segs] + [segs[-1].t_end])
+    assert np.array_equal(SOL.y_end, segs[-1].y_end)
+
+
+def test_segment_views_behave_as_a_tuple_of_segments():
+    views = SOL.segments
+    segs = tuple(views)
+    assert views == segs and segs == views and list(segs) == views   # both directions
+    assert views[-1] == segs[-1] and views[SOL.n_segments - 1] == segs[-1]
+    assert views[np.int64(3)] == segs[3]
+    assert views[2:7] == segs[2:7] and isinstance(views[2:7], tuple)
+    assert views[::-500] == segs[::-500]
+    assert views != segs[:-1] and views != segs[:-1] + (segs[0],)
+    for bad in (SOL.n_segments, -SOL.n_segments - 1):
+        with pytest.raises(IndexError):
+            views[bad]
+    with pytest.raises(TypeError):
+        views[1.0]
+    v = views[4]
+    assert type(v) is Segment and type(v.t_start) is float and type(v.y_end[0]) is float
+    assert v.end_reason.value == SOL.to_records()[4]["end_reason"]
+    assert hash(views) == hash(segs)
+
+
+def test_views_evaluate_as_the_table():
+    """A solution rebuilt from the segment views (the old, object-backed kind) evaluates
+    bit for bit as the table-backed one, at the breakpoints on both sides too."""
+    obj = Solution(P, tuple(SOL.segments), SOL.t0, SOL.t_end, method="analytic")
+    assert obj.dense is None and isinstance(obj.segments, tuple)
+    assert obj == SOL and SOL == obj and hash(obj) == hash(SOL)
+    _same_everywhere(SOL, obj)
+    for i in (0, 1, SOL.n_segments // 2, SOL.n_segments - 1):
+        seg = SOL.segments[i]
+        tt = np.linspace(seg.t_start, seg.t_end, 7)
+        assert np.array_equal(SOL(tt[1:-1]), seg(tt[1:-1]))      # interior: one segment
+
+
+def test_json_round_trip_is_bit_identical():
+    text = SOL.to_json()
+    back = Solution.from_json(text)
+    assert back == SOL and back.table == SOL.table          # coefficients included
+    assert back.dense is SOL.dense and back.stats == {} and back.method == "analytic"
+    _same_everywhere(SOL, back)
+    assert back.to_json() == text                           # a fixed point
+    doc = json.loads(SOL.to_json(indent=1))
+    assert doc["dense"] == "closed-form" and doc["table"]["coef_names"][0] == "vc_start"
+    assert doc["table"]["regime"][:3] == [{"roll": 0, "slip+": 1, "slip-": 2}[s["regime"]]
+                                          for s in doc["segments"][:3]]
+
+
+def test_from_json_names_what_is_wrong():
+    with pytest.raises(ValueError, match="JSON document"):
+        Solution.from_json("{not json")
+    with pytest.raises(ValueError, match="no .*table"):
+        Solution.from_json(json.dumps({"method": "analytic"}))
+    doc = json.loads(SOL.to_json())
+    doc["dense"] = "no-such-dense"
+    with pytest.raises(ValueError, match="no table dense output is registered as 'no-such-dense'"
+                                         ".*closed-form"):
+        Solution.from_json(json.dumps(doc))
+    doc = json.loads(SOL.to_json())
+    doc["table"]["coef_names"] = ["vc_start"]
+    with pytest.raises(ValueError, match="coef_names"):
+        Solution.from_json(json.dumps(doc))
+    doc = json.loads(SOL.to_json())
+    doc["table"]["t_end"][2] += 1.0                           # breaks the tiling
+    with pytest.raises(ValueError, match="tile.*segment 2 ends at"):
+        Solution.from_json(json.dumps(doc))
+
+
+def test_a_solution_of_segments_exports_but_cannot_be_rebuilt():
+    ode = solve_ode(P, 3 * P.period)
+    assert ode.dense is None and ode.table.coef.shape == (ode.n_segments, 0)
+    doc = json.loads(ode.to_json())
+    assert doc["dense"] is None and len(doc["segments"]) == ode.n_segments
+    with pytest.raises(ValueError, match="without a table dense output"):
+        Solution.from_json(ode.to_json())
+
+
+def test_pickle_round_trip_and_size():
+    import pickle
+    blob = pickle.dumps(LONG)
+    back = pickle.loads(blob)
+    assert back == LONG and back.table == LONG.table and back.stats == LONG.stats
+    t = np.random.default_rng(1).uniform(LONG.t0, LONG.t_end, 2000)
+    assert np.array_equal(back(t), LONG(t))
+    assert np.array_equal(back(LONG.breakpoints, side="left"), LONG(LONG.breakpoints, side="left"))
+    # the arrays are pickled, not the views: 7 floats of table columns + 8 of states + 2 codes
+    # is 138 B per segment; 200 B leaves room for the pickle framing
+    assert LONG.n_segments > 2700 and len(blob) / LONG.n_segments < 200
+    small = pickle.loads(pickle.dumps(SOL, protocol=2))
+    assert small == SOL and small.table.t_start.flags.writeable is False
+
+
+def test_memory_per_segment():
+    """The retained size of a long exact run (tracemalloc: every Python object and NumPy
+    buffer it keeps).  The table is 138 B per segment; 200 B is the issue's budget."""
+    import gc
+    import tracemalloc
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        sol = solve(P, 1400 * P.period)
+        gc.collect()
+        kept = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert sol.n_segments > 2700
+    assert kept / sol.n_segments < 200, kept / sol.n_segments
+
+
+def test_to_dataframe():
+    pd = pytest.importorskip("pandas")
+    df = SOL.to_dataframe()
+    assert isinstance(df, pd.DataFrame) and len(df) == SOL.n_segments
+    assert list(df.columns[:5]) == ["regime", "end_reason", "t_start", "t_end", "duration"]
+    assert list(df.columns[-7:]) == list(SOL.dense.coef_names)
+    seg = SOL.segments[3]
+    row = df.iloc[3]
+    assert row["regime"] == seg.regime.value and row["end_reason"] == seg.end_reason.value
+    assert row["t_start"] == seg.t_start and row["theta_dot_end"] == seg.y_end[3]
+    assert row["vc_start"] == seg.dense.vc_start
+
+
+def test_to_dataframe_without_pandas(monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "pandas", None)          # "import pandas" fails
+    with pytest.raises(ImportError, match=r"pandas.*'dataframe' extra"):
+        SOL.to_dataframe()
+
+
+def test_segment_table_validates_its_columns():
+    tab = SOL.table
+    cols = {c: getattr(tab, c) for c in ("t_start", "t_end", "regime", "end_reason",
+                                         "y_start", "y_end", "coef")}
+
+    def bad(match, **change):
+        with pytest.raises(ValueError, match=match):
+            SegmentTable(**{**cols, **change})
+
+    assert SegmentTable(**cols) == tab
+    ts = tab.t_start.copy()
+    ts[3] = np.nan
+    bad(r"t_start: row 3 is not finite", t_start=ts)
+    ys = tab.y_end.copy()
+    ys[5, 2] = np.inf
+    bad(r"y_end: row 5 is not finite", y_end=ys)
+    reg = tab.regime.copy()
+    reg[1] = 3
+    bad(r"regime: row 1 has code 3, not one of 0..2 \(roll, slip\+, slip-\)", regime=reg)
+    n = len(tab)
+    bad(rf"end_reason must have shape \({n},\), got \({n - 1},\)", end_reason=tab.end_reason[:-1])
+    bad(rf"y_start must have shape \({n}, 4\), got \({n}, 3\)", y_start=tab.y_start[:, :3])
+    bad("t_start must be an array of float64", t_start=["a"] * len(tab))
+    bad("at least one segment", **{c: v[:0] for c, v in cols.items()})
+    te = tab.t_end.copy()
+    te[0] = tab.t_start[0] - 1.0
+    bad(r"t_start <= t_end.*\(segment 0\)", t_end=te)
+    te = tab.t_end.copy()
+    te[4] -= 1e-3
+    bad(r"tile.*segment 4 ends at [0-9.e+-]+ but segment 5 starts at [0-9.e+-]+ \(a gap\)",
+        t_end=te)
+    assert SegmentTable(**{**cols, "coef": None}).coef.shape == (len(tab), 0)
+
+
+def test_from_table_names_what_is_wrong():
+    tab = SOL.table
+    ok = Solution.from_table(P, tab, SOL.t0, SOL.t_end, dense="closed-form")
+    assert ok == SOL
+    with pytest.raises(ValueError, match="table must be a SegmentTable"):
+        Solution.from_table(P, tuple(SOL.segments), SOL.t0, SOL.t_end)
+    with pytest.raises(ValueError, match="params must be a DiskParams"):
+        Solution.from_table(P.to_dict(), tab, SOL.t0, SOL.t_end)
+    with pytest.raises(ValueError, match="registered"):
+        Solution.from_table(P, tab, SOL.t0, SOL.t_end, dense="nope")
+    with pytest.raises(ValueError, match="dense must be a TableDense"):
+        Solution.from_table(P, tab, SOL.t0, SOL.t_end, dense=42)
+    narrow = SegmentTable(tab.t_start, tab.t_end, tab.regime, tab.end_reason, tab.y_start,
+                          tab.y_end, tab.coef[:, :1])
+    with pytest.raises(ValueError, match="1 coef columns but the 'closed-form' dense output "
+                                         "reads 7"):
+        Solution.from_table(P, narrow, SOL.t0, SOL.t_end)
+    with pytest.raises(ValueError, match=r"tile.*segments span \[0\.0, .*not \[t0, t_end\]"):
+        Solution.from_table(P, tab, SOL.t0, SOL.t_end + 1.0)
+    with pytest.raises(ValueError, match="t_end must be greater than t0"):
+        Solution.from_table(P, tab, SOL.t_end, SOL.t0)
+    assert isinstance(SOL.dense, TableDense)
+
+
+def test_scalar_short_path_equals_the_array_path():
+    for t in (0.0, float(BPS[7]), float(RNG_T[0]), SOL.t_end):
+        for side in ("right", "left"):
+            ref = SOL(np.array([t]), side=side)[:, 0]
+            assert np.array_equal(SOL(t, side=side), ref)
+            assert np.array_equal(SOL(np.float64(t), side=side), ref)
+            assert np.array_equal(SOL(np.array(t), side=side), ref)
+            assert SOL.segment_index(t, side=side) == SOL.segment_index([t], side=side)[0]
+            assert type(SOL.segment_index(t, side=side)) is int
+            assert type(SOL.slip_sign(t, side=side)) is int
+            assert np.ndim(SOL.power(t, side=side)) == 0
+    with pytest.raises(ValueError, match="side"):
+        SOL.segment_index(1.0, side="up")
+    with pytest.raises(ValueError, match="outside"):
+        SOL(-1.0)
+    with pytest.raises(ValueError, match="NaN"):
+        SOL(float("nan"))
+
+
+def test_empty_times():
+    assert SOL(np.array([])).shape == (4, 0) and SOL.power([]).shape == (0,)
+    assert SOL.segment_index(np.zeros((0, 3))).shape == (0, 3)
+
+
+LONG = solve(P, 1400 * P.period)

@@ -48,6 +48,7 @@ import time
 
 from .closed_form import ClosedForm
 from .events import ScanStats, find_exit
+from .table_dense import CLOSED_FORM, closed_form_table
 from ..model.errors import EventSearchError
 from ..model.inputs import (check_max_segments, check_params, check_state, check_time_span,
                             default_max_segments)
@@ -188,8 +189,11 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
     Returns
     -------
     Solution
-        ``segments`` hold :class:`~rollslip_analytic.exact.closed_form.ClosedForm`
-        objects (a :class:`~rollslip_analytic.solution.DenseOutput`) as their dense output.
+        Backed by a :class:`~rollslip_analytic.solution.SegmentTable` with the
+        closed-form coefficients, evaluated by the ``"closed-form"`` table dense
+        output (:mod:`rollslip_analytic.exact.table_dense`); its ``segments``
+        views hold :class:`~rollslip_analytic.exact.closed_form.ClosedForm`
+        objects as their dense output.
 
     Raises
     ------
@@ -232,6 +236,7 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
         vc_start = 0.0 if new.is_slip else None
         regime = new
     wall = time.perf_counter() - wall
-    return Solution(params, tuple(segments), t0f, tef, method="analytic",
-                    stats={"n_eval": stats.n_eval, "n_skip": stats.n_skip,
-                           "n_refine": stats.n_refine, "wall_time": wall})
+    return Solution.from_table(params, closed_form_table(segments), t0f, tef, method="analytic",
+                               dense=CLOSED_FORM,
+                               stats={"n_eval": stats.n_eval, "n_skip": stats.n_skip,
+                                      "n_refine": stats.n_refine, "wall_time": wall})

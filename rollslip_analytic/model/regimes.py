@@ -24,7 +24,7 @@ import numpy as np
 from .forces import contact_velocity_array, rolling_force_array
 from .params import DiskParams
 
-__all__ = ["Regime", "LinearCoefficients", "linear_coefficients", "rolling_force",
+__all__ = ["Regime", "REGIME_BY_CODE", "REGIME_CODE", "LinearCoefficients", "linear_coefficients", "rolling_force",
            "contact_velocity", "contact_force"]
 
 
@@ -89,6 +89,13 @@ class Regime(str, enum.Enum):
 
 
 _SIGN = {Regime.ROLL: 0, Regime.SLIP_POS: 1, Regime.SLIP_NEG: -1}
+
+#: The integer code of each regime in array storage (``int8`` columns of a
+#: segment table): ``0`` roll, ``1`` slip+, ``2`` slip-.  The one place these
+#: codes are defined; :data:`REGIME_BY_CODE` is the inverse.
+REGIME_CODE = {Regime.ROLL: 0, Regime.SLIP_POS: 1, Regime.SLIP_NEG: 2}
+#: The regime of each code of :data:`REGIME_CODE` (a tuple indexed by code).
+REGIME_BY_CODE = (Regime.ROLL, Regime.SLIP_POS, Regime.SLIP_NEG)
 
 
 class LinearCoefficients(NamedTuple):

@@ -73,8 +73,9 @@ State = Union[Sequence[float], "np.ndarray"]
 State4 = tuple[float, float, float, float]
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
-           "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
-           "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
+           "MAX_ZERO_RUN", "EndReason", "END_REASON_CODE", "END_REASON_BY_CODE", "vc_is_zero",
+           "tie_decision", "frictionless_decision", "frictionless_rest", "contact_decision",
+           "is_tangential_touch", "slip_onset_regime",
            "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
            "resume_window", "run_start", "RunGuard", "forced_end"]
 
@@ -136,6 +137,15 @@ class EndReason(str, enum.Enum):
 
     def __str__(self) -> str:
         return self.value
+
+
+#: The integer code of each end reason in array storage (``int8`` columns of a
+#: segment table): ``0`` slip_onset, ``1`` stick, ``2`` reversal, ``3`` t_end.  The
+#: one place these codes are defined; :data:`END_REASON_BY_CODE` is the inverse.
+END_REASON_CODE = {EndReason.SLIP_ONSET: 0, EndReason.STICK: 1, EndReason.REVERSAL: 2,
+                   EndReason.T_END: 3}
+#: The end reason of each code of :data:`END_REASON_CODE` (a tuple indexed by code).
+END_REASON_BY_CODE = (EndReason.SLIP_ONSET, EndReason.STICK, EndReason.REVERSAL, EndReason.T_END)
 
 
 def vc_is_zero(params: DiskParams, x_dot: float, theta_dot: float) -> bool:
