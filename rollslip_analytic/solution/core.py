@@ -282,7 +282,9 @@ class Solution:
         idx = np.atleast_1d(self._index(flat, side))
         order = None
         if flat.size > 1 and not bool(np.all(idx[1:] >= idx[:-1])):
-            order = np.argsort(idx, kind="stable")
+            # stable: a radix sort on 16-bit keys (10x faster than on intp) when they fit
+            key = idx.astype(np.uint16) if len(self._table) <= 65536 else idx
+            order = np.argsort(key, kind="stable")
             flat, idx = flat[order], idx[order]
         return t_arr.shape, flat, idx, order
 
@@ -327,6 +329,9 @@ class Solution:
         numpy.ndarray
             Shape ``(4,)`` for a scalar ``t``, else ``(4,) + t.shape``.
         """
+        if type(t) in _SCALAR_TYPES:        # the short path
+            i = self._scalar(t, side)
+            return self._states(np.array([i]), np.array([t], dtype=float))[:, 0]
         shape, ts, idx, order = self._sorted(t, side)
         return self._unsorted(self._states(idx, ts), order, shape)
 
