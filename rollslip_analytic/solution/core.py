@@ -154,11 +154,12 @@ class Solution:
         msg = tiling_error(table.t_start, table.t_end, t0, t_end)
         if msg:
             raise ValueError(msg)
+        views = None if dense is None else SegmentViews(params, table, dense)
         set_ = object.__setattr__
         for name, value in (("params", params), ("t0", t0), ("t_end", t_end), ("method", method),
                             ("stats", {} if stats is None else stats), ("_table", table),
-                            ("_dense", dense), ("_segs", segs), ("_mv", memoryview(table.t_start)),
-                            ("_views", None if dense is None else SegmentViews(params, table, dense))):
+                            ("_dense", dense), ("_segs", segs), ("_views", views),
+                            ("_mv", memoryview(table.t_start))):   # bisect-able, floats out
             set_(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:

@@ -13,7 +13,8 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..model.inputs import check_member as _member, check_times as _real_times, state_tuple as _state
+from ..model.inputs import (check_member as _member, check_times as _real_times,
+                            state_tuple as _state)
 from ..model.params import finite_real
 from ..model.regimes import Regime
 from ..model.switching import EndReason, State4 as State

@@ -45,8 +45,9 @@ def tiling_error(starts: np.ndarray, ends: np.ndarray, t0: float | None = None,
     bad = np.flatnonzero(starts[1:] != ends[:-1])
     if bad.size:
         i = int(bad[0])
+        kind = "a gap" if ends[i] < starts[i + 1] else "an overlap"
         where = (f"segment {i} ends at {float(ends[i])!r} but segment {i + 1} starts at "
-                 f"{float(starts[i + 1])!r} ({'a gap' if ends[i] < starts[i + 1] else 'an overlap'})")
+                 f"{float(starts[i + 1])!r} ({kind})")
     elif t0 is not None and t_end is not None and (starts[0] != t0 or ends[-1] != t_end):
         where = (f"segments span [{float(starts[0])!r}, {float(ends[-1])!r}], not [t0, t_end] = "
                  f"[{t0!r}, {t_end!r}]")
