@@ -13,11 +13,11 @@ evaluators; the rebuilt closed form recomputes them.
 from __future__ import annotations
 
 import weakref
-from typing import Any, Sequence
+from typing import Any, Sequence, cast
 
 import numpy as np
 
-from ..dense import register_table_dense
+from ..dense import DenseOutput, register_table_dense
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE
 from ..solution import Segment, SegmentTable
@@ -37,8 +37,8 @@ class ClosedFormTable:
     rebuild it.
     """
 
-    name = "closed-form"
-    coef_names = COEF_NAMES
+    name: str = "closed-form"
+    coef_names: tuple[str, ...] = COEF_NAMES
 
     def __init__(self) -> None:
         self._last: tuple[Any, ...] = (None, None, -1, None)   # (table ref, params, i, cf)
@@ -63,7 +63,7 @@ class ClosedFormTable:
         self._last = (weakref.ref(table), params, i, cf)
         return cf
 
-    def evaluate(self, params: DiskParams, table: SegmentTable, idx: np.ndarray,
+    def evaluate(self, params: DiskParams, table: Any, idx: np.ndarray,
                  t: np.ndarray) -> np.ndarray:
         """States ``(4, m)`` at times ``t`` of segments ``idx`` (grouped by segment);
         see :meth:`rollslip_analytic.dense.TableDense.evaluate`."""
@@ -79,9 +79,9 @@ class ClosedFormTable:
             out[:, a:b] = self.closed_form(params, table, int(idx[a]))(t[a:b])
         return out
 
-    def segment_dense(self, params: DiskParams, table: SegmentTable, i: int) -> ClosedForm:
+    def segment_dense(self, params: DiskParams, table: Any, i: int) -> DenseOutput:
         """The :class:`ClosedForm` of segment ``i`` (a fresh one, not the cached one)."""
-        return _build(params, table, i)
+        return cast(DenseOutput, _build(params, table, i))  # a registered DenseOutput
 
 
 def _build(params: DiskParams, table: SegmentTable, i: int) -> ClosedForm:

@@ -86,6 +86,11 @@ class Solution:
     t_end: float
     method: str
     stats: Mapping[str, Any]
+    _table: SegmentTable
+    _dense: TableDense | None
+    _segs: tuple[Segment, ...] | None
+    _views: SegmentViews | None
+    _mv: memoryview
 
     def __init__(self, params: DiskParams, segments: Iterable[Segment] | Segment, t0: float,
                  t_end: float, method: str = "analytic",
@@ -155,11 +160,12 @@ class Solution:
         if msg:
             raise ValueError(msg)
         views = None if dense is None else SegmentViews(params, table, dense)
+        starts: Any = table.t_start
         set_ = object.__setattr__
         for name, value in (("params", params), ("t0", t0), ("t_end", t_end), ("method", method),
                             ("stats", {} if stats is None else stats), ("_table", table),
                             ("_dense", dense), ("_segs", segs), ("_views", views),
-                            ("_mv", memoryview(table.t_start))):   # bisect-able, floats out
+                            ("_mv", memoryview(starts))):   # bisect-able, floats out
             set_(self, name, value)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -246,7 +252,8 @@ class Solution:
         """Segment indices of times already checked by :meth:`_as_times`."""
         if side not in ("left", "right"):
             raise ValueError(f"side must be 'left' or 'right', got {side!r}")
-        idx = np.searchsorted(self._table.t_start, t_arr, side=side) - 1
+        idx = np.searchsorted(self._table.t_start, t_arr,
+                              side="right" if side == "right" else "left") - 1
         return np.clip(idx, 0, len(self._table) - 1)
 
     def segment_index(self, t: Any, side: str = "right") -> int | np.ndarray:

@@ -59,7 +59,7 @@ def tiling_error(starts: np.ndarray, ends: np.ndarray, t0: float | None = None,
 def _column(name: str, value: Any, dtype: type, shape: tuple[int | None, ...]) -> np.ndarray:
     """``value`` as a frozen C-contiguous copy of ``dtype`` and ``shape`` (``None``: any)."""
     try:
-        arr = np.array(value, dtype=dtype, order="C")
+        arr: np.ndarray = np.array(value, dtype=dtype, order="C")
     except (TypeError, ValueError) as exc:
         raise ValueError(f"SegmentTable column {name} must be an array of {np.dtype(dtype).name}, "
                          f"got {type(value).__name__} ({exc})") from None
@@ -97,13 +97,14 @@ class SegmentTable:
         unknown codes, ``t_end < t_start``, or segments that do not tile.
     """
 
-    t_start: np.ndarray
-    t_end: np.ndarray
-    regime: np.ndarray
-    end_reason: np.ndarray
-    y_start: np.ndarray
-    y_end: np.ndarray
-    coef: np.ndarray = None  # type: ignore[assignment]  # default (n, 0), set in __post_init__
+    # (annotated Any: array_like on input, a frozen ndarray once constructed)
+    t_start: Any
+    t_end: Any
+    regime: Any
+    end_reason: Any
+    y_start: Any
+    y_end: Any
+    coef: Any = None   # default: shape (n, 0), set in __post_init__
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
