@@ -2,22 +2,24 @@
 
 Usage::
 
-    python benchmarks/bench_solution.py [--periods P] [--repeats N] [--points M] [--json PATH]
+    python benchmarks/bench_solution.py [--periods P] [--eval-periods E] [--repeats N]
+                                        [--points M] [--json PATH]
 
-On the thesis case ``omega = 0.815, mu_s = 0.004`` from rest over ``P`` forcing
-periods (default 20000):
+On the thesis case ``omega = 0.815, mu_s = 0.004`` from rest:
 
-* **memory**: bytes per segment retained by the table-backed Solution of
-  ``solve`` (tracemalloc around the run: every Python object and NumPy buffer
-  still alive afterwards), the bytes of its arrays, and of its pickle; and, for
-  comparison, the retained size of the same solution held as a tuple of
-  ``Segment`` objects with ``ClosedForm`` dense outputs (the layout before the
-  table);
-* **scalar call**: ``sol(t)`` for a float ``t``, median over ``N`` rounds of
-  2000 calls, at times inside one segment (its closed form cached) and at random
-  times (a closed form rebuilt per call);
-* **M points**: ``sol(t)`` on ``M`` (default 1e6) random times, unsorted and
-  sorted, best of ``N``.
+* **memory**, over ``P`` forcing periods (default 20000, ~40,000 segments): bytes
+  per segment retained by the table-backed Solution of ``solve`` (tracemalloc
+  around the run: every Python object and NumPy buffer still alive afterwards),
+  the bytes of its arrays, and of its pickle; and, for comparison, the retained
+  size of the same solution held as a tuple of ``Segment`` objects with
+  ``ClosedForm`` dense outputs (the layout before the table);
+* over ``E`` periods (default 1400, 2,775 segments, the issue's reference run):
+  **scalar call** ``sol(t)`` for a float ``t``, median over ``N`` rounds of 2000
+  calls, at times inside one segment (its closed form cached) and at random
+  times (a closed form rebuilt per call); **M points**, ``sol(t)`` on ``M``
+  (default 1e6) random times, unsorted and sorted, best of ``N``;
+* the same ``M`` points on the long run (the cost of a Python loop per segment
+  group shows there).
 
 The issue's targets: at most 200 bytes per segment, 10 us per scalar call, 0.25 s
 for 1e6 points (the last after the compiled kernel).  The load average is
@@ -117,6 +119,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="bench_solution.py", description=__doc__.splitlines()[0])
     ap.add_argument("--periods", type=positive_float, default=20000.0,
                     help="horizon in forcing periods (20000)")
+    ap.add_argument("--eval-periods", type=positive_float, default=1400.0,
+                    help="horizon of the evaluation timings (1400)")
     ap.add_argument("--repeats", type=positive_int, default=5, help="rounds per timing (5)")
     ap.add_argument("--points", type=positive_int, default=10**6, help="times per call (1e6)")
     ap.add_argument("--json", default=None, metavar="PATH",
@@ -131,13 +135,17 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     meta = {"commit": git_commit(),
             "command": "python benchmarks/bench_solution.py " + shlex.join(argv),
-            **machine_info(), "periods": args.periods, "repeats": args.repeats,
+            **machine_info(), "periods": args.periods, "eval_periods": args.eval_periods,
+            "repeats": args.repeats,
             "points": args.points, "load_before": os.getloadavg()}
     p = DiskParams.thesis(omega=OMEGA, mu_s=MU_S)
-    sol, row = memory(p, args.periods)
+    long_sol, row = memory(p, args.periods)
+    sol = solve(p, args.eval_periods * p.period)
+    row["eval_segments"] = sol.n_segments
     sol(np.linspace(sol.t0, sol.t_end, 1000))      # warm up
     row.update(scalar(sol, args.repeats))
     row.update(points(sol, args.repeats, args.points))
+    row.update({f"long_{k}": v for k, v in points(long_sol, 1, args.points).items()})
     meta["load_after"] = os.getloadavg()
     print(f"omega={OMEGA}, mu_s={MU_S}, {args.periods:g} periods: {row['segments']} segments; "
           f"load average {meta['load_before'][0]:.2f} before, {meta['load_after'][0]:.2f} after")
@@ -145,10 +153,14 @@ def main(argv=None) -> int:
           f"(arrays {row['table_bytes_per_segment']:.0f}, pickle "
           f"{row['pickle_bytes_per_segment']:.1f}; as Segment objects "
           f"{row['object_backed_bytes_per_segment']:.0f})   target <= 200")
+    print(f"  on {args.eval_periods:g} periods, {row['eval_segments']} segments:")
     print(f"  scalar sol(t)     {row['scalar_same_segment_us']:8.2f} us in one segment, "
           f"{row['scalar_random_us']:.2f} us at random times   target <= 10")
     print(f"  {args.points:g} points      {row['points_unsorted_s']:8.3f} s unsorted, "
           f"{row['points_sorted_s']:.3f} s sorted   target <= 0.25 (compiled)")
+    print(f"  {args.points:g} points on the {row['segments']}-segment run: "
+          f"{row['long_points_unsorted_s']:.3f} s unsorted, {row['long_points_sorted_s']:.3f} s "
+          "sorted")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"meta": meta, "rows": [row]}, fh, indent=2)
