@@ -452,3 +452,21 @@ def test_empty_times():
 
 
 LONG = solve(P, 1400 * P.period)
+
+
+def test_odds_and_ends_of_the_table_backed_solution():
+    import pickle
+    obj = Solution(P, SOL.segments[:5], SOL.t0, SOL.segments[4].t_end)   # object-backed
+    back = pickle.loads(pickle.dumps(obj))                               # pickles its segments
+    assert back == obj and back.dense is None and isinstance(back.segments, tuple)
+    assert np.array_equal(back(obj.breakpoints), obj(obj.breakpoints))
+    with pytest.raises(AttributeError, match="frozen"):
+        del SOL.t0
+    with pytest.raises(ValueError, match="NaN"):
+        SOL(np.array([1.0, np.nan]))
+    again = solve(P, 150 * P.period)                                     # another table
+    assert again.segments == SOL.segments and again.table == SOL.table
+    assert SOL.table != "a table" and SOL != "a solution"
+    assert SOL.table.nbytes == 138 * SOL.n_segments     # 2 x 8 + 2 x 1 + 2 x 32 + 7 x 8
+    assert repr(SOL.table) == f"SegmentTable({SOL.n_segments} segments, 7 coef columns)"
+    assert "closed-form" in repr(SOL.segments) and (SOL.segments == 3) is False
