@@ -196,17 +196,18 @@ def derivatives(rc: np.ndarray, cf: np.ndarray, sig: float
 
 @kernel
 def evaluate(P: np.ndarray, RC: np.ndarray, regime: np.ndarray, t_start: np.ndarray,
-             y_start: np.ndarray, vc_start: np.ndarray, idx: np.ndarray, t: np.ndarray,
+             y_start: np.ndarray, coef: np.ndarray, idx: np.ndarray, t: np.ndarray,
              out: np.ndarray) -> None:
-    """The states at times ``t[j]`` in segments ``idx[j]`` into ``out[:, j]``
-    (the segments' records rebuilt from their starts, once per run of equal ``idx``)."""
+    """The states at times ``t[j]`` in segments ``idx[j]`` into ``out[:, j]``; ``coef[:, 0]``
+    is each segment's ``vc_start`` (the records are rebuilt from the starts, once per
+    run of equal ``idx``: bit for bit the solver's own)."""
     cf = np.empty(N_CF)
     last = -1
     for j in range(t.size):
         i = idx[j]
         if i != last:
             cf_init(P, RC, regime[i], t_start[i], y_start[i, 0], y_start[i, 1], y_start[i, 2],
-                    y_start[i, 3], vc_start[i], True, cf)
+                    y_start[i, 3], coef[i, 0], True, cf)
             last = i
         rc = RC[regime[i]]
         sig = t[j] - t_start[i]

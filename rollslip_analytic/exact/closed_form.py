@@ -170,7 +170,7 @@ class ClosedForm:
         out = np.empty((4, flat.size))
         _core.evaluate(self._P, self._RC, np.array([_CODE[self.regime]], dtype=np.int8),
                        np.array([self.t_start]), np.array([self.y_start]),
-                       np.array([self._cf[_L.CF_VC0]]), np.zeros(flat.size, dtype=np.int64),
+                       np.array([[self._cf[_L.CF_VC0]]]), np.zeros(flat.size, dtype=np.int64),
                        flat, out)
         return out.reshape((4,) + tt.shape)
 

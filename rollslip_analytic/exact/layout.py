@@ -52,7 +52,7 @@ BOUND_NONE, BOUND_SIGNAL, BOUND_GENERIC = 0, 1, 2
 #: The closed-form coefficients a stored segment keeps (with its start time and
 #: state), as columns of the segment record, and their names.
 COEF_COLUMNS = (CF_VC0, CF_SPHI, CF_CPHI, CF_AL0, CF_AL1, CF_WR, CF_WI)
-COEF_NAMES = ("vc_start", "sin_phase", "cos_phase", "alpha0", "alpha1", "W_re", "W_im")
+COEF_NAMES = ("vc_start", "sphi", "cphi", "al0", "al1", "Wr", "Wi")
 
 _KIND = {UNDER: KIND_UNDER, CRITICAL: KIND_CRITICAL, OVER: KIND_OVER}
 _ORDER = (Regime.ROLL, Regime.SLIP_POS, Regime.SLIP_NEG)

@@ -67,7 +67,8 @@ from ..model.packed import params_vector
 from ..model.params import DiskParams, finite_real
 from ..model.regimes import Regime
 from ..model.switching import MAX_RESUME, MAX_ZERO_RUN, State, run_start
-from ..solution import EndReason, Segment, Solution
+from ..solution import EndReason, Segment, SegmentTable, Solution
+from .table_dense import CLOSED_FORM
 
 __all__ = ["solve", "advance_segment", "BYTES_PER_SEGMENT"]
 
@@ -193,8 +194,10 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
     Returns
     -------
     Solution
-        ``segments`` hold :class:`~rollslip_analytic.exact.closed_form.ClosedForm`
-        objects (a :class:`~rollslip_analytic.dense.DenseOutput`) as their dense output.
+        Backed by a :class:`~rollslip_analytic.solution.SegmentTable` (struct of
+        arrays, with the closed-form coefficients) evaluated by the compiled kernel;
+        ``segments`` are views whose ``dense`` is a
+        :class:`~rollslip_analytic.exact.closed_form.ClosedForm`.
 
     Raises
     ------
@@ -305,18 +308,7 @@ def _raise(status: int, err: np.ndarray, max_segments: int) -> None:
 
 def _solution(params: DiskParams, table: Chunk, t_end: float, wall: float,
               counts: np.ndarray) -> Solution:
-    n = table["t_start"].size
-    segs = []
-    for i in range(n):
-        regime = _REGIMES[table["regime"][i]]
-        ys = tuple(table["y_start"][i].tolist())
-        vc = float(table["coef"][i, 0])
-        cf = ClosedForm(params, regime, float(table["t_start"][i]), ys, vc_start=vc)
-        segs.append(Segment._trusted(regime, float(table["t_start"][i]),
-                                     float(table["t_end"][i]), ys,
-                                     tuple(table["y_end"][i].tolist()),
-                                     _REASONS[table["end_reason"][i]], cf))
-    return Solution(params, tuple(segs), float(table["t_start"][0]), t_end, method="analytic",
-                    stats={"n_eval": int(counts[0]), "n_skip": int(counts[1]),
-                           "n_refine": int(counts[2]), "wall_time": wall,
-                           "n_segments_computed": n})
+    return Solution.from_table(
+        params, SegmentTable(**table), float(table["t_start"][0]), t_end, method="analytic",
+        dense=CLOSED_FORM, stats={"n_eval": int(counts[0]), "n_skip": int(counts[1]),
+                                  "n_refine": int(counts[2]), "wall_time": wall})

@@ -64,7 +64,7 @@ from .errors import EventSearchError, SegmentLimitError
 from . import packed as _packed
 from .packed import NO_END, params_vector as _pv
 from .params import DiskParams
-from .regimes import Regime
+from .regimes import REGIME_BY_CODE, REGIME_CODE, Regime
 
 if TYPE_CHECKING:
     import numpy as np
@@ -75,8 +75,9 @@ State = Union[Sequence[float], "np.ndarray"]
 State4 = tuple[float, float, float, float]
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "TOUCH_RTOL_FACTOR", "MAX_RESUME",
-           "MAX_ZERO_RUN", "EndReason", "vc_is_zero", "tie_decision", "frictionless_decision",
-           "frictionless_rest", "contact_decision", "is_tangential_touch", "slip_onset_regime",
+           "MAX_ZERO_RUN", "EndReason", "END_REASON_CODE", "END_REASON_BY_CODE", "vc_is_zero",
+           "tie_decision", "frictionless_decision", "frictionless_rest", "contact_decision",
+           "is_tangential_touch", "slip_onset_regime",
            "initial_regime", "start_state", "next_regime", "after_event", "touch_rel",
            "resume_window", "run_start", "RunGuard", "forced_end"]
 
@@ -138,10 +139,16 @@ class EndReason(str, enum.Enum):
         return self.value
 
 
-#: The regimes and end reasons by their compiled codes (:mod:`.packed`).
-_REGIMES = (Regime.ROLL, Regime.SLIP_POS, Regime.SLIP_NEG)
-_REASONS = (EndReason.SLIP_ONSET, EndReason.STICK, EndReason.REVERSAL, EndReason.T_END)
-_CODE = {r: i for i, r in enumerate(_REGIMES)}
+#: The integer code of each end reason in array storage (``int8`` columns of a
+#: segment table and the compiled kernel, :mod:`.packed`): ``0`` slip_onset, ``1``
+#: stick, ``2`` reversal, ``3`` t_end.  :data:`END_REASON_BY_CODE` is the inverse.
+END_REASON_CODE = {EndReason.SLIP_ONSET: _packed.SLIP_ONSET, EndReason.STICK: _packed.STICK,
+                   EndReason.REVERSAL: _packed.REVERSAL, EndReason.T_END: _packed.T_END}
+#: The end reason of each code of :data:`END_REASON_CODE` (a tuple indexed by code).
+END_REASON_BY_CODE = (EndReason.SLIP_ONSET, EndReason.STICK, EndReason.REVERSAL, EndReason.T_END)
+_REGIMES = REGIME_BY_CODE
+_REASONS = END_REASON_BY_CODE
+_CODE = REGIME_CODE
 _RESUME = _packed.RESUME
 
 
