@@ -36,8 +36,10 @@ Taylor content up to degree 23 exactly and leaves a relative error of the
 order of ``(pi/4 * 2 omega_max/omega)^24 / 24!``, below 1e-15 for the thesis's
 frequencies, so the result is converged to rounding (``tests/studies/test_metrics.py``
 checks that doubling the nodes or halving the pieces changes it by less than
-1e-10 relative).  Each segment is evaluated with one vectorised call of its
-``dense`` output; the per-segment sums are added with :func:`math.fsum`.
+1e-10 relative).  All the nodes of the window are evaluated in one call of the solution's
+table evaluator (the compiled kernel, for the exact solver; each segment's
+``dense`` output otherwise); the integrand is summed per segment and the
+per-segment sums are added with :func:`math.fsum`.
 Sums avoid BLAS (whose rounding depends on its thread count), so a point gives
 bit-identical metrics in any process: serial, a process pool or a Dask worker.
 ``slip_fraction`` and ``slips_per_period`` are exact (sums of segment
@@ -48,11 +50,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
-from ..model.regimes import Regime
+from ..model.jit import kernel
+from ..model.regimes import REGIME_BY_CODE
 from ..model.switching import EPS
 from ..solution import Solution
 from .thesis import THESIS_DISCARD, THESIS_PERIODS
@@ -119,6 +122,44 @@ class SteadyStateMetrics:
             ``{name: float}`` for every name of :data:`METRIC_NAMES`.
         """
         return {name: getattr(self, name) for name in METRIC_NAMES}
+
+
+@kernel
+def _run_sums(values: np.ndarray, cuts: np.ndarray) -> np.ndarray:
+    """The sums of ``values`` over the runs starting at ``cuts``, each in index order
+    (compiled, no fastmath: the same bits in every process, whatever the alignment of
+    the arrays, which NumPy's vectorised reductions depend on)."""
+    out = np.zeros(cuts.size)
+    for r in range(cuts.size):
+        end = cuts[r + 1] if r + 1 < cuts.size else values.size
+        acc = 0.0
+        for j in range(cuts[r], end):
+            acc += values[j]
+        out[r] = acc
+    return out
+
+
+def _per_segment(values: np.ndarray, cuts: Any) -> list[float]:
+    """The sums of ``values`` over the runs starting at ``cuts`` (one per segment)."""
+    if not len(cuts):
+        return []
+    return _run_sums(np.ascontiguousarray(values),
+                     np.asarray(cuts, dtype=np.int64)).tolist()
+
+
+def _states(solution: Solution, idx: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The states at times ``t`` inside segments ``idx`` (sorted by segment): one call of
+    the table evaluator where there is one, else each segment's own dense output."""
+    dense = solution.dense
+    if dense is not None:
+        return dense.evaluate(solution.params, solution.table, idx, t)
+    out = np.empty((4, t.size))
+    if t.size:
+        cuts = np.flatnonzero(idx[1:] != idx[:-1]) + 1
+        segs = solution.segments
+        for lo, hi in zip([0, *cuts.tolist()], [*cuts.tolist(), t.size]):
+            out[:, lo:hi] = segs[int(idx[lo])].dense(t[lo:hi])
+    return out
 
 
 def _window(solution: Solution, t_start: float | None, t_end: float | None,
@@ -196,36 +237,40 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     xi, wi = _gauss_legendre(nodes)
     L, R, fk = p.L, p.R, p.kinetic_force
 
-    int_y2, int_vc2, int_pw, int_pw2 = [], [], [], []
-    slip_time = []
-    n_slips = 0
-    for seg in solution.segments:
-        if seg.t_start >= b:
-            break
-        if seg.regime.is_slip and seg.t_start >= a:
-            n_slips += 1
-        lo, hi = max(seg.t_start, a), min(seg.t_end, b)
-        if hi <= lo:
-            continue
-        if seg.regime.is_slip:
-            slip_time.append(hi - lo)
-        n_pieces = max(1, math.ceil((hi - lo) / h_max))
-        h = (hi - lo) / n_pieces
-        starts = lo + h * np.arange(n_pieces)
-        tt = (starts[:, None] + h * xi[None, :]).ravel()
-        weights = np.tile(wi * h, n_pieces)
-        y = seg.dense(tt)
-        disp = y[0] - L
-        # np.sum (numpy's fixed pairwise order), never np.dot: BLAS splits long dot
-        # products over threads, so its rounding would depend on the thread count of the
-        # process (Dask workers run with one BLAS thread, a plain process with several).
-        int_y2.append(float(np.sum(weights * (disp * disp))))
-        if seg.regime is not Regime.ROLL:
-            vc = y[1] - R * y[3]
-            pw = seg.regime.sign * fk * vc
-            int_vc2.append(float(np.sum(weights * (vc * vc))))
-            int_pw.append(float(np.sum(weights * pw)))
-            int_pw2.append(float(np.sum(weights * (pw * pw))))
+    tab = solution.table
+    ts, te, code = tab.t_start, tab.t_end, tab.regime
+    first = int(np.searchsorted(te, a, side="right"))      # the first segment ending after a
+    last = int(np.searchsorted(ts, b, side="left"))         # segments starting before b
+    sl = slice(first, max(first, last))
+    lo, hi = np.maximum(ts[sl], a), np.minimum(te[sl], b)
+    sign = np.array([r.sign for r in REGIME_BY_CODE])[code[sl]]
+    slip = sign != 0
+    n_slips = int(np.count_nonzero(slip & (ts[sl] >= a)))
+    live = hi > lo
+    slip_time = (hi - lo)[slip & live].tolist()
+    seg = np.flatnonzero(live) + first                     # segments with a quadrature
+    lo, hi, sign = lo[live], hi[live], sign[live]
+    n_pieces = np.maximum(1, np.ceil((hi - lo) / h_max)).astype(np.int64)
+    h = (hi - lo) / n_pieces
+    # every piece of every segment, as in a loop over segments: lo + h k, then its nodes
+    piece_seg = np.repeat(np.arange(seg.size), n_pieces)
+    k = np.arange(piece_seg.size) - np.repeat(np.cumsum(n_pieces) - n_pieces, n_pieces)
+    hp = h[piece_seg]
+    starts = lo[piece_seg] + hp * k
+    tt = (starts[:, None] + hp[:, None] * xi[None, :]).ravel()
+    weights = (wi[None, :] * hp[:, None]).ravel()
+    node_seg = np.repeat(piece_seg, xi.size)
+    y = _states(solution, seg[node_seg], tt)
+    disp = y[0] - L
+    vc = np.where(sign[node_seg] != 0, y[1] - R * y[3], 0.0)
+    pw = (sign[node_seg] * fk) * vc
+    cuts = np.concatenate(([0], np.cumsum(n_pieces * xi.size)[:-1])) if seg.size else []
+    # one sum per segment in index order (never a BLAS dot, nor a vectorised reduction:
+    # their rounding depends on thread counts and alignment), then an exact sum over them
+    int_y2 = _per_segment(weights * (disp * disp), cuts)
+    int_vc2 = _per_segment(weights * (vc * vc), cuts)
+    int_pw = _per_segment(weights * pw, cuts)
+    int_pw2 = _per_segment(weights * (pw * pw), cuts)
 
     span = b - a
     th = solution(np.array([a, b]))[2]

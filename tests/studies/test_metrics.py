@@ -196,3 +196,50 @@ def test_thesis_time_series_cases():
     assert m_rs.rms_slip_velocity > 0 and m_rs.mean_power > 0
     # erratum 7: the text's 0.8315 rad/s would roll
     assert run(DiskParams.thesis(omega=0.8315, mu_s=0.01)).n_segments == 1
+
+
+def _loop_reference(sol, a, b, nodes=12, max_piece=0.125):
+    """The metrics' integrals as a plain loop over segments, each evaluated with its own
+    dense output (the algorithm before the vectorised one, kept as its reference)."""
+    import math as _m
+    from rollslip_analytic.model.regimes import Regime as _R
+    p = sol.params
+    h_max = max_piece * p.period
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    xi, wi = 0.5 * (x + 1.0), 0.5 * w
+    sums = {"y2": [], "vc2": [], "pw": [], "pw2": []}
+    for seg in sol.segments:
+        lo, hi = max(seg.t_start, a), min(seg.t_end, b)
+        if hi <= lo:
+            continue
+        n = max(1, _m.ceil((hi - lo) / h_max))
+        h = (hi - lo) / n
+        tt = ((lo + h * np.arange(n))[:, None] + h * xi[None, :]).ravel()
+        wt = np.tile(wi * h, n)
+        y = seg.dense(tt)
+        sums["y2"].append(float(np.sum(wt * (y[0] - p.L) ** 2)))
+        if seg.regime is not _R.ROLL:
+            vc = y[1] - p.R * y[3]
+            pw = seg.regime.sign * p.kinetic_force * vc
+            sums["vc2"].append(float(np.sum(wt * vc * vc)))
+            sums["pw"].append(float(np.sum(wt * pw)))
+            sums["pw2"].append(float(np.sum(wt * pw * pw)))
+    span = b - a
+    return {"rms_displacement": _m.sqrt(_m.fsum(sums["y2"]) / span),
+            "rms_slip_velocity": _m.sqrt(_m.fsum(sums["vc2"]) / span),
+            "rms_power": _m.sqrt(_m.fsum(sums["pw2"]) / span),
+            "mean_power": _m.fsum(sums["pw"]) / span}
+
+
+@pytest.mark.parametrize("omega, mu_s", [(0.815, 0.004), (0.815, 0.01), (0.83, 0.004)])
+def test_vectorised_quadrature_equals_the_segment_loop(omega, mu_s):
+    # the window's nodes are evaluated in one compiled call and summed per segment with
+    # np.add.reduceat (sequential) instead of np.sum (pairwise) per segment: the same
+    # integrals to rounding.  1e-12 relative: the sums have ~10^2 terms per segment of
+    # one sign, so their rounding differs by ~1e-14 relative at most
+    p = DiskParams.thesis(omega=omega, mu_s=mu_s)
+    sol = solve(p, 1400 * p.period)
+    got = steady_state_metrics(sol)
+    ref = _loop_reference(sol, got.t_start, got.t_end)
+    for name, value in ref.items():
+        assert getattr(got, name) == pytest.approx(value, rel=1e-12, abs=1e-300), name
