@@ -23,7 +23,7 @@ from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI,
                      RC_P, RC_Q, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH, RC_WL, RC_YC)
 from .phases import PHASE_EXACT_ABOVE, product_error, reduced_phase_parts
 
-__all__ = ["cf_init", "core", "theta_of", "state", "exit3", "derivatives", "evaluate"]
+__all__ = ["cf_init", "homogeneous", "core", "theta_of", "state", "exit3", "derivatives", "evaluate"]
 
 _product_error = product_error
 _reduced_phase = reduced_phase_parts
@@ -76,19 +76,19 @@ def cf_init(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
 
 
 @kernel
-def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
-         ) -> tuple[float, float, float, float, float]:
-    """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig``; ``E`` is the
-    slowest homogeneous decay factor there.  The rounding of the phases ``W sig``
-    and ``omega sig`` is compensated above :data:`PHASE_EXACT_ABOVE` (always, with
-    ``fix_always``: the dense output's convention)."""
-    hp, q, w, p, A, yc = rc[RC_HP], rc[RC_Q], rc[RC_W], rc[RC_P], rc[RC_A], rc[RC_YC]
+def homogeneous(rc: np.ndarray, sig: float, fix_always: bool
+                ) -> tuple[float, float, float, float, float, float]:
+    """The homogeneous solutions at local time ``sig``: ``(Phi0, Phi1, E, cos W sig,
+    sin W sig, expm1(-p sig/2))`` (the last three only where they are used: underdamped,
+    resp. its divided-difference form).  ``(Phi0, Phi1)`` start at ``(1, 0)``, ``(0, 1)``
+    with their derivatives ``(Phi0', Phi1') = (-q Phi1, Phi0 - p Phi1)``: the segment's
+    state-transition matrix in ``(y, y')``."""
+    hp = rc[RC_HP]
     kind = rc[RC_KIND]
-    dd = rc[RC_DD] != 0.0
     em1 = 0.0
     cO = sO = 0.0
     if kind == KIND_UNDER:
-        if dd:
+        if rc[RC_DD] != 0.0:
             em1 = math.expm1(-hp * sig)
             E = em1 + 1.0
         else:
@@ -112,6 +112,19 @@ def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
         e2 = math.exp(-rc[RC_LFAST] * sig)
         phi0 = 0.5 * (e1 + e2) + hp * phi1
         E = e1
+    return phi0, phi1, E, cO, sO, em1
+
+
+@kernel
+def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
+         ) -> tuple[float, float, float, float, float]:
+    """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig``; ``E`` is the
+    slowest homogeneous decay factor there.  The rounding of the phases ``W sig``
+    and ``omega sig`` is compensated above :data:`PHASE_EXACT_ABOVE` (always, with
+    ``fix_always``: the dense output's convention)."""
+    q, w, p, A, yc = rc[RC_Q], rc[RC_W], rc[RC_P], rc[RC_A], rc[RC_YC]
+    dd = rc[RC_DD] != 0.0
+    phi0, phi1, E, cO, sO, em1 = homogeneous(rc, sig, fix_always)
     xw = w * sig
     cw, sw = math.cos(xw), math.sin(xw)
     if fix_always or abs(xw) > PHASE_EXACT_ABOVE:

@@ -214,6 +214,21 @@ class ClosedForm:
         derivatives at local time ``sig`` [s]."""
         return _core.exit3(self._row, self._cf, float(sig))
 
+    def transition_matrix(self, sig: float) -> np.ndarray:
+        """The state-transition matrix of ``(x - L, x')`` over local time ``sig`` [s]:
+        ``[[Phi0, Phi1], [Phi0', Phi1']]`` of the regime's homogeneous solutions (exact,
+        every damping case; ``docs/model.md``, section 5).  A perturbation
+        ``(dx, dx')`` at the start becomes ``M @ (dx, dx')`` at ``t_start + sig``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(2, 2)``.
+        """
+        rc = self._rc
+        phi0, phi1, _, _, _, _ = _core.homogeneous(self._row, float(sig), False)
+        return np.array([[phi0, phi1], [-rc.q * phi1, phi0 - rc.p * phi1]])
+
     # ------------------------------------------------------------------ rigorous bounds
     def probe(self, sig: float, H: float) -> tuple[float, float, float, float, float]:
         """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
