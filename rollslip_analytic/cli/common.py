@@ -22,9 +22,11 @@ import sys
 import traceback
 from typing import Callable, TypeVar
 
+from ..exact.warmup import kernel_cached
 from ..model.errors import SolverError
 from ..model.params import PARAM_FIELDS, DiskParams
 from ..studies.outputs import check_output_path as _check_output_path
+
 
 __all__ = ["CommandError", "KNOWN_ERRORS", "run_command", "error_line", "positive_int",
            "non_negative_int", "int_at_least", "finite_float", "positive_float",
@@ -85,6 +87,9 @@ def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argp
         ``func``'s exit code; 2 after any fault, 130 after Ctrl-C.
     """
     try:
+        if not kernel_cached():
+            print(f"rollslip {name}: compiling the exact kernel (the first run in this "
+                  f"environment; ~20 s, cached for later runs)", file=sys.stderr, flush=True)
         code = func(args)
     except KeyboardInterrupt:
         if debug:

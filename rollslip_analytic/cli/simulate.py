@@ -63,6 +63,24 @@ def add_simulate_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     return ap
 
 
+def _progress_line() -> Callable[[float | None], None]:
+    """A progress callback for :func:`solve` that keeps one updated line on stderr once a
+    run has taken more than a second (``None`` ends the line)."""
+    start = time.perf_counter()
+    shown = [False]
+
+    def show(done: float | None) -> None:
+        if done is None:
+            if shown[0]:
+                print(file=sys.stderr)
+            return
+        if shown[0] or time.perf_counter() - start > 1.0:
+            shown[0] = True
+            print(f"\rsolving: {100.0 * done:5.1f} % of the time span", end="",
+                  file=sys.stderr, flush=True)
+    return show
+
+
 def _write(path: str, writer: Callable[[TextIO], object]) -> None:
     if path == "-":
         writer(sys.stdout)
@@ -109,7 +127,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             raise CommandError("omega = 0 has no forcing period: give --t-end in seconds")
         t_end = args.t0 + periods * params.period
     wall = time.perf_counter()
-    sol = solve(params, t_end, y0=args.y0, t0=args.t0)
+    progress = _progress_line() if sys.stderr.isatty() else None
+    sol = solve(params, t_end, y0=args.y0, t0=args.t0, progress=progress)
+    if progress is not None:
+        progress(None)
     wall = time.perf_counter() - wall
     quiet = args.json == "-" or args.csv == "-"
     if args.json:

@@ -30,6 +30,9 @@ import threading
 import time
 from typing import cast
 
+from ..exact.warmup import compile_kernel
+
+
 __all__ = ["WATCH_INTERVAL", "worker_init", "process_pool", "make_executor", "is_serial",
            "is_executor"]
 
@@ -172,6 +175,9 @@ def make_executor(executor: object, n_todo: int) -> tuple[cf.Executor | None, bo
         if n_todo <= 1:
             return None, False, "serial"
         workers = max(1, min(os.cpu_count() or 1, n_todo))
+        # compiled (or loaded from the cache) once here: forked workers inherit it, and a
+        # fresh cache is on disk for any other start method
+        compile_kernel()
         return process_pool(workers), True, f"ProcessPoolExecutor({workers})"
     # is_executor accepted it: a cf.Executor or a duck-typed one with submit (e.g. Dask's).
     return cast(cf.Executor, executor), False, type(executor).__name__

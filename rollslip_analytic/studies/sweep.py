@@ -96,6 +96,36 @@ def _guarded_point(worker: Callable, params: dict, omega: float, mu_s: float, pe
     return True, metrics, time.perf_counter() - t0
 
 
+def _workers(ex: object) -> int:
+    """The number of workers of an executor, where it says (else 2)."""
+    n = getattr(ex, "_max_workers", None)
+    if isinstance(n, int) and n > 0:
+        return n
+    info = getattr(ex, "ncores", None)            # dask.distributed.Client
+    try:
+        return max(1, int(sum(info().values()))) if callable(info) else 2
+    except Exception:   # noqa: BLE001 - a cluster that cannot say: assume two
+        return 2
+
+
+def _guarded_chunk(worker: Callable, params: dict, points: list, periods: int,
+                   discard: int) -> list:
+    """:func:`_guarded_point` for each ``(mu_s, omega)`` of ``points``, in one task (a
+    worker loads the compiled kernel once and serves many points per round trip)."""
+    return [_guarded_point(worker, params, w, mu, periods, discard) for mu, w in points]
+
+
+#: Tasks per worker a sweep's points are cut into (many enough to balance the load and
+#: show progress, few enough that a round trip per point does not cost).
+_CHUNKS_PER_WORKER = 8
+
+
+def _chunks(todo: list, workers: int) -> list:
+    """``todo`` cut into consecutive chunks, about :data:`_CHUNKS_PER_WORKER` per worker."""
+    size = max(1, -(-len(todo) // (max(1, workers) * _CHUNKS_PER_WORKER)))
+    return [todo[i:i + size] for i in range(0, len(todo), size)]
+
+
 def _as_axis(name: str, values: ArrayLike) -> np.ndarray:
     """A grid axis as a flat float array: non-empty and finite."""
     arr = np.array(values, dtype=float).ravel()
@@ -264,13 +294,15 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
                 for pt in todo:
                     record(pt, _guarded_point(worker, base_dict, pt[1], pt[0], periods, discard))
             else:
-                futures = {ex.submit(_guarded_point, worker, base_dict, pt[1], pt[0], periods,
-                                     discard): pt for pt in todo}
+                futures = {ex.submit(_guarded_chunk, worker, base_dict, chunk, periods,
+                                     discard): chunk
+                           for chunk in _chunks(todo, _workers(ex))}
                 pending = set(futures)
                 try:
                     for fut in cf.as_completed(futures):
                         pending.discard(fut)
-                        record(futures[fut], fut.result())
+                        for pt, outcome in zip(futures[fut], fut.result()):
+                            record(pt, outcome)
                 except BaseException:
                     for fut in pending:
                         fut.cancel()
@@ -280,7 +312,8 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
                     # keep whatever finished meanwhile
                     for fut in list(pending):
                         if fut.done() and not fut.cancelled() and fut.exception() is None:
-                            record(futures[fut], fut.result())
+                            for pt, outcome in zip(futures[fut], fut.result()):
+                                record(pt, outcome)
                     raise
         finally:
             bar.close()
