@@ -261,7 +261,10 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
             _check_memory(n_total, float(run[0]), t0f, tef)
         size = min(2 * size, _LARGEST_CHUNK)
     wall = time.perf_counter() - wall
-    table = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+    table = (parts[0] if len(parts) == 1 else
+             {k: np.concatenate([p[k] for p in parts]) for k in parts[0]})
+    # own arrays (a view of a chunk would keep the whole chunk alive)
+    table = {k: (v.copy() if v.base is not None else v) for k, v in table.items()}
     return _solution(params, table, tef, wall, counts)
 
 
@@ -308,7 +311,9 @@ def _raise(status: int, err: np.ndarray, max_segments: int) -> None:
 
 def _solution(params: DiskParams, table: Chunk, t_end: float, wall: float,
               counts: np.ndarray) -> Solution:
-    return Solution.from_table(
-        params, SegmentTable(**table), float(table["t_start"][0]), t_end, method="analytic",
-        dense=CLOSED_FORM, stats={"n_eval": int(counts[0]), "n_skip": int(counts[1]),
+    # the kernel's columns: float64/int8, C-contiguous, finite (checked as they were made),
+    # tiling [t0, t_end] by construction
+    return Solution._trusted_table(
+        params, SegmentTable._trusted(**table), float(table["t_start"][0]), t_end,
+        "analytic", CLOSED_FORM, {"n_eval": int(counts[0]), "n_skip": int(counts[1]),
                                   "n_refine": int(counts[2]), "wall_time": wall})

@@ -153,6 +153,20 @@ class Solution:
         self._init(params, table, t0f, tef, method, stats, dense_obj, None)
         return self
 
+    @classmethod
+    def _trusted_table(cls, params: DiskParams, table: SegmentTable, t0: float, t_end: float,
+                       method: str, dense: TableDense, stats: Mapping[str, Any]) -> "Solution":
+        """:meth:`from_table` without the checks, for a solver whose table tiles
+        ``[t0, t_end]`` by construction (its parameters checked before the run)."""
+        self = object.__new__(cls)
+        set_ = object.__setattr__
+        for name, value in (("params", params), ("t0", t0), ("t_end", t_end), ("method", method),
+                            ("stats", stats), ("_table", table), ("_dense", dense),
+                            ("_segs", None), ("_views", SegmentViews(params, table, dense)),
+                            ("_mv", memoryview(table.t_start))):
+            set_(self, name, value)
+        return self
+
     def _init(self, params: DiskParams, table: SegmentTable, t0: float, t_end: float,
               method: str, stats: Mapping[str, Any] | None, dense: TableDense | None,
               segs: tuple[Segment, ...] | None) -> None:

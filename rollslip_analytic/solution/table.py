@@ -165,6 +165,17 @@ class SegmentTable:
                    y_start=[s.y_start for s in segments], y_end=[s.y_end for s in segments],
                    coef=coef)
 
+    @classmethod
+    def _trusted(cls, **columns: np.ndarray) -> "SegmentTable":
+        """A table of columns a solver produced and guarantees (right dtypes, shapes,
+        finite, tiling): frozen in place, not copied, not checked again."""
+        self = object.__new__(cls)
+        for name in _COLUMNS:
+            arr = columns[name]
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        return self
+
     def __len__(self) -> int:
         return int(self.t_start.shape[0])
 
