@@ -18,11 +18,11 @@ import numpy as np
 from ..dense import TableDense, table_dense
 from ..model.forces import contact_velocity_array as _vc, rolling_force_array as _rolling_force
 from ..model.inputs import check_params, check_times as _real_times
-from ..model.params import DiskParams, finite_real
+from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE, Regime
 from . import export
 from .segment import Segment
-from .table import SegmentTable, tiling_error
+from .table import SegmentTable, check_span, tiling_error
 from .views import SegmentViews
 
 __all__ = ["Solution"]
@@ -103,7 +103,7 @@ class Solution:
         for i, seg in enumerate(segs):
             if not isinstance(seg, Segment):
                 raise ValueError(f"segments[{i}] must be a Segment, got {type(seg).__name__}")
-        t0f, tef = _span(method, t0, t_end)
+        t0f, tef = check_span(method, t0, t_end)
         table = SegmentTable.from_segments(segs)
         self._init(params, table, t0f, tef, method, stats, None, segs)
 
@@ -148,7 +148,7 @@ class Solution:
             raise ValueError(f"the table has {k} coef columns but the {dense_obj.name!r} dense "
                              f"output reads {len(dense_obj.coef_names)} "
                              f"({', '.join(dense_obj.coef_names)})")
-        t0f, tef = _span(method, t0, t_end)
+        t0f, tef = check_span(method, t0, t_end)
         self = object.__new__(cls)
         self._init(params, table, t0f, tef, method, stats, dense_obj, None)
         return self
@@ -159,18 +159,13 @@ class Solution:
         """:meth:`from_table` without the checks, for a solver whose table tiles
         ``[t0, t_end]`` by construction (its parameters checked before the run)."""
         self = object.__new__(cls)
-        set_ = object.__setattr__
-        for name, value in (("params", params), ("t0", t0), ("t_end", t_end), ("method", method),
-                            ("stats", stats), ("_table", table), ("_dense", dense),
-                            ("_segs", None), ("_views", SegmentViews(params, table, dense)),
-                            ("_mv", memoryview(table.t_start))):
-            set_(self, name, value)
+        self._init(params, table, t0, t_end, method, stats, dense, None, check=False)
         return self
 
     def _init(self, params: DiskParams, table: SegmentTable, t0: float, t_end: float,
               method: str, stats: Mapping[str, Any] | None, dense: TableDense | None,
-              segs: tuple[Segment, ...] | None) -> None:
-        msg = tiling_error(table.t_start, table.t_end, t0, t_end)
+              segs: tuple[Segment, ...] | None, check: bool = True) -> None:
+        msg = tiling_error(table.t_start, table.t_end, t0, t_end) if check else None
         if msg:
             raise ValueError(msg)
         views = None if dense is None else SegmentViews(params, table, dense)
@@ -515,14 +510,3 @@ class Solution:
         return (f"Solution(method={self.method!r}, t=[{self.t0!r}, {self.t_end!r}], "
                 f"{self.n_segments} segments ({counts}))")
 
-
-def _span(method: Any, t0: Any, t_end: Any) -> tuple[float, float]:
-    """The checked ``method`` and span, in the order (and with the messages) of the
-    constructor's checks."""
-    if not isinstance(method, str):
-        raise ValueError(f"method must be a str, got {method!r}")
-    t0f = finite_real("t0", t0)
-    tef = finite_real("t_end", t_end)
-    if not tef > t0f:
-        raise ValueError(f"t_end must be greater than t0, got t_end={tef!r} <= t0={t0f!r}")
-    return t0f, tef

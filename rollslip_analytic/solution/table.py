@@ -16,6 +16,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..model.params import finite_real
 from ..model.regimes import REGIME_BY_CODE, REGIME_CODE
 from ..model.switching import END_REASON_BY_CODE, END_REASON_CODE
 from .segment import Segment
@@ -202,3 +203,15 @@ class SegmentTable:
 
     def __repr__(self) -> str:
         return f"SegmentTable({len(self)} segments, {self.coef.shape[1]} coef columns)"
+
+
+def check_span(method: Any, t0: Any, t_end: Any) -> tuple[float, float]:
+    """The checked ``method`` and span, in the order (and with the messages) of the
+    constructor's checks."""
+    if not isinstance(method, str):
+        raise ValueError(f"method must be a str, got {method!r}")
+    t0f = finite_real("t0", t0)
+    tef = finite_real("t_end", t_end)
+    if not tef > t0f:
+        raise ValueError(f"t_end must be greater than t0, got t_end={tef!r} <= t0={t0f!r}")
+    return t0f, tef
