@@ -42,7 +42,7 @@ except ImportError:   # run from a source checkout without installing
 from rollslip_analytic import DiskParams, solve
 from rollslip_analytic.bench.provenance import loadavg, machine_info
 from rollslip_analytic.studies.outputs import make_output_dir
-from rollslip_analytic.studies.provenance import command_line, commit_text, provenance
+from rollslip_analytic.studies.provenance import command_line, provenance
 from rollslip_analytic.studies.thesis import THESIS_PERIODS
 
 CASES = ((0.815, 0.004), (0.815, 0.01), (0.83, 0.004))
@@ -135,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
            "compile_first": first, "compile_cached": again, "per_segment": compiled}
     with open(os.path.join(args.out, "bench_kernel.json"), "w", encoding="utf-8") as fh:
         json.dump(doc, fh, indent=1)
-    lines = [f"Produced by `{prov['command']}` at {commit_text(prov)} on {prov['date']}; "
+    lines = [f"Produced by `{prov['command']}` at commit `{prov['commit']}` on {prov['date']}; "
              f"load average {load0} before, {doc['meta']['load_after']} after (2 cores).", "",
              "| omega | mu_s | segments | best us/seg | median us/seg | kernel us/seg | "
              "interpreted us/seg | compiled / interpreted |", "|---|---|---|---|---|---|---|---|"]

@@ -16,7 +16,7 @@ the command) goes to ``benchmarks/out/bench_sweep.json`` by default:
 ``benchmarks/out`` is this script's output folder and is created if missing,
 while the folder of an
 explicit ``--json PATH`` must exist (checked before any work; exit 2
-otherwise).  The issue's target is under 60 s on 2 cores.
+otherwise).  The target of issue 10 is at most 5 s on 2 workers, pool start-up included.
 """
 
 from __future__ import annotations
@@ -113,13 +113,22 @@ def main(argv=None) -> int:
         print(f"{ap.prog}: error: {exc}", file=sys.stderr)
         return 2
     argv = sys.argv[1:] if argv is None else list(argv)
+    command = "python benchmarks/bench_sweep.py " + shlex.join(argv)
+    meta = {"commit": git_commit(), "modified": modified_files(), "command": command,
+            "load_before": loadavg()}
     doc = run(21 if args.quick else 201, args.workers)
-    doc = {"commit": git_commit(), "modified": modified_files(),
-           "command": "python benchmarks/bench_sweep.py " + shlex.join(argv), **doc}
-    print(table(doc))
+    meta["load_after"] = loadavg()
+    doc = {"meta": meta, **doc}
+    text = table(doc)
+    print(text)
     with open(args.json, "w") as fh:
         json.dump(doc, fh, indent=1)
-    print(f"wrote {args.json}")
+    md = os.path.splitext(args.json)[0] + ".md"
+    with open(md, "w") as fh:
+        fh.write(f"Produced by `{command}` at commit `{meta['commit']}` (load average "
+                 f"{meta['load_before']} before, {meta['load_after']} after; pool start-up "
+                 f"included in every wall time).\n\n```\n{text}\n```\n")
+    print(f"wrote {args.json} and {md}")
     return 0 if all(r["identical_to_first"] and not r["errors"] for r in doc["rows"]) else 1
 
 
