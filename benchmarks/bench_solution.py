@@ -70,6 +70,7 @@ def _retained(build):
 
 def memory(p: DiskParams, periods: float) -> tuple[Solution, dict]:
     """The solution and its memory row (module docstring)."""
+    solve(p, 10 * p.period)(0.5)     # the compiled kernel loaded first: not per segment
     sol, kept = _retained(lambda: solve(p, periods * p.period))
     n = sol.n_segments
     _, kept_obj = _retained(lambda: Solution(p, tuple(sol.segments), sol.t0, sol.t_end))
