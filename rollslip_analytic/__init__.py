@@ -7,7 +7,6 @@ from .solution import EndReason, Segment, Solution
 from .exact.closed_form import ClosedForm
 from .model.errors import EventSearchError, SegmentLimitError
 from .exact.solver import solve
-from .check.numeric import solve_ode
 from .studies.metrics import SteadyStateMetrics, steady_state_metrics
 from .studies.result import SweepResult
 from .studies.sweep import sweep
@@ -16,3 +15,12 @@ from .studies.store import SweepStore
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
            "solve_ode", "EventSearchError", "SegmentLimitError",
            "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore"]
+
+
+def __getattr__(name: str) -> object:
+    # solve_ode (the numerical cross-check) imports scipy.integrate, the larger part of
+    # the package's import time: loaded on first use
+    if name == "solve_ode":
+        from .check.numeric import solve_ode
+        return solve_ode
+    raise AttributeError(f"module 'rollslip_analytic' has no attribute {name!r}")
