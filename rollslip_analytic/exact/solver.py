@@ -257,8 +257,8 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
             progress((float(run[0]) - t0f) / (tef - t0f) if status == _run.FULL else 1.0)
         if status == _run.DONE:
             break
-        if window is None and len(parts) == 1:
-            _check_memory(n_total, float(run[0]), t0f, tef)
+        if n_total == n and not callable(window):     # after the first chunk
+            _check_memory(n_total, float(run[0]), t0f, tef, window)
         size = min(2 * size, _LARGEST_CHUNK)
     wall = time.perf_counter() - wall
     table = (parts[0] if len(parts) == 1 else
@@ -278,13 +278,24 @@ def _keep_window(parts: list[Chunk], t_from: float) -> list[Chunk]:
     return out
 
 
-def _check_memory(n_done: int, t_now: float, t0: float, t_end: float) -> None:
+def _check_memory(n_done: int, t_now: float, t0: float, t_end: float,
+                  window: float | None) -> None:
     """Raise :class:`RunTooLargeError` when the run's segments, extrapolated from the
-    first chunk, would need more than :data:`_MEMORY_SHARE` of the available memory."""
+    first chunk, would need more than :data:`_MEMORY_SHARE` of the available memory;
+    with a window (``keep=<periods>``), warn when the window's segments would."""
     avail = _available_memory()
     if avail is None or not t_now > t0:
         return
-    estimate = n_done * (t_end - t0) / (t_now - t0)
+    rate = n_done / (t_now - t0)
+    if window is not None:
+        kept = rate * min(window, t_end - t0)
+        if kept * BYTES_PER_SEGMENT * 2.0 > _MEMORY_SHARE * avail:
+            warnings.warn(f"keep={window / 1.0:.6g} s of segments is about {kept:.3g} segments "
+                          f"({kept * BYTES_PER_SEGMENT * 2.0 / 1e9:.3g} GB while they are "
+                          f"joined), more than half of the {avail / 1e9:.3g} GB of memory "
+                          f"available", ResourceWarning, stacklevel=3)
+        return
+    estimate = rate * (t_end - t0)
     need = estimate * BYTES_PER_SEGMENT * 2.0     # the chunks and their concatenation
     if need > _MEMORY_SHARE * avail:
         raise RunTooLargeError(

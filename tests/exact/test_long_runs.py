@@ -90,5 +90,7 @@ def test_a_run_that_would_not_fit_is_refused_early(monkeypatch):
     with pytest.raises(RunTooLargeError, match=r"would keep about .* segments .* keep=") as info:
         solve(P, 20 * T_END)
     assert isinstance(info.value, MemoryError)
-    # keeping a window instead is fine
+    # keeping a small window instead is fine; a window too large to fit is warned about
     assert solve(P, 3 * T_END, keep=10).n_segments < 40
+    with pytest.warns(ResourceWarning, match="more than half"):
+        solve(P, 3 * T_END, keep=1000)
