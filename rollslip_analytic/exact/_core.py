@@ -23,9 +23,10 @@ from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI,
                      RC_P, RC_Q, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH, RC_WL, RC_YC)
 from .phases import PHASE_EXACT_ABOVE, product_error, reduced_phase_parts
 
-__all__ = ["cf_init", "homogeneous", "core", "theta_of", "state", "exit3", "derivatives", "evaluate"]
+__all__ = ["cf_init", "homogeneous", "core", "theta_of", "state", "exit3", "derivatives",
+           "evaluate"]
 
-_product_error = product_error
+_product_error = product_error          # (compiled: exact.phases is part of the kernel)
 _reduced_phase = reduced_phase_parts
 
 

@@ -88,7 +88,8 @@ from . import _run, _scan
 from .closed_form import ClosedForm
 from ._scan import SCALE_LIMIT
 
-__all__ = ["find_exit", "EventSearchError", "ScanStats", "SCALE_LIMIT", "fault", "REFINE_METHODS"]
+__all__ = ["find_exit", "EventSearchError", "ScanStats", "SCALE_LIMIT", "fault",
+           "REFINE_METHODS"]
 
 #: ``refine`` argument -> the kernel's method code.
 REFINE_METHODS = {"newton": _scan.NEWTON, "brentq": _scan.BRENT}
@@ -161,7 +162,8 @@ def fault(status: int, err: np.ndarray, regime: str, t_start: float,
             f"{e[2]!r} s {where}")
     if status == _run.E_STATE_NAN:
         y_end = (e[1], e[2], e[3], e[4])
-        return FloatingPointError(f"non-finite state {y_end!r} at t={e[0]!r} at the end of a {regime} "
+        return FloatingPointError(f"non-finite state {y_end!r} at t={e[0]!r} at the end of a "
+                                  f"{regime} "
                                   f"segment that started at t={t_start!r} from "
                                   f"{tuple(y_start)!r}")
     if status == _run.E_RESUME:

@@ -118,8 +118,9 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start:
     if status != _run.OK:
         raise fault(status, err, regime.value, float(t_start), (x0, v0, th0, thd0),
                     _MAX_RESUME)
-    return Segment._trusted(regime, float(t_start), float(t_end), (x0, v0, th0, thd0),
-                            tuple(float(v) for v in y_end), _REASONS[reason],
+    ye = (float(y_end[0]), float(y_end[1]), float(y_end[2]), float(y_end[3]))
+    return Segment._trusted(regime, float(t_start), float(t_end), (x0, v0, th0, thd0), ye,
+                            _REASONS[reason],
                             ClosedForm._from_record(params, regime, cf))
 
 

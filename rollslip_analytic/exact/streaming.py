@@ -53,7 +53,7 @@ class SegmentSink:
         if not chunk["t_start"].size:
             return
         path = self.folder / f"chunk_{self.n_chunks:06d}.npz"
-        np.savez(path, **{k: chunk[k] for k in _COLUMNS})
+        np.savez(path, **{k: chunk[k] for k in _COLUMNS})  # type: ignore[arg-type]
         self.n_chunks += 1
         self.n_segments += int(chunk["t_start"].size)
 

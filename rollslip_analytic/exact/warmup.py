@@ -11,6 +11,7 @@ once that it is compiling), :func:`compile_kernel` does the compiling up front
 from __future__ import annotations
 
 import time
+from typing import Any
 
 from ..model.jit import JIT_ENABLED
 from ..model.params import DiskParams
@@ -25,6 +26,7 @@ def kernel_cached() -> bool:
         return True
     from . import _core, _run
     try:
+        func: Any
         for func in (_run.run_chunk, _core.evaluate):
             if func.signatures:                     # compiled in this process
                 continue

@@ -41,7 +41,8 @@ from .params import DiskParams
 #: three share no static protocol for their arithmetic.
 Real = Any
 
-__all__ = ["applied_from", "applied_rate_from", "applied_accel_from", "applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
+__all__ = ["applied_from", "applied_rate_from", "applied_accel_from",
+           "applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
            "rolling_force_rate",
            "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
            "applied_force_array", "rolling_force_array", "rolling_force_rate_array",

@@ -34,4 +34,4 @@ JIT_ENABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0")
 def kernel(func: F) -> F:
     """Compile ``func`` for the kernel (numba ``njit``, cached, no fastmath);
     the function itself when the JIT is disabled."""
-    return numba.njit(cache=True, nogil=True)(func)  # type: ignore[no-any-return]
+    return numba.njit(cache=True, nogil=True)(func)  # type: ignore[return-value]

@@ -264,7 +264,7 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     disp = y[0] - L
     vc = np.where(sign[node_seg] != 0, y[1] - R * y[3], 0.0)
     pw = (sign[node_seg] * fk) * vc
-    cuts = np.concatenate(([0], np.cumsum(n_pieces * xi.size)[:-1])) if seg.size else []
+    cuts: Any = np.concatenate(([0], np.cumsum(n_pieces * xi.size)[:-1])) if seg.size else []
     # one sum per segment in index order (never a BLAS dot, nor a vectorised reduction:
     # their rounding depends on thread counts and alignment), then an exact sum over them
     int_y2 = _per_segment(weights * (disp * disp), cuts)
