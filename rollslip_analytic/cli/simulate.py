@@ -18,6 +18,7 @@ import time
 from typing import Callable, TextIO
 
 from ..exact.solver import solve
+from ..exact.warmup import compile_kernel
 from ..solution import Solution
 from ..studies.thesis import THESIS_PERIODS
 from .common import (CommandError, add_param_options, check_output_path, finite_float,
@@ -126,6 +127,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         if params.omega == 0.0:
             raise CommandError("omega = 0 has no forcing period: give --t-end in seconds")
         t_end = args.t0 + periods * params.period
+    compile_kernel()        # loaded (or compiled) first: the wall time below is the solve's
     wall = time.perf_counter()
     progress = _progress_line() if sys.stderr.isatty() else None
     sol = solve(params, t_end, y0=args.y0, t0=args.t0, progress=progress)
