@@ -5,5 +5,9 @@ A layer on top of :mod:`rollslip_analytic.exact` (``docs/model.md`` sections 3, 
 """
 
 from .poincare import MapJacobian, PoincareMap, full_state, poincare_map, reduce_state
+from .orbits import PeriodicOrbit, ShootingError, find_periodic_orbit
+from .periodicity import detect_period, mirror_state
 
-__all__ = ["poincare_map", "PoincareMap", "MapJacobian", "reduce_state", "full_state"]
+__all__ = ["poincare_map", "PoincareMap", "MapJacobian", "reduce_state", "full_state",
+           "find_periodic_orbit", "PeriodicOrbit", "ShootingError", "detect_period",
+           "mirror_state"]

@@ -29,7 +29,7 @@ every non-trivial multiplier lies strictly inside the unit circle.
 
 **Symmetry.**  The model is invariant under the mirror ``sigma: (x - L, x', theta') ->
 -(x - L, x', theta')`` combined with a half-period shift of the forcing: if ``y(t)``
-is a motion, so is ``sigma y(t + T/2)``.  The mirror partner of an orbit through ``z``
+is a motion, so is ``sigma y(t + T/2)`` (:mod:`~rollslip_analytic.dynamics.periodicity`).  The mirror partner of an orbit through ``z``
 at the section ``t0`` therefore passes through ``sigma z(t0 + T/2)`` at the same
 section.  An orbit is **symmetric** when that point lies on the orbit itself (it is
 one of the orbit's ``k`` section points); otherwise the partner is a distinct orbit
@@ -37,12 +37,12 @@ with the same multipliers (:meth:`PeriodicOrbit.mirror_partner`).
 
 Residuals and distances between states are measured in the scaled max-norm
 ``max_i |dz_i| / s_i`` with the scales ``s = (L, omega L, omega L / R)`` (a length, a
-velocity and an angular velocity of the model; ``docs/model.md`` section 4).
+velocity and an angular velocity of the model; ``docs/model.md`` section 4;
+:func:`~rollslip_analytic.dynamics.periodicity.state_scales`).
 """
 
 from __future__ import annotations
 
-import math
 import numbers
 from dataclasses import dataclass
 from typing import Any, Sequence
@@ -54,9 +54,10 @@ from ..model.errors import SolverError
 from ..model.inputs import check_params
 from ..model.params import DiskParams, finite_real
 from ..solution import Solution
+from .periodicity import SAME_POINT, minimal_period, mirror_state, state_scales
 from .poincare import MapJacobian, PoincareMap, full_state, poincare_map, reduce_state
 
-__all__ = ["ShootingError", "PeriodicOrbit", "find_periodic_orbit", "mirror_state"]
+__all__ = ["ShootingError", "PeriodicOrbit", "find_periodic_orbit"]
 
 #: Default convergence tolerance on the scaled residual ``|P^k(z) - z|``: about
 #: 5e3 ulps of a state of size 1, above the rounding of one exact map evaluation
@@ -75,11 +76,6 @@ _ARMIJO = 1e-4
 #: Extra Newton steps once the tolerance is met, each kept only if it lowers the
 #: residual: they take the orbit to the rounding floor of the map.
 _POLISH_STEPS = 2
-#: Two section points closer than this (scaled) are the same point: for the minimal
-#: period and for symmetry.  Far above the residual of a converged orbit, far below
-#: the separation of the points of a genuine period-k orbit; a reduction to a shorter
-#: period is confirmed by shooting that period.
-SAME_POINT = 1e-7
 
 
 class ShootingError(SolverError):
@@ -148,7 +144,9 @@ class PeriodicOrbit:
     residuals : tuple of float
         The residual at every Newton iterate, the start first.
     iterations : int
-        Newton iterations taken (Jacobian evaluations before convergence).
+        Newton steps taken (each one Jacobian evaluation), including at most
+        two polishing steps after the tolerance was met, kept when they lowered the
+        residual.
     """
 
     params: DiskParams
@@ -177,6 +175,23 @@ class PeriodicOrbit:
         """The orbit's period [s], ``periods * T``."""
         return self.periods * self.params.period
 
+    def contains(self, z: Any, tol: float = SAME_POINT) -> bool:
+        """Whether ``z`` is one of the orbit's section points (within the scaled
+        distance ``tol``; :mod:`~rollslip_analytic.dynamics.periodicity`).
+
+        Parameters
+        ----------
+        z : array_like, shape (3,)
+            ``(x, x', theta')`` at the section.
+        tol : float
+
+        Returns
+        -------
+        bool
+        """
+        d = np.abs(np.asarray(z, dtype=float)[None, :] - self.points)
+        return bool(np.min(np.max(d / state_scales(self.params), axis=1)) <= tol)
+
     def mirror_partner(self, **kwargs: Any) -> "PeriodicOrbit":
         """The mirror image of this orbit (itself when it is symmetric).
 
@@ -197,29 +212,6 @@ class PeriodicOrbit:
 
 
 # ---------------------------------------------------------------------- helpers
-def mirror_state(params: DiskParams, z: Any) -> np.ndarray:
-    """The mirror image ``sigma z = (2 L - x, -x', -theta')`` of a reduced state.
-
-    Parameters
-    ----------
-    params : DiskParams
-    z : sequence of 3 floats
-        ``(x, x', theta')``.
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape ``(3,)``.
-    """
-    z = np.asarray(z, dtype=float)
-    return np.array([2.0 * params.L - z[0], -z[1], -z[2]])
-
-
-def _scales(params: DiskParams) -> np.ndarray:
-    v = params.omega * params.L
-    return np.array([params.L, v, v / params.R])
-
-
 def _norm(dz: np.ndarray, scales: np.ndarray) -> float:
     return float(np.max(np.abs(dz) / scales))
 
@@ -253,7 +245,7 @@ def _from_rest(params: DiskParams, transient_periods: int, phase: float) -> np.n
     """The reduced state at the section after ``transient_periods`` periods from rest."""
     t_end = (transient_periods + phase) * params.period
     if not t_end > 0.0:
-        return reduce_state(full_state(np.array([params.L, 0.0, 0.0])))
+        return np.array([params.L, 0.0, 0.0])
     return reduce_state(solve(params, t_end, keep=1.0).y_end)
 
 
@@ -264,7 +256,7 @@ class _Shooter:
     def __init__(self, pm: PoincareMap, params: DiskParams, tol: float, max_iter: int
                  ) -> None:
         self.pm, self.params, self.tol, self.max_iter = pm, params, tol, max_iter
-        self.scales = _scales(params)
+        self.scales = state_scales(params)
         self.history: list[float] = []
 
     def _fail(self, why: str) -> ShootingError:
@@ -324,7 +316,8 @@ class _Shooter:
             if mt.manifold != mj.manifold:
                 break
             z, res, mj = zt, rt, mt
-            self.history[-1] = res
+            it += 1
+            self.history.append(res)
         return z, mj, it
 
     def _damped(self, z: np.ndarray, mj: MapJacobian, res: float) -> tuple[np.ndarray, float]:
@@ -372,11 +365,11 @@ def _build(params: DiskParams, pm: PoincareMap, z: np.ndarray, mj: MapJacobian, 
     k, T = pm.periods, params.period
     t0 = float(pm.t_section(0))
     sol = mj.solution
-    scales = _scales(params)
+    scales = state_scales(params)
     points = _section_points(sol, t0, T, k)
     points[0] = z
     mirror = mirror_state(params, reduce_state(sol(t0 + 0.5 * T)))
-    symmetric = bool(min(_norm(mirror - p, scales) for p in points) <= SAME_POINT)
+    symmetric = bool(min(_norm(mirror - pt, scales) for pt in points) <= SAME_POINT)
     mult, structural = _multipliers(mj)
     for a in (z, points, mirror, mult):
         a.setflags(write=False)
@@ -388,14 +381,6 @@ def _build(params: DiskParams, pm: PoincareMap, z: np.ndarray, mj: MapJacobian, 
         regime_sequence=tuple(str(getattr(r, "value", r)) for r in mj.regimes),
         solution=sol, symmetric=symmetric, mirror=mirror,
         residual=history[-1], residuals=tuple(history), iterations=it)
-
-
-def _minimal_period(points: np.ndarray, scales: np.ndarray) -> int:
-    k = len(points)
-    for j in range(1, k):
-        if k % j == 0 and _norm(points[j] - points[0], scales) <= SAME_POINT:
-            return j
-    return k
 
 
 def find_periodic_orbit(params: DiskParams, periods: int = 1, z0: Any = None,
@@ -469,7 +454,7 @@ def _shoot(params: DiskParams, k: int, z: np.ndarray, phase: float, tol: float,
     shooter = _Shooter(pm, params, tol, max_iter)
     z, mj, it = shooter.run(np.array(z, dtype=float))
     orbit = _build(params, pm, z, mj, it, shooter.history, k)
-    j = _minimal_period(orbit.points, _scales(params))
+    j = minimal_period(params, orbit.points)
     if j == k:
         return orbit
     try:
