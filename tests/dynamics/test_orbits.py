@@ -14,6 +14,7 @@ from rollslip_analytic.dynamics import (PeriodicOrbit, ShootingError, detect_per
 from rollslip_analytic.dynamics import orbits as orbits_mod
 from rollslip_analytic.dynamics.periodicity import SAME_POINT, scaled_distance
 from rollslip_analytic.model.errors import SolverError
+from rollslip_analytic.model.forces import rolling_force
 
 #: The thesis case of a regular roll-slip response, and a pure-rolling one (mu_s
 #: large: |P_r| never reaches the static limit).
@@ -188,6 +189,27 @@ def test_period_2_request_reduces_to_the_period_1_orbit(orbit_004):
     assert scaled_distance(THESIS_004, q.z, orbit_004.z) < 1e-12
 
 
+def test_pure_slip_orbit_keeps_all_three_multipliers():
+    """A pure-slip orbit with two reversals per period (strong forcing, mu_s = mu_k):
+    a 3-D section point, nothing structural, and the product of the multipliers is
+    ``det DP = exp(-c T / m)`` times the reversal factors ``(|P_r| - Fk) / (|P_r| + Fk)``
+    (``docs/model.md`` section 6 for the switches)."""
+    p = DiskParams.thesis(omega=0.8, mu_s=0.003, F=0.3)
+    o = find_periodic_orbit(p)
+    assert o.manifold == "slip" and "roll" not in o.regime_sequence
+    assert len(o.multipliers) == 3 and o.structural == () and o.stable
+    assert o.symmetric and o.slips_per_period == 2.0
+    tab = o.solution.table
+    factor = math.exp(-p.c * p.period / p.m)
+    for t, y in zip(tab.t_start[1:], tab.y_start[1:]):      # the two reversals
+        P = abs(rolling_force(p, float(t), float(y[0]), float(y[1])))
+        factor *= (P - p.kinetic_force) / (P + p.kinetic_force)
+    assert len(tab.t_start) == 3
+    # 1e-12: both sides are exact up to rounding
+    assert np.prod(o.multipliers).real == pytest.approx(factor, rel=1e-12)
+    assert abs(np.prod(o.multipliers).imag) < 1e-15
+
+
 # ---------------------------------------------------------------------- failures
 def test_failure_raises_with_the_residual_history(orbit_004):
     with pytest.raises(ShootingError) as info:
@@ -213,6 +235,36 @@ def test_no_period_1_orbit_near_the_irregular_motion_raises():
     assert f"{res[0]:.3e}" in str(info.value)
 
 
+def test_a_singular_newton_matrix_raises(monkeypatch):
+    """A map whose Jacobian has the multiplier 1 (here the identity): no Newton step."""
+    real = orbits_mod.poincare_map
+
+    class Neutral:
+        def __init__(self, *args, **kwargs):
+            self._pm = real(*args, **kwargs)
+            self.periods, self.phase = self._pm.periods, self._pm.phase
+
+        def __call__(self, z, n=0):
+            return self._pm(z, n)
+
+        def jacobian(self, z, n=0):
+            return self._pm.jacobian(z, n)._replace(J=np.eye(2))
+
+    monkeypatch.setattr(orbits_mod, "poincare_map", Neutral)
+    with pytest.raises(ShootingError, match="singular J - I") as info:
+        find_periodic_orbit(ROLLING)
+    assert len(info.value.residuals) == 1
+
+
+def test_transient_zero_starts_newton_at_rest():
+    o = find_periodic_orbit(ROLLING, transient_periods=0)
+    # from rest the residual is one period of the transient: the affine map's fixed
+    # point is then one Newton step away
+    assert o.residuals[0] > 1e-3 and o.residual <= orbits_mod.DEFAULT_TOL
+    np.testing.assert_allclose(o.z, _linear_steady_state(ROLLING, 0.0), rtol=0, atol=1e-12)
+    assert o.period == ROLLING.period
+
+
 def _no_work(*args, **kwargs):
     raise AssertionError("work was done before the arguments were checked")
 
@@ -220,7 +272,7 @@ def _no_work(*args, **kwargs):
 @pytest.mark.parametrize("kwargs,name", [
     ({"periods": 0}, "periods"), ({"periods": 1.5}, "periods"), ({"periods": True}, "periods"),
     ({"z0": [1.0, 0.0]}, "z0"), ({"z0": [1.0, float("nan"), 0.0]}, "z0"),
-    ({"z0": "abc"}, "z0"), ({"z0": [1.0, 0.0, 0.0, 0.0]}, "z0"),
+    ({"z0": "abc"}, "z0"), ({"z0": [1.0, [0.0, 1.0], 0.0]}, "z0"), ({"z0": [1.0, 0.0, 0.0, 0.0]}, "z0"),
     ({"transient_periods": -1}, "transient_periods"),
     ({"transient_periods": 2.5}, "transient_periods"),
     ({"phase": 1.0}, "phase"), ({"phase": -0.1}, "phase"), ({"phase": float("nan")}, "phase"),
