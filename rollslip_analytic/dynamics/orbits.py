@@ -74,8 +74,10 @@ _MAX_HALVINGS = 30
 #: a small ``c`` accepts any clear decrease).
 _ARMIJO = 1e-4
 #: Extra Newton steps once the tolerance is met, each kept only if it lowers the
-#: residual: they take the orbit to the rounding floor of the map.
+#: residual by the factor ``_POLISH_GAIN`` at least: they take the orbit down to the
+#: rounding floor of the map (~1e-16) and stop there.
 _POLISH_STEPS = 2
+_POLISH_GAIN = 0.5
 
 
 class ShootingError(SolverError):
@@ -145,7 +147,7 @@ class PeriodicOrbit:
         The residual at every Newton iterate, the start first.
     iterations : int
         Newton steps taken (each one Jacobian evaluation), including at most
-        two polishing steps after the tolerance was met, kept when they lowered the
+        two polishing steps after the tolerance was met, kept when they halved the
         residual.
     """
 
@@ -310,7 +312,7 @@ class _Shooter:
                 break
             zt = self._project(z + step, mj.manifold)
             rt = self._residual(zt)
-            if not rt < res:
+            if not rt < _POLISH_GAIN * res:
                 break
             mt = self.pm.jacobian(zt)
             if mt.manifold != mj.manifold:
