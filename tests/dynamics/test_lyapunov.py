@@ -1,0 +1,129 @@
+"""Lyapunov exponents from the exact tangent dynamics, cross-checked against the map's
+multipliers on periodic orbits, the rolling decay rate, the switch determinants and a
+two-trajectory estimate."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams, solve
+from rollslip_analytic.dynamics import LyapunovResult, lyapunov_exponents
+from rollslip_analytic.model.forces import rolling_force
+
+from dyn_cases import (CHAOS, PURE_SLIP, ROLLING, ROLLSLIP, attractor_state, section_point,
+                       two_trajectory_exponent)
+
+
+def test_periodic_roll_slip_orbit_exponents_are_log_multipliers():
+    """0.815/0.004: the exponents are log|mu|/T of the map's multipliers (the 2-D map
+    at the rolling section) and -inf (the stick).  The tangent basis is aligned during
+    the transient, so after 1000 + 2000 periods the agreement is at the level of the
+    orbit's convergence (|mu| <= 0.903 per period): 1e-8 s^-1 allowed, measured 1e-11."""
+    pm, z, n = section_point(ROLLSLIP, 1000, 0.0)
+    mu = np.linalg.eigvals(pm.jacobian(z, n).J)
+    expected = np.sort(np.log(np.abs(mu)) / pm.period)[::-1]
+    res = lyapunov_exponents(ROLLSLIP, periods=2000, transient_periods=1000)
+    assert isinstance(res, LyapunovResult)
+    assert res.exponents[2] == -math.inf and res.stderr[2] == 0.0
+    np.testing.assert_allclose(res.exponents[:2], expected, rtol=0, atol=1e-8)
+    assert np.all(res.stderr[:2] < 1e-8)
+    assert res.collapsed_periods == 2000          # a stick in every period
+    assert res.running.shape == (2000, 3) and res.periods == 2000
+
+
+def test_pure_rolling_exponents_are_the_rolling_decay_rate():
+    """Pure rolling: both finite exponents tend to -c/(2 m_eff) (a complex pair of
+    multipliers of modulus exp(-c T/(2 m_eff))), the third is -inf (the projection onto
+    the rolling manifold at every section).  Their sum is log|det| per time, exactly
+    -c/m_eff (1e-10 relative); each one differs from the rate by a bounded oscillation
+    of log|v_n| over the run, at most log(cond) / (N T) with cond ~ 3 for the rolling
+    eigenvectors in (x, v, W): 2e-5 s^-1 allowed for N = 10^4.  Without the
+    projection, rounding would feed the neutral off-manifold direction."""
+    p = ROLLING
+    res = lyapunov_exponents(p, periods=10_000, transient_periods=10)
+    rate = -p.c / (2 * p.m_eff)
+    assert res.exponents[2] == -math.inf
+    assert res.exponents[0] + res.exponents[1] == pytest.approx(2 * rate, rel=1e-10)
+    np.testing.assert_allclose(res.exponents[:2], rate, rtol=0, atol=2e-5)
+
+
+def test_pure_slip_spectrum_matches_multipliers_and_determinants():
+    """A pure-slip periodic orbit (two reversals per period): three finite exponents.
+    Its multipliers are a real one and a complex pair.  The real one's exponent is
+    log|mu|/T to 1e-8 s^-1 (orbit converged after 100 periods, basis aligned); the
+    pair's two exponents oscillate about log|mu|/T by at most log(cond)/(N T)
+    (cond < 10 for these eigenvectors: 1e-4 s^-1 allowed at N = 4000), and their sum
+    is exact (1e-10 relative).  The sum of all three is -c/m plus the time average of
+    log det S over the reversals (1e-10 relative: the same logs in another order)."""
+    p = PURE_SLIP
+    pm, z, n = section_point(p, 100, 0.0)
+    res_map = pm.jacobian(z, n)
+    mu = np.linalg.eigvals(res_map.J)
+    real = mu[np.abs(mu.imag) == 0.0].real
+    pair = mu[mu.imag != 0.0]
+    assert real.size == 1 and pair.size == 2
+    lam_real = math.log(abs(real[0])) / pm.period
+    lam_pair = math.log(abs(pair[0])) / pm.period
+    N = 4000
+    res = lyapunov_exponents(p, periods=N, transient_periods=100)
+    e = res.exponents
+    assert np.all(np.isfinite(e)) and res.collapsed_periods == 0
+    j = int(np.argmin(np.abs(e - lam_real)))
+    others = np.delete(e, j)
+    assert e[j] == pytest.approx(lam_real, abs=1e-8)
+    assert others.sum() == pytest.approx(2 * lam_pair, rel=1e-10)
+    np.testing.assert_allclose(others, lam_pair, rtol=0, atol=math.log(10) / (N * pm.period))
+    tb = res_map.solution.table
+    fk = p.kinetic_force
+    logdet = 0.0
+    for i in np.flatnonzero(tb.end_reason == 2):
+        P = abs(rolling_force(p, float(tb.t_end[i]), tb.y_end[i][0], tb.y_end[i][1]))
+        logdet += math.log((P - fk) / (P + fk))
+    assert e.sum() == pytest.approx(-p.c / p.m + logdet / pm.period, rel=1e-10)
+
+
+def test_chaotic_case_largest_exponent_agrees_with_two_trajectories():
+    """0.815/0.01: the largest exponent from the tangent dynamics and from a reference
+    and a perturbed run (separation 1e-9, renormalised every period) agree within
+    three combined standard errors (batch means).  The two estimates follow different
+    realisations of the chaotic trajectory (a chain of one-period runs and one long
+    run part after ~100 periods by rounding), so they agree statistically, not bit by
+    bit.  The exponent is positive by many standard errors."""
+    p = CHAOS
+    y = attractor_state(p, 500, 0.0)
+    N, skip = 2000, 50
+    res = lyapunov_exponents(p, periods=N, transient_periods=skip, y0=y)
+    _, logs = two_trajectory_exponent(p, y, 0.0, N + skip, d0=1e-9)
+    logs = logs[skip:]
+    lam2 = logs.sum() / (N * p.period)
+    batch = logs.reshape(20, -1).sum(axis=1) / (N / 20 * p.period)
+    se2 = batch.std(ddof=1) / math.sqrt(20)
+    assert res.exponents[0] > 5 * res.stderr[0] > 0.0
+    assert abs(res.exponents[0] - lam2) < 3 * math.hypot(res.stderr[0], se2)
+    assert res.exponents[2] == -math.inf
+
+
+def test_running_estimate_ends_at_the_exponents():
+    res = lyapunov_exponents(CHAOS, periods=200, transient_periods=20, batches=10)
+    assert res.batches == 10
+    last = res.running[-1]
+    np.testing.assert_array_equal(np.sort(last)[::-1], res.exponents)
+    assert res.t_end == pytest.approx(220 * CHAOS.period, rel=1e-15)
+    assert res.largest == res.exponents[0]
+    assert res.sum_finite == pytest.approx(res.exponents[:2].sum(), rel=1e-15)
+
+
+@pytest.mark.parametrize("kw,name", [({"periods": 1}, "periods"), ({"periods": 2.0}, "periods"),
+                                     ({"transient_periods": -1}, "transient_periods"),
+                                     ({"batches": 1}, "batches"), ({"batches": 30, "periods": 20},
+                                                                   "batches"),
+                                     ({"phase": 1.0}, "phase"), ({"y0": (1.0, 0.0)}, "y0")])
+def test_bad_arguments_are_refused_by_name(kw, name):
+    with pytest.raises(ValueError, match=name):
+        lyapunov_exponents(ROLLSLIP, **kw)
+
+
+def test_omega_zero_is_refused():
+    with pytest.raises(ValueError, match="omega"):
+        lyapunov_exponents(ROLLSLIP.replace(omega=0.0))
