@@ -52,7 +52,7 @@ _STICK = END_REASON_CODE[EndReason.STICK]
 _GROWTH_LIMIT = 1e100
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class LyapunovResult:
     """The Lyapunov spectrum of the reduced flow, with its uncertainty.
 
@@ -86,6 +86,11 @@ class LyapunovResult:
     wall_time : float
         Seconds of wall time taken.
     params : DiskParams
+
+    Notes
+    -----
+    Frozen: the arrays are read-only.  Compared by identity (arrays have no single
+    truth value).
     """
 
     exponents: np.ndarray
@@ -101,6 +106,10 @@ class LyapunovResult:
     t_end: float
     wall_time: float
     params: DiskParams = field(repr=False)
+
+    def __post_init__(self) -> None:
+        for name in ("exponents", "stderr", "running"):
+            getattr(self, name).flags.writeable = False
 
     @property
     def largest(self) -> float:

@@ -41,7 +41,7 @@ and 6.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -73,7 +73,7 @@ def impulse_direction(params: DiskParams) -> np.ndarray:
     numpy.ndarray
         Shape ``(3,)``.
     """
-    return np.array([0.0, 1.0 / params.m, -params.R / float(params.I)])
+    return np.array([0.0, 1.0 / params.m, -params.R / cast(float, params.I)])
 
 
 def contact_gradient(params: DiskParams) -> np.ndarray:

@@ -48,6 +48,27 @@ def test_pure_rolling_exponents_are_the_rolling_decay_rate():
     np.testing.assert_allclose(res.exponents[:2], rate, rtol=0, atol=2e-5)
 
 
+def test_without_the_rolling_projection_a_neutral_direction_takes_over(monkeypatch):
+    """The pitfall the rolling-section projection removes: the rolling transition
+    matrix keeps the off-manifold component (vc) with multiplier 1, so without the
+    projection the largest 'exponent' of a pure roll is ~0 instead of -c/(2 m_eff)
+    (measured: 1.2e-5 after 2000 periods, against the true 1e-3, approaching 0 like
+    1/(N T)): 5e-5 allowed.  Nothing is -inf any more either."""
+    from rollslip_analytic.dynamics import lyapunov as ly
+    monkeypatch.setattr(ly, "saltation_slip_roll", lambda params: np.eye(3))
+    res = ly.lyapunov_exponents(ROLLING, periods=2000, transient_periods=10)
+    assert abs(res.exponents[0]) < 5e-5 < 0.05 * ROLLING.c / (2 * ROLLING.m_eff) + 1e-9
+    assert np.all(np.isfinite(res.exponents))
+
+
+def test_result_is_frozen():
+    res = lyapunov_exponents(ROLLSLIP, periods=4, transient_periods=0)
+    with pytest.raises(Exception):
+        res.periods = 5
+    with pytest.raises(ValueError):
+        res.exponents[0] = 0.0
+
+
 def test_pure_slip_spectrum_matches_multipliers_and_determinants():
     """A pure-slip periodic orbit (two reversals per period): three finite exponents.
     Its multipliers are a real one and a complex pair.  The real one's exponent is
