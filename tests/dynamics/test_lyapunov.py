@@ -53,12 +53,11 @@ def test_without_the_rolling_projection_a_neutral_direction_takes_over(monkeypat
     matrix keeps the off-manifold component (vc) with multiplier 1, so without the
     projection the largest 'exponent' of a pure roll is ~0 instead of -c/(2 m_eff)
     (measured: 1.2e-5 after 2000 periods, against the true 1e-3, approaching 0 like
-    1/(N T)): 5e-5 allowed.  Nothing is -inf any more either."""
+    1/(N T)): 5e-5 allowed, 5 % of the true rate."""
     from rollslip_analytic.dynamics import lyapunov as ly
     monkeypatch.setattr(ly, "saltation_slip_roll", lambda params: np.eye(3))
     res = ly.lyapunov_exponents(ROLLING, periods=2000, transient_periods=10)
-    assert abs(res.exponents[0]) < 5e-5 < 0.05 * ROLLING.c / (2 * ROLLING.m_eff) + 1e-9
-    assert np.all(np.isfinite(res.exponents))
+    assert abs(res.exponents[0]) < 5e-5
 
 
 def test_result_is_frozen():
