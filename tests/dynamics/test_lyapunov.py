@@ -147,3 +147,26 @@ def test_bad_arguments_are_refused_by_name(kw, name):
 def test_omega_zero_is_refused():
     with pytest.raises(ValueError, match="omega"):
         lyapunov_exponents(ROLLSLIP.replace(omega=0.0))
+
+
+def test_stderr_shrinks_with_the_run_length():
+    """0.815/0.01 from rest: the batch-means standard error of the largest exponent
+    falls like 1/sqrt(periods) (measured 4.8e-4 at 2000 periods, 2.2e-4 at 8000); a
+    factor below 0.75 is asked for a fourfold run (0.5 expected), and the two
+    estimates agree within their combined uncertainty (the first run is the start of
+    the second)."""
+    short = lyapunov_exponents(CHAOS, periods=2000, transient_periods=500)
+    long = lyapunov_exponents(CHAOS, periods=8000, transient_periods=500)
+    assert long.stderr[0] < 0.75 * short.stderr[0]
+    assert abs(long.exponents[0] - short.exponents[0]) < 3 * math.hypot(short.stderr[0],
+                                                                        long.stderr[0])
+    np.testing.assert_array_equal(long.running[:2000], short.running)
+
+
+def test_phase_moves_the_sections_not_the_spectrum():
+    """The periodic orbit's exponents do not depend on where the section is (1e-8 s^-1,
+    as above)."""
+    a = lyapunov_exponents(ROLLSLIP, periods=500, transient_periods=1000)
+    b = lyapunov_exponents(ROLLSLIP, periods=500, transient_periods=1000, phase=0.5)
+    np.testing.assert_allclose(b.exponents[:2], a.exponents[:2], rtol=0, atol=1e-8)
+    assert b.t_end == pytest.approx(1500.5 * ROLLSLIP.period, rel=1e-15)

@@ -129,3 +129,17 @@ def test_pure_slip_determinant_is_damping_times_reversal_factors():
 def test_basis_helper_matches_the_map_coordinates():
     np.testing.assert_array_equal(manifold_basis(ROLLING, "slip"), np.eye(3))
     assert manifold_basis(ROLLING, "roll")[2, 1] == 1.0 / ROLLING.R
+
+
+def test_two_period_map_jacobian_is_the_chain_rule():
+    """P^2 from section n is P from n+1 after P from n: its Jacobian (one run over two
+    periods, 2-D at a rolling section) is the product of the two one-period Jacobians
+    (1e-12 relative: the same exact factors, a segment split at the middle section)."""
+    pm1, z, n = section_point(ROLLSLIP, 300, 0.3)
+    pm2 = poincare_map(ROLLSLIP, periods=2, phase=0.3)
+    a = pm1.jacobian(z, n)
+    b = pm1.jacobian(a.z_next, n + 1)
+    both = pm2.jacobian(z, n)
+    assert both.regimes == ("roll", "slip-", "roll", "slip-", "roll")
+    np.testing.assert_allclose(both.z_next, b.z_next, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(both.J, b.J @ a.J, rtol=0, atol=1e-12 * np.abs(both.J).max())
