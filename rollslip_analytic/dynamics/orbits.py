@@ -25,13 +25,14 @@ stick (the slip -> roll saltation matrix is a projection of rank 2; on a rolling
 section it is the direction off the rolling manifold, which the 2-D map has already
 removed), and the exact ``1`` of the full 4-D state (``theta`` is cyclic).  The forced
 system is not autonomous: there is no time-translation multiplier.  ``stable`` means
-every non-trivial multiplier lies strictly inside the unit circle.
+every non-trivial multiplier lies strictly inside the unit circle (linear stability:
+the map is smooth near an orbit that does not graze a switching surface).
 
 **Symmetry.**  The model is invariant under the mirror ``sigma: (x - L, x', theta') ->
 -(x - L, x', theta')`` combined with a half-period shift of the forcing: if ``y(t)``
-is a motion, so is ``sigma y(t + T/2)`` (:mod:`~rollslip_analytic.dynamics.periodicity`).  The mirror partner of an orbit through ``z``
-at the section ``t0`` therefore passes through ``sigma z(t0 + T/2)`` at the same
-section.  An orbit is **symmetric** when that point lies on the orbit itself (it is
+is a motion, so is ``sigma y(t + T/2)`` (:mod:`~rollslip_analytic.dynamics.periodicity`).
+The mirror partner of an orbit through ``z`` at the section ``t0`` therefore passes
+through ``sigma z(t0 + T/2)`` at the same section.  An orbit is **symmetric** when that point lies on the orbit itself (it is
 one of the orbit's ``k`` section points); otherwise the partner is a distinct orbit
 with the same multipliers (:meth:`PeriodicOrbit.mirror_partner`).
 
@@ -430,6 +431,9 @@ def find_periodic_orbit(params: DiskParams, periods: int = 1, z0: Any = None,
         Newton did not converge (no decrease along a damped step, a singular
         ``J - I``, or ``max_iter`` reached); the message and ``residuals`` attribute
         hold the residual history.
+    FloatingPointError
+        From the map's Jacobian, if an iterate's run crosses a switch exactly
+        tangentially (the map has no derivative there).
     """
     check_params(params)
     if not params.omega > 0.0:

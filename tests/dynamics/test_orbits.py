@@ -272,7 +272,8 @@ def _no_work(*args, **kwargs):
 @pytest.mark.parametrize("kwargs,name", [
     ({"periods": 0}, "periods"), ({"periods": 1.5}, "periods"), ({"periods": True}, "periods"),
     ({"z0": [1.0, 0.0]}, "z0"), ({"z0": [1.0, float("nan"), 0.0]}, "z0"),
-    ({"z0": "abc"}, "z0"), ({"z0": [1.0, [0.0, 1.0], 0.0]}, "z0"), ({"z0": [1.0, 0.0, 0.0, 0.0]}, "z0"),
+    ({"z0": "abc"}, "z0"), ({"z0": [1.0, [0.0, 1.0], 0.0]}, "z0"),
+    ({"z0": [1.0, 0.0, 0.0, 0.0]}, "z0"),
     ({"transient_periods": -1}, "transient_periods"),
     ({"transient_periods": 2.5}, "transient_periods"),
     ({"phase": 1.0}, "phase"), ({"phase": -0.1}, "phase"), ({"phase": float("nan")}, "phase"),
