@@ -10,7 +10,8 @@ import pytest
 
 from rollslip_analytic import DiskParams, solve, steady_state_metrics
 from rollslip_analytic.dynamics import (PeriodicOrbit, ShootingError, detect_period,
-                                        find_periodic_orbit, mirror_state, reduce_state)
+                                        find_periodic_orbit, lyapunov_exponents, mirror_state,
+                                        reduce_state)
 from rollslip_analytic.dynamics import orbits as orbits_mod
 from rollslip_analytic.dynamics.periodicity import SAME_POINT, scaled_distance
 from rollslip_analytic.model.errors import SolverError
@@ -119,6 +120,19 @@ def test_thesis_004_leading_multiplier_is_the_decay_rate_of_a_run(orbit_004):
     # 1e-5: the second multiplier's share decays like (0.105/0.903)^30 ~ 1e-28; what
     # is left is the map's curvature at distances ~1e-7 and rounding (1e-16 / 1e-7)
     np.testing.assert_allclose(ratio, o.multipliers[0].real, rtol=0, atol=1e-5)
+
+
+def test_thesis_004_multipliers_agree_with_the_lyapunov_spectrum(orbit_004):
+    """Two routes to the same numbers: the orbit's multipliers and the Lyapunov
+    exponents of a run on it, ``log|mu| / T``, and ``-inf`` for the stick."""
+    o, p = orbit_004, THESIS_004
+    r = lyapunov_exponents(p, periods=2000, transient_periods=200, y0=o.y0)
+    # 1e-9 s^-1: on a period-1 orbit the QR exponents over whole periods are the
+    # logs of the multipliers up to the tangent vectors' alignment, which decays like
+    # (|mu_2| / |mu_1|)^n ~ 0.116^200 (measured agreement 5e-16 and 3e-13)
+    np.testing.assert_allclose(r.exponents[:2], np.log(np.abs(o.multipliers)) / p.period,
+                               rtol=0, atol=1e-9)
+    assert r.exponents[2] == -math.inf
 
 
 def test_thesis_004_mirror_partner(orbit_004):
