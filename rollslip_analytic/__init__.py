@@ -11,10 +11,14 @@ from .studies.metrics import SteadyStateMetrics, steady_state_metrics
 from .studies.result import SweepResult
 from .studies.sweep import sweep
 from .studies.store import SweepStore
+from .dynamics import (LyapunovResult, MapJacobian, PeriodicOrbit, PoincareMap, ShootingError,
+                       find_periodic_orbit, lyapunov_exponents, poincare_map)
 
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
            "solve_ode", "EventSearchError", "SegmentLimitError",
-           "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore"]
+           "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore",
+           "poincare_map", "PoincareMap", "MapJacobian", "find_periodic_orbit", "PeriodicOrbit",
+           "ShootingError", "lyapunov_exponents", "LyapunovResult"]
 
 
 def __getattr__(name: str) -> object:
