@@ -20,7 +20,8 @@ PKG = pathlib.Path(rollslip_analytic.__file__).parent
 #: What each layer may import from the package (besides itself).  The rules of
 #: the architecture: ``model`` imports nothing above it; ``check`` never imports
 #: ``exact`` (and ``exact`` never ``check``), so the cross-check stays independent;
-#: ``exact`` never imports ``studies`` or ``cli``.
+#: ``exact`` never imports ``studies`` or ``cli``; ``dynamics`` (maps, tangent dynamics)
+#: sits on ``exact`` and never imports ``check``.
 ALLOWED = {
     "model": set(),
     "dense": {"model"},

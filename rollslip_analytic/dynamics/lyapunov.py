@@ -251,6 +251,17 @@ def lyapunov_exponents(params: DiskParams, periods: int = 2000, transient_period
     A time-average over a finite run: on a chaotic attractor the estimate converges
     like ``1/sqrt(periods)`` (see ``stderr`` and ``running``); on a periodic orbit it
     reaches ``log|mu| / (k T)`` once the transient has converged onto the orbit.
+
+    Examples
+    --------
+    The thesis's periodic roll-slip case: two finite exponents (``log|mu| / T`` of
+    the orbit's multipliers) and the stick's ``-inf``.
+
+    >>> from rollslip_analytic import DiskParams
+    >>> res = lyapunov_exponents(DiskParams.thesis(omega=0.815, mu_s=0.004), periods=200,
+    ...                          transient_periods=1000)
+    >>> [round(float(e), 4) for e in res.exponents]
+    [-0.0133, -0.2927, -inf]
     """
     check_params(params)
     if not params.omega > 0.0:

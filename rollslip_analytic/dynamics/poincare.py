@@ -300,6 +300,12 @@ class PoincareMap:
             If ``z`` is not three finite reals or ``n`` not an integer.
         FloatingPointError
             If the run crosses a switch that is exactly tangential (no derivative).
+
+        Notes
+        -----
+        A point with ``vc = 0`` where the rulebook slips (``|P_r|`` beyond the static
+        limit) is a slipping point: ``J`` is then the derivative for perturbations
+        that keep the slip direction the rulebook chose.
         """
         M, sol, rolling = self.tangent(z, n)
         if rolling:
