@@ -170,3 +170,15 @@ def test_phase_moves_the_sections_not_the_spectrum():
     b = lyapunov_exponents(ROLLSLIP, periods=500, transient_periods=1000, phase=0.5)
     np.testing.assert_allclose(b.exponents[:2], a.exponents[:2], rtol=0, atol=1e-8)
     assert b.t_end == pytest.approx(1500.5 * ROLLSLIP.period, rel=1e-15)
+
+
+def test_renormalising_inside_periods_changes_nothing(monkeypatch):
+    """The extra QR steps taken when the basis grows large inside a period (here forced
+    after every switch by a limit of 0) leave the exponents unchanged: 1e-12 s^-1, the
+    rounding of a few more 3x3 factorisations summed over the run."""
+    from rollslip_analytic.dynamics import lyapunov as ly
+    ref = lyapunov_exponents(CHAOS, periods=300, transient_periods=50)
+    monkeypatch.setattr(ly, "_GROWTH_LIMIT", 0.0)
+    got = ly.lyapunov_exponents(CHAOS, periods=300, transient_periods=50)
+    np.testing.assert_allclose(got.exponents[:2], ref.exponents[:2], rtol=0, atol=1e-12)
+    assert got.exponents[2] == -math.inf

@@ -183,3 +183,18 @@ def test_tangential_switches_raise():
     assert switch_saltation(p, 0, EndReason.T_END, 0.0, (1.0, 0.0, 0.0, 0.0)) is None
     with pytest.raises(ValueError, match="end_reason"):
         switch_saltation(p, 0, 7, 0.0, (1.0, 0.0, 0.0, 0.0))
+
+
+def test_flow_matrix_over_a_sub_span_composes():
+    """flow_matrix over [a, c] is flow_matrix over [b, c] times that over [a, b], for a
+    b inside a segment and a and c cutting segments too (1e-12 relative: products of
+    the same exact factors, one segment split)."""
+    sol = solve(ROLLSLIP, 60 * ROLLSLIP.period)
+    T = ROLLSLIP.period
+    a, b, c = 20.3 * T, 31.7 * T, 45.1 * T
+    whole, n_whole = flow_matrix(sol, a, c)
+    first, n1 = flow_matrix(sol, a, b)
+    second, n2 = flow_matrix(sol, b, c)
+    np.testing.assert_allclose(whole, second @ first, rtol=0,
+                               atol=1e-12 * np.abs(whole).max())
+    assert n_whole == n1 + n2 > 0
