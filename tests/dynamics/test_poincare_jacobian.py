@@ -143,3 +143,48 @@ def test_two_period_map_jacobian_is_the_chain_rule():
     assert both.regimes == ("roll", "slip-", "roll", "slip-", "roll")
     np.testing.assert_allclose(both.z_next, b.z_next, rtol=0, atol=1e-13)
     np.testing.assert_allclose(both.J, b.J @ a.J, rtol=0, atol=1e-12 * np.abs(both.J).max())
+
+
+def _den_hartog_case(omega, I):
+    from rollslip_analytic import DiskParams
+    from rollslip_analytic.dynamics import reduce_state
+    from dyn_cases import attractor_state
+    p = DiskParams(m=1.0, R=0.5, k=1.0, c=0.0, L=1.0, F=0.1, omega=omega, mu_s=0.003,
+                   mu_k=0.003, I=I, g=9.81)
+    pm = poincare_map(p, phase=0.25)
+    z = reduce_state(attractor_state(p, 400, 0.25))
+    return p, pm, pm.jacobian(z, 400)
+
+
+@pytest.mark.parametrize("omega", [0.7, 1.3])
+def test_heavy_disk_is_den_hartogs_non_sticking_coulomb_oscillator(omega):
+    """I >> m R^2, c = 0: the disk's spin hardly changes, so the centre is Den Hartog's
+    undamped Coulomb oscillator, whose symmetric non-sticking orbit (two stops half a
+    period apart, each multiplying the velocity perturbation by rho = a+/a- =
+    (|P| - Fk)/(|P| + Fk)) has the multipliers mu = lambda^2 with
+    lambda^2 - (1 + rho) cos(theta) lambda + rho = 0, theta = pi sqrt(k/m)/omega: a
+    complex pair of modulus rho < 1 (stable).  The 3-D map adds a near-neutral spin
+    direction (multiplier -> 1).  The deviations are O(m R^2 / I): 5 m R^2 / I allowed
+    (measured 0.5 to 1.3 m R^2/I), and they shrink by more than 30 when I grows 100-fold."""
+    devs = []
+    for scale in (1e6, 1e8):
+        p, pm, res = _den_hartog_case(omega, scale * 0.25)
+        tb = res.solution.table
+        assert res.regimes == ("slip+", "slip-", "slip+") or \
+            res.regimes == ("slip-", "slip+", "slip-")
+        stops = tb.t_end[np.flatnonzero(tb.end_reason == 2)]
+        assert stops[1] - stops[0] == pytest.approx(pm.period / 2, rel=1e-5)   # symmetric
+        i = int(np.flatnonzero(tb.end_reason == 2)[0])
+        P = abs(rolling_force(p, float(tb.t_end[i]), tb.y_end[i][0], tb.y_end[i][1]))
+        rho = (P - p.kinetic_force) / (P + p.kinetic_force)
+        theta = math.pi * math.sqrt(p.k / p.m) / omega
+        lam = np.roots([1.0, -(1.0 + rho) * math.cos(theta), rho])
+        expected = np.sort_complex(lam ** 2)
+        mu = np.linalg.eigvals(res.J)
+        spin = int(np.argmin(np.abs(mu - 1.0)))
+        got = np.sort_complex(np.delete(mu, spin))
+        dev = max(np.abs(got - expected).max(), abs(mu[spin] - 1.0))
+        assert dev < 5.0 / scale
+        assert np.abs(got).max() < 1.0 and np.abs(got) == pytest.approx(rho, rel=5.0 / scale)
+        devs.append(dev)
+    assert devs[1] < devs[0] / 30
