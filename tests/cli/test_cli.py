@@ -278,3 +278,14 @@ def test_debug_traceback_from_the_command_line(tmp_path):
     assert "StoreError" in debug.stderr
     assert debug.stderr.strip().splitlines()[-1] == lines[0]
     assert bad.read_text().startswith("not a database")                 # untouched
+
+
+def test_the_first_run_says_once_that_it_compiles(capsys, monkeypatch):
+    # a fresh environment: the kernel is neither compiled in this process nor cached
+    monkeypatch.setattr(common, "kernel_cached", lambda: False)
+    assert main(["simulate", "--periods", "3", "--show", "0"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("compiling the exact kernel") == 1 and err.startswith("rollslip simulate:")
+    monkeypatch.setattr(common, "kernel_cached", lambda: True)
+    assert main(["simulate", "--periods", "3", "--show", "0"]) == 0
+    assert "compiling" not in capsys.readouterr().err

@@ -210,3 +210,12 @@ def test_dask_distributed_executor():
     ref = sweep(base, omegas, mus, executor="serial")
     for name in METRIC_NAMES:
         np.testing.assert_array_equal(r.metric(name), ref.metric(name))
+
+
+def test_points_go_to_workers_in_chunks():
+    from rollslip_analytic.studies import sweep as sweep_mod
+    todo = [(0.004, 0.78 + 0.001 * i) for i in range(1005)]
+    chunks = sweep_mod._chunks(todo, 2)
+    assert [pt for c in chunks for pt in c] == todo           # every point once, in order
+    assert len(chunks) == 16 and max(map(len, chunks)) == 63  # ~8 tasks per worker
+    assert sweep_mod._chunks(todo[:3], 2) == [[p] for p in todo[:3]]
