@@ -16,6 +16,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..model.params import finite_real
 from ..model.regimes import REGIME_BY_CODE, REGIME_CODE
 from ..model.switching import END_REASON_BY_CODE, END_REASON_CODE
 from .segment import Segment
@@ -165,6 +166,17 @@ class SegmentTable:
                    y_start=[s.y_start for s in segments], y_end=[s.y_end for s in segments],
                    coef=coef)
 
+    @classmethod
+    def _trusted(cls, **columns: np.ndarray) -> "SegmentTable":
+        """A table of columns a solver produced and guarantees (right dtypes, shapes,
+        finite, tiling): frozen in place, not copied, not checked again."""
+        self = object.__new__(cls)
+        for name in _COLUMNS:
+            arr = columns[name]
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        return self
+
     def __len__(self) -> int:
         return int(self.t_start.shape[0])
 
@@ -191,3 +203,15 @@ class SegmentTable:
 
     def __repr__(self) -> str:
         return f"SegmentTable({len(self)} segments, {self.coef.shape[1]} coef columns)"
+
+
+def check_span(method: Any, t0: Any, t_end: Any) -> tuple[float, float]:
+    """The checked ``method`` and span, in the order (and with the messages) of the
+    constructor's checks."""
+    if not isinstance(method, str):
+        raise ValueError(f"method must be a str, got {method!r}")
+    t0f = finite_real("t0", t0)
+    tef = finite_real("t_end", t_end)
+    if not tef > t0f:
+        raise ValueError(f"t_end must be greater than t0, got t_end={tef!r} <= t0={t0f!r}")
+    return t0f, tef
