@@ -47,6 +47,17 @@ slips_per_period, theta_drift : ndarray
         ``n_points``, ``n_computed`` (this call), ``n_reused`` (from the store),
         ``n_errors``, ``wall_time`` [s], ``cpu_time`` (sum of the workers' wall
         times of the computed points) and ``executor`` (a description).
+    method : {"long-run", "shooting"}
+        How the sweep computed its steady states (``sweep(method=...)``).
+    steady_method : ndarray or None
+        For ``method="shooting"``: per point (shape :attr:`shape`, read-only, of
+        str) ``"shooting"`` where a stable orbit gave the metrics, ``"long-run"``
+        where the point fell back to the long run, ``""`` for a failed point.
+        ``None`` for a long-run sweep (every point is a long run), and after
+        :meth:`from_csv` (the CSV does not hold it).
+    orbit_periods : ndarray or None
+        For ``method="shooting"``: the orbit's period in forcing periods per point
+        (int, 0 where the long run was used or the point failed); else ``None``.
     """
 
     base_params: DiskParams
@@ -63,6 +74,9 @@ slips_per_period, theta_drift : ndarray
     theta_drift: np.ndarray
     errors: Mapping = field(default_factory=dict)
     stats: Mapping = field(default_factory=dict)
+    method: str = "long-run"
+    steady_method: np.ndarray | None = field(default=None, repr=False)
+    orbit_periods: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -220,8 +234,10 @@ slips_per_period, theta_drift : ndarray
         return out
 
     def __repr__(self) -> str:
+        shot = "" if self.method == "long-run" else f", method={self.method!r}"
         return (f"SweepResult({len(self.mu_s_values)} mu_s x {len(self.omegas)} omegas, "
-                f"periods={self.periods}, discard={self.discard}, {len(self.errors)} errors)")
+                f"periods={self.periods}, discard={self.discard}{shot}, "
+                f"{len(self.errors)} errors)")
 
 
 def _base_from_row(row: Mapping) -> DiskParams:

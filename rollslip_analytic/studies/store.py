@@ -5,7 +5,9 @@ A :class:`SweepStore` holds one row per computed point of a frequency sweep
 :func:`point_key`, a SHA-256 hash of the *full* parameter set of that point
 (all eleven :class:`~rollslip_analytic.model.params.DiskParams` fields, with the
 point's ``omega`` and ``mu_s``), the run length ``periods``, the discarded
-transient ``discard`` and :data:`METRICS_VERSION`.  Two sweeps that share
+transient ``discard``, :data:`METRICS_VERSION` and, for a sweep with
+``method="shooting"``, the shooting options (a shot point is a different point from a
+long-run one; a default point's key is the one it always had).  Two sweeps that share
 points therefore share rows, whatever grids they were started with, and a
 change of any parameter is a different point.
 
@@ -27,6 +29,11 @@ Design
   exact) and the parameters as JSON written with ``repr`` precision, so a
   resumed sweep returns exactly the numbers of an uninterrupted one.  SQLite
   has no NaN: a NaN metric is stored as ``NULL`` and read back as NaN.
+* **Schema version 2** adds three columns to version 1: ``method`` (the shooting
+  options as JSON, NULL for a default point), ``steady_method`` (``"shooting"`` or
+  ``"long-run"``, which computation gave a shot point's metrics) and
+  ``orbit_periods`` (the orbit's period, 0 for the long run).  A version-1 store is
+  upgraded in place when opened (its rows are default points: NULL in the three).
 * A point whose computation raised is stored with ``status = 'error'`` and the
   error text (and traceback); it counts as finished on resume.  Call
   :meth:`SweepStore.clear_errors` to have such points retried.
@@ -35,7 +42,6 @@ Design
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
 import json
 import math
 import os
@@ -44,55 +50,15 @@ from dataclasses import dataclass, field
 from types import TracebackType
 from typing import Iterable, Iterator, Literal, Mapping
 
+from .keys import METRICS_VERSION, _canonical_params, _method_text, point_key
 from .metrics import METRIC_NAMES
-from .points_csv import PARAM_NAMES, write_points_csv
+from .points_csv import write_points_csv
 
 __all__ = ["METRICS_VERSION", "SweepStore", "StoreError", "PointRecord",
            "point_key"]
 
 
-#: Part of every point key: bump it when the definition or the numerical method of
-#: the metrics changes, so that old rows are not silently reused.
-METRICS_VERSION = 1
-
-_SCHEMA_VERSION = 1
-
-
-def _canonical_params(params: Mapping) -> dict:
-    missing = [name for name in PARAM_NAMES if name not in params]
-    if missing:
-        raise ValueError(f"params is missing {missing}; pass DiskParams.to_dict() (I resolved)")
-    out = {}
-    for name in PARAM_NAMES:
-        value = float(params[name])
-        if not math.isfinite(value):
-            raise ValueError(f"params[{name!r}] must be finite, got {params[name]!r}")
-        out[name] = value
-    return out
-
-
-def point_key(params: Mapping, periods: int, discard: int) -> str:
-    """The store key of one sweep point.
-
-    Parameters
-    ----------
-    params : mapping
-        All eleven parameter fields of the point (``DiskParams.to_dict()``),
-        including its ``omega`` and ``mu_s``.
-    periods, discard : int
-        Run length and discarded transient, in forcing periods.
-
-    Returns
-    -------
-    str
-        Hex SHA-256 of a canonical JSON document of the parameters (floats at
-        ``repr`` precision, so bit-different values give different keys),
-        ``periods``, ``discard`` and :data:`METRICS_VERSION`.
-    """
-    doc = {"params": _canonical_params(params), "periods": int(periods),
-           "discard": int(discard), "metrics_version": METRICS_VERSION}
-    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode("ascii")).hexdigest()
+_SCHEMA_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -116,6 +82,13 @@ class PointRecord:
         Worker wall time [s] (informative only; not part of the result).
     created : str
         ISO time of the commit.
+    method : dict or None
+        The shooting options of a ``method="shooting"`` point; ``None`` for a
+        default point.
+    steady_method : str or None
+        ``"shooting"`` or ``"long-run"`` for a shot point that finished.
+    orbit_periods : int or None
+        The orbit's period of a shot point (0 for the long run).
     """
 
     key: str
@@ -128,6 +101,9 @@ class PointRecord:
     traceback: str | None = None
     elapsed: float = math.nan
     created: str = ""
+    method: dict | None = None
+    steady_method: str | None = None
+    orbit_periods: int | None = None
 
     @property
     def ok(self) -> bool:
@@ -151,8 +127,11 @@ class StoreError(ValueError):
 
 
 #: The columns of the ``points`` table, in order.
-_POINT_COLUMNS = ("key", "params", "omega", "mu_s", "periods", "discard", "status",
-                  *METRIC_NAMES, "error", "traceback", "elapsed", "created")
+_V1_COLUMNS = ("key", "params", "omega", "mu_s", "periods", "discard", "status",
+               *METRIC_NAMES, "error", "traceback", "elapsed", "created")
+#: The columns schema version 2 adds (see the module docstring), with their types.
+_V2_ADDED = (("method", "TEXT"), ("steady_method", "TEXT"), ("orbit_periods", "INTEGER"))
+_POINT_COLUMNS = _V1_COLUMNS + tuple(name for name, _ in _V2_ADDED)
 
 
 class SweepStore:
@@ -236,7 +215,7 @@ class SweepStore:
                              f"(its tables are {', '.join(sorted(tables))}; a store has meta "
                              f"and points)")
         columns = tuple(row[1] for row in self._check_open().execute("PRAGMA table_info(points)"))
-        if columns != _POINT_COLUMNS:
+        if columns not in (_POINT_COLUMNS, _V1_COLUMNS):
             raise StoreError(f"{self.path}: its points table is not a sweep store's (columns "
                              f"{', '.join(columns)})")
 
@@ -257,11 +236,22 @@ class SweepStore:
     error TEXT,
     traceback TEXT,
     elapsed REAL,
-    created TEXT NOT NULL
+    created TEXT NOT NULL,
+    method TEXT,
+    steady_method TEXT,
+    orbit_periods INTEGER
 )""")
             cur.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
                         (str(_SCHEMA_VERSION),))
             row = cur.execute("SELECT value FROM meta WHERE name = 'schema_version'").fetchone()
+            if row[0] == "1":           # upgrade in place: the columns version 2 adds
+                columns = [r[1] for r in cur.execute("PRAGMA table_info(points)")]
+                for name, kind in _V2_ADDED:
+                    if name not in columns:
+                        cur.execute(f"ALTER TABLE points ADD COLUMN {name} {kind}")
+                cur.execute("UPDATE meta SET value = ? WHERE name = 'schema_version'",
+                            (str(_SCHEMA_VERSION),))
+                row = (str(_SCHEMA_VERSION),)
         if row[0] != str(_SCHEMA_VERSION):
             raise StoreError(f"{self.path}: store schema version {row[0]} is not supported "
                              f"(this code reads and writes version {_SCHEMA_VERSION})")
@@ -290,59 +280,68 @@ class SweepStore:
     # ------------------------------------------------------------------ writing
     def _put(self, key: str, params: Mapping, periods: int, discard: int, status: str,
              metrics: Mapping | None, error: str | None, traceback: str | None,
-             elapsed: float | None) -> None:
+             elapsed: float | None, method: Mapping | None) -> None:
         params = _canonical_params(params)
-        if key != point_key(params, periods, discard):
-            raise ValueError("key does not match point_key(params, periods, discard)")
+        if key != point_key(params, periods, discard, method):
+            raise ValueError("key does not match point_key(params, periods, discard, method)")
         values = [None if metrics is None else _nan_to_none(metrics[name]) for name in METRIC_NAMES]
+        steady = None if metrics is None else metrics.get("steady_method")
+        orbit = None if metrics is None else metrics.get("orbit_periods")
         created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
-        placeholders = ", ".join("?" * (11 + len(METRIC_NAMES)))
+        placeholders = ", ".join("?" * len(_POINT_COLUMNS))
         with self._transaction() as cur:
             cur.execute(
-                f"INSERT OR REPLACE INTO points (key, params, omega, mu_s, periods, discard, status, "
-                f"{', '.join(METRIC_NAMES)}, error, traceback, elapsed, created) "
+                f"INSERT OR REPLACE INTO points ({', '.join(_POINT_COLUMNS)}) "
                 f"VALUES ({placeholders})",
                 [key, json.dumps(params), params["omega"], params["mu_s"], int(periods),
                  int(discard), status, *values, error, traceback,
-                 None if elapsed is None else _nan_to_none(elapsed), created])
+                 None if elapsed is None else _nan_to_none(elapsed), created,
+                 _method_text(method), None if steady is None else str(steady),
+                 None if orbit is None else int(orbit)])
 
     def put_result(self, key: str, params: Mapping, periods: int, discard: int,
-                   metrics: Mapping, elapsed: float | None = None) -> None:
+                   metrics: Mapping, elapsed: float | None = None, *,
+                   method: Mapping | None = None) -> None:
         """Record (and commit) a finished point.
 
         Parameters
         ----------
         key : str
-            :func:`point_key` of ``params``, ``periods``, ``discard``.
+            :func:`point_key` of ``params``, ``periods``, ``discard``, ``method``.
         params : mapping
             The point's eleven parameter fields.
         periods, discard : int
         metrics : mapping
-            Every name of :data:`METRIC_NAMES` to a float.
+            Every name of :data:`METRIC_NAMES` to a float; for a shot point also
+            ``steady_method`` and ``orbit_periods`` (stored when present).
         elapsed : float, optional
             Worker wall time [s].
+        method : mapping, optional
+            The shooting options of the point (as for :func:`point_key`).
 
         Raises
         ------
         ValueError
             When ``key`` does not match the point.
         """
-        self._put(key, params, periods, discard, "ok", metrics, None, None, elapsed)
+        self._put(key, params, periods, discard, "ok", metrics, None, None, elapsed, method)
 
     def put_error(self, key: str, params: Mapping, periods: int, discard: int, error: str,
-                  traceback: str | None = None, elapsed: float | None = None) -> None:
+                  traceback: str | None = None, elapsed: float | None = None, *,
+                  method: Mapping | None = None) -> None:
         """Record (and commit) a point whose computation raised.
 
         Parameters
         ----------
-        key, params, periods, discard
+        key, params, periods, discard, method
             As for :meth:`put_result`.
         error : str
             ``"ExceptionType: message"``.
         traceback : str, optional
         elapsed : float, optional
         """
-        self._put(key, params, periods, discard, "error", None, str(error), traceback, elapsed)
+        self._put(key, params, periods, discard, "error", None, str(error), traceback, elapsed,
+                  method)
 
     def clear_errors(self) -> int:
         """Delete every error row, so that a resumed sweep retries those points.
@@ -360,13 +359,17 @@ class SweepStore:
     def _record(self, row: tuple) -> PointRecord:
         key, params, periods, discard, status = row[:5]
         metrics = {name: _none_to_nan(v) for name, v in zip(METRIC_NAMES, row[5:5 + len(METRIC_NAMES)])}
-        error, traceback, elapsed, created = row[5 + len(METRIC_NAMES):]
+        error, traceback, elapsed, created, method, steady, orbit = row[5 + len(METRIC_NAMES):]
         return PointRecord(key=key, params=json.loads(params), periods=int(periods),
                            discard=int(discard), status=status, metrics=metrics, error=error,
-                           traceback=traceback, elapsed=_none_to_nan(elapsed), created=created)
+                           traceback=traceback, elapsed=_none_to_nan(elapsed), created=created,
+                           method=None if method is None else json.loads(method),
+                           steady_method=steady,
+                           orbit_periods=None if orbit is None else int(orbit))
 
     _SELECT = ("SELECT key, params, periods, discard, status, " + ", ".join(METRIC_NAMES)
-               + ", error, traceback, elapsed, created FROM points")
+               + ", error, traceback, elapsed, created, method, steady_method, orbit_periods "
+                 "FROM points")
 
     def get(self, keys: Iterable[str]) -> dict:
         """The stored records among ``keys``.

@@ -9,6 +9,10 @@ optionally records every finished point in a
 :class:`~rollslip_analytic.studies.store.SweepStore` so that an interrupted
 sweep resumes where it stopped.  The defaults are the thesis's design
 (:mod:`rollslip_analytic.studies.thesis`; ``docs/model.md``, section 8).
+
+``sweep(..., method="shooting")`` computes each point's steady state by shooting for
+a stable periodic orbit instead, falling back to the long run where there is none
+(:mod:`rollslip_analytic.studies.steady`), and records which was used per point.
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ import os
 import sys
 import time
 import traceback as _traceback
+from functools import partial
 from types import MappingProxyType
 from typing import Callable, TypeAlias
 
@@ -28,6 +33,8 @@ from ..model.params import DiskParams
 from .metrics import METRIC_NAMES, steady_state_metrics
 from .pool import is_executor, make_executor
 from .result import SweepResult, _readonly
+from .steady import (SHOOTING_MAX_PERIOD, SHOOTING_TRANSIENT, check_shooting_options,
+                     shooting_point)
 from .store import SweepStore, point_key
 from .thesis import THESIS_DISCARD, THESIS_PERIODS
 
@@ -37,6 +44,10 @@ __all__ = ["SweepResult", "sweep", "sweep_point"]
 ExecutorArg: TypeAlias = "cf.Executor | bool | str | None"
 #: What ``sweep(store=...)`` accepts: a store, or the path of one.
 StoreArg: TypeAlias = "SweepStore | str | os.PathLike | None"
+#: The steady-state methods of :func:`sweep`.
+METHODS = ("long-run", "shooting")
+#: The per-point fields a shooting worker returns besides the metrics.
+_EXTRAS = ("steady_method", "orbit_periods")
 
 
 def _check_run_length(periods: int, discard: int) -> tuple[int, int]:
@@ -90,6 +101,7 @@ def _guarded_point(worker: Callable, params: dict, omega: float, mu_s: float, pe
     try:
         out = worker(params, omega, mu_s, periods, discard)
         metrics = {name: float(out[name]) for name in METRIC_NAMES}
+        metrics.update({name: out[name] for name in _EXTRAS if name in out})
     except Exception as exc:  # noqa: BLE001 - recorded per point, by design
         text = f"{type(exc).__name__}: {exc}"
         return False, (text, _traceback.format_exc()), time.perf_counter() - t0
@@ -166,7 +178,9 @@ class _Progress:
 def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
           periods: int = THESIS_PERIODS, discard: int = THESIS_DISCARD,
           executor: ExecutorArg = None, store: StoreArg = None, progress: bool | None = None,
-          *, worker: Callable | None = None) -> SweepResult:
+          *, worker: Callable | None = None, method: str = "long-run",
+          max_period: int = SHOOTING_MAX_PERIOD,
+          transient_periods: int = SHOOTING_TRANSIENT) -> SweepResult:
     """Steady-state metrics over a grid of forcing frequencies and static friction.
 
     Every point ``(mu_s_values[i], omegas[j])`` is an independent run of
@@ -208,6 +222,21 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
         be a picklable top-level function for process or distributed executors.
         A hook for tests and for alternative models; the store does not know
         about it, so do not mix workers in one store.
+    method : {"long-run", "shooting"}
+        ``"long-run"`` (default): the run of ``periods`` periods above.
+        ``"shooting"``: per point, a stable periodic orbit of period
+        ``1..max_period`` by Newton shooting from the end of a
+        ``transient_periods`` transient from rest, its metrics exactly over one
+        orbit period; the long run where shooting fails or the orbit found is
+        unstable (:func:`~rollslip_analytic.studies.steady.steady_state`).  Shooting
+        gives the true steady state, which differs slightly from the average over
+        periods ``discard`` to ``periods`` from rest (the transient left, a part of
+        an orbit period): see :mod:`rollslip_analytic.studies.steady`.  Shot points
+        have their own store keys (the options are part of them).
+    max_period, transient_periods : int
+        The shooting options (only with ``method="shooting"``; defaults
+        :data:`~rollslip_analytic.studies.steady.SHOOTING_MAX_PERIOD` and
+        :data:`~rollslip_analytic.studies.steady.SHOOTING_TRANSIENT`).
 
     Returns
     -------
@@ -215,7 +244,9 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
         A point whose computation raised holds NaN in every metric array and
         its ``"ExceptionType: message"`` in ``errors`` (the sweep goes on; the
         store keeps the traceback).  Invalid points, such as ``mu_s < mu_k``,
-        fail this way rather than aborting the sweep.
+        fail this way rather than aborting the sweep.  With ``method="shooting"``
+        its ``steady_method`` and ``orbit_periods`` arrays say per point which
+        method gave the metrics and the orbit's period.
 
     Raises
     ------
@@ -238,6 +269,18 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
     if not is_executor(executor):
         raise TypeError(f"executor must be a concurrent.futures.Executor, None, False or "
                         f"'serial', got {executor!r}")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    spec = None
+    if method == "shooting":
+        max_period, transient_periods = check_shooting_options(max_period, transient_periods)
+        spec = {"method": "shooting", "max_period": max_period,
+                "transient_periods": transient_periods}
+        if (omegas <= 0).any():
+            raise ValueError("method='shooting' needs omegas > 0 (a forcing period)")
+        if worker is None:
+            worker = partial(shooting_point, max_period=max_period,
+                             transient_periods=transient_periods)
     worker = sweep_point if worker is None else worker
     if not callable(worker):
         raise TypeError(f"worker must be callable, got {worker!r}")
@@ -250,7 +293,7 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
             pt = (float(mus[i]), float(omegas[j]))
             if pt not in points:
                 pdict = {**base_dict, "mu_s": pt[0], "omega": pt[1]}
-                points[pt] = point_key(pdict, periods, discard)
+                points[pt] = point_key(pdict, periods, discard, spec)
 
     owned_store = False
     if store is not None and not isinstance(store, SweepStore):
@@ -267,7 +310,10 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
             for pt, key in points.items():
                 rec = found.get(key)
                 if rec is not None:
-                    results[pt] = ("ok", rec.metrics) if rec.ok else ("error", rec.error)
+                    extras = {"steady_method": rec.steady_method,
+                              "orbit_periods": rec.orbit_periods}
+                    results[pt] = (("ok", {**rec.metrics, **extras}) if rec.ok
+                                   else ("error", rec.error))
             n_reused = len(results)
         todo = [pt for pt in points if pt not in results]
         ex, owned_ex, ex_desc = make_executor(executor, len(todo))
@@ -281,12 +327,14 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
             if ok:
                 results[pt] = ("ok", payload)
                 if store is not None:
-                    store.put_result(points[pt], pdict, periods, discard, payload, elapsed)
+                    store.put_result(points[pt], pdict, periods, discard, payload, elapsed,
+                                     method=spec)
             else:
                 text, tb = payload
                 results[pt] = ("error", text)
                 if store is not None:
-                    store.put_error(points[pt], pdict, periods, discard, text, tb, elapsed)
+                    store.put_error(points[pt], pdict, periods, discard, text, tb, elapsed,
+                                    method=spec)
             bar.update()
 
         try:
@@ -326,6 +374,8 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
 
     shape = (len(mus), len(omegas))
     arrays = {name: np.full(shape, np.nan) for name in METRIC_NAMES}
+    steady = np.full(shape, "", dtype=object) if spec is not None else None
+    orbit_periods = np.zeros(shape, dtype=np.int64) if spec is not None else None
     errors = {}
     for i, mu in enumerate(mus):
         for j, w in enumerate(omegas):
@@ -333,12 +383,18 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
             if status == "ok":
                 for name in METRIC_NAMES:
                     arrays[name][i, j] = payload[name]
+                if spec is not None:
+                    steady[i, j] = payload.get("steady_method") or ""
+                    orbit_periods[i, j] = payload.get("orbit_periods") or 0
             else:
                 errors[(i, j)] = payload
+    shooting = {} if spec is None else {
+        "method": method, "steady_method": _readonly(steady),
+        "orbit_periods": _readonly(orbit_periods)}
     stats = {"n_points": len(points), "n_computed": len(points) - n_reused, "n_reused": n_reused,
              "n_errors": len(errors), "wall_time": wall, "cpu_time": cpu_time,
              "executor": ex_desc}
     return SweepResult(base_params=base_params, omegas=_readonly(omegas), mu_s_values=_readonly(mus),
                        periods=periods, discard=discard, errors=MappingProxyType(errors),
-                       stats=MappingProxyType(stats),
+                       stats=MappingProxyType(stats), **shooting,
                        **{k: _readonly(v) for k, v in arrays.items()})
