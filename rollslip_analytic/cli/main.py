@@ -2,7 +2,9 @@
 
 ``rollslip simulate`` runs the exact solver (thesis parameters by default) and
 prints a summary; ``sweep`` and ``figures`` reproduce the thesis's frequency
-study; ``verify`` and ``bench`` run the cross-checks and the benchmark.  Every
+study; ``orbit`` and ``lyapunov`` find periodic orbits with their Floquet
+multipliers and the Lyapunov spectrum; ``verify`` and ``bench`` run the
+cross-checks and the benchmark.  Every
 subcommand module offers ``add_<name>_parser(subparsers)``, which sets
 ``func=`` on its parser; :func:`main` runs that ``func`` under the common fault
 handling of :func:`rollslip_analytic.cli.common.run_command`: one line on
@@ -28,6 +30,7 @@ from .._version import __version__
 from .verify import add_verify_parser
 from .bench import add_bench_parser
 from .common import run_command
+from .dynamics import add_lyapunov_parser, add_orbit_parser
 from .simulate import add_simulate_parser
 from .sweep import add_figures_parser, add_sweep_parser
 
@@ -36,7 +39,8 @@ __all__ = ["COMMANDS", "build_parser", "main"]
 #: The subcommands, in the order of ``rollslip --help``: each adds its parser to the
 #: subparsers object and sets ``func=`` there.
 COMMANDS: tuple[Callable, ...] = (add_simulate_parser, add_sweep_parser, add_figures_parser,
-                                  add_verify_parser, add_bench_parser)
+                                  add_orbit_parser, add_lyapunov_parser, add_verify_parser,
+                                  add_bench_parser)
 
 
 def build_parser() -> argparse.ArgumentParser:
