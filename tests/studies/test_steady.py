@@ -15,6 +15,8 @@ import numpy as np
 import pytest
 
 from rollslip_analytic import DiskParams
+from rollslip_analytic.dynamics import find_periodic_orbit, reduce_state
+from rollslip_analytic.dynamics.periodicity import scaled_distance
 from rollslip_analytic.studies.metrics import METRIC_NAMES, steady_state_metrics
 from rollslip_analytic.studies.steady import steady_state, shooting_point
 from rollslip_analytic.studies.store import SweepStore, point_key
@@ -166,3 +168,36 @@ def test_shooting_sweep_on_a_process_pool_equals_serial():
         np.testing.assert_array_equal(pooled.metric(name), serial.metric(name))
     np.testing.assert_array_equal(pooled.steady_method, serial.steady_method)
     np.testing.assert_array_equal(pooled.orbit_periods, serial.orbit_periods)
+
+
+def test_a_coexisting_rolling_orbit_is_not_taken_for_the_attractor():
+    """omega 0.8225, mu_s 0.01: Newton from the 200th period converges to the stable
+    rolling orbit, but the run from rest settles on a period-6 roll-slip orbit (one
+    slip onset in 6 periods).  The attractor check rejects the rolling orbit: with
+    periods up to 4 the point falls back to the long run; with up to 6 it is shot."""
+    p = BASE.replace(omega=0.8225, mu_s=0.01)
+    st = steady_state(p, 1400, 1000)
+    assert st.method == "long-run" and "not the transient's attractor" in st.reason
+    st6 = steady_state(p, 1400, 1000, max_period=6)
+    assert st6.method == "shooting" and st6.orbit_periods == 6
+    assert st6.metrics.slips_per_period == pytest.approx(1 / 6, rel=1e-12)
+    # the long run averages 66 2/3 orbit periods and what is left of its transient:
+    # 1e-3 is far above that difference and far below the rolling orbit's 28 % lower RMS
+    assert st6.metrics.rms_displacement == pytest.approx(st.metrics.rms_displacement,
+                                                         rel=1e-3)
+    direct = find_periodic_orbit(p, 1, transient_periods=200)
+    assert direct.stable and direct.slips_per_period == 0.0       # the coexisting orbit
+
+
+def test_the_orbit_or_its_mirror_partner_nearer_the_transient():
+    p = BASE.replace(omega=0.815, mu_s=0.004)
+    st = steady_state(p, transient_periods=200)
+    z = reduce_state(run(p, 200).y_end)
+    partner = st.orbit.mirror_partner()
+    assert not st.orbit.symmetric
+    near = min(scaled_distance(p, z, pt) for pt in st.orbit.points)
+    assert near < min(scaled_distance(p, z, pt) for pt in partner.points)
+    # mirror partners: the same metrics but for the sign of theta_drift
+    other = steady_state_metrics(partner.solution, periods=(0, 1))
+    assert other.rms_displacement == pytest.approx(st.metrics.rms_displacement, rel=1e-12)
+    assert other.theta_drift == pytest.approx(-st.metrics.theta_drift, rel=1e-9)
