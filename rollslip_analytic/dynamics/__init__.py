@@ -11,5 +11,5 @@ from .orbits import PeriodicOrbit, ShootingError, find_periodic_orbit
 from .periodicity import detect_period, mirror_state
 
 __all__ = ["poincare_map", "PoincareMap", "MapJacobian", "reduce_state", "full_state",
-           "find_periodic_orbit", "PeriodicOrbit", "ShootingError", "detect_period",
-           "mirror_state", "lyapunov_exponents", "LyapunovResult"]
+           "lyapunov_exponents", "LyapunovResult", "find_periodic_orbit", "PeriodicOrbit",
+           "ShootingError", "detect_period", "mirror_state"]
