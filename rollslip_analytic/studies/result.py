@@ -48,7 +48,8 @@ slips_per_period, theta_drift : ndarray
         ``n_errors``, ``wall_time`` [s], ``cpu_time`` (sum of the workers' wall
         times of the computed points) and ``executor`` (a description).
     method : {"long-run", "shooting"}
-        How the sweep computed its steady states (``sweep(method=...)``).
+        How the sweep computed its steady states (``sweep(method=...)``).  The CSV
+        of :meth:`to_csv` does not record it: :meth:`from_csv` gives ``"long-run"``.
     steady_method : ndarray or None
         For ``method="shooting"``: per point (shape :attr:`shape`, read-only, of
         str) ``"shooting"`` where a stable orbit gave the metrics, ``"long-run"``
