@@ -10,6 +10,7 @@ from .exact.solver import solve
 from .studies.metrics import SteadyStateMetrics, steady_state_metrics
 from .studies.result import SweepResult
 from .studies.sweep import sweep
+from .studies.steady import SteadyState, steady_state
 from .studies.store import SweepStore
 from .dynamics import (LyapunovResult, MapJacobian, PeriodicOrbit, PoincareMap, ShootingError,
                        find_periodic_orbit, lyapunov_exponents, poincare_map)
@@ -18,7 +19,7 @@ __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedFo
            "solve_ode", "EventSearchError", "SegmentLimitError",
            "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore",
            "poincare_map", "PoincareMap", "MapJacobian", "find_periodic_orbit", "PeriodicOrbit",
-           "ShootingError", "lyapunov_exponents", "LyapunovResult"]
+           "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState"]
 
 
 def __getattr__(name: str) -> object:

@@ -31,6 +31,7 @@ import numpy as np
 from ..model.params import DiskParams
 from ..studies.pool import process_pool
 from ..studies.result import SweepResult
+from ..studies.steady import SHOOTING_MAX_PERIOD, SHOOTING_TRANSIENT
 from ..studies.store import SweepStore, point_key
 from ..studies.sweep import sweep
 from ..studies.thesis import (THESIS_DISCARD, THESIS_MU_S, THESIS_N_OMEGA, THESIS_OMEGA_RANGE,
@@ -107,6 +108,10 @@ def add_sweep_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
                    help=f"run length in forcing periods, >= 1 ({THESIS_PERIODS})")
     g.add_argument("--discard", type=non_negative_int, default=THESIS_DISCARD,
                    help=f"leading periods excluded from the averages, < --periods ({THESIS_DISCARD})")
+    g.add_argument("--method", choices=("long-run", "shooting"), default="long-run",
+                   help="steady state per point: the run from rest averaged after --discard "
+                        "(default), or the periodic orbit found by shooting after a short "
+                        "transient, falling back to the long run where none is found")
     _add_common(ap)
     ap.add_argument("--resume", action="store_true",
                     help="reuse the points already in --store (without it, a store that already "
@@ -234,8 +239,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     check_output_path("--store", args.store)
     base = DiskParams.thesis()
     omegas = np.linspace(args.omega_min, args.omega_max, args.n_omega)
+    spec = None
+    if args.method == "shooting":
+        spec = {"method": "shooting", "max_period": SHOOTING_MAX_PERIOD,
+                "transient_periods": SHOOTING_TRANSIENT}
     keys = [point_key({**base.to_dict(), "omega": float(w), "mu_s": float(mu)},
-                      args.periods, args.discard) for mu in args.mu_s for w in omegas]
+                      args.periods, args.discard, spec) for mu in args.mu_s for w in omegas]
     store = SweepStore(args.store) if args.store else None
     executor = None
     try:
@@ -248,7 +257,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         try:
             result = sweep(base, omegas, args.mu_s, periods=args.periods, discard=args.discard,
-                           executor=executor, store=store, progress=args.progress)
+                           executor=executor, store=store, progress=args.progress,
+                           method=args.method)
         except KeyboardInterrupt:
             print(f"\nrollslip sweep: interrupted; {_saved_message(args, store, keys)}",
                   file=sys.stderr)

@@ -184,3 +184,24 @@ def test_figures_without_matplotlib_is_one_line(monkeypatch, capsys, tmp_path):
     assert main(["figures", "--out", str(tmp_path / "f")]) == 2
     one_line_fault(capsys, "figures", "matplotlib")
     assert not (tmp_path / "f").exists()
+
+
+def test_sweep_by_shooting_and_its_store_keys(tmp_path, capsys):
+    # pure rolling (mu_s = 10): every point's steady state is found by shooting; the store
+    # keys of shot points differ from the long-run ones, so a default sweep of the same
+    # grid does not reuse them
+    store = str(tmp_path / "shoot.sqlite")
+    args = ["sweep", "--omega-min", "0.81", "--omega-max", "0.83", "--n-omega", "2",
+            "--mu-s", "10", "--periods", "60", "--discard", "20", "--workers", "1",
+            "--no-progress", "--store", store]
+    assert main(args + ["--method", "shooting"]) == 0
+    assert "2 points: 2 computed" in capsys.readouterr().out
+    with SweepStore(store) as st:
+        assert len(st) == 2
+    assert main(args + ["--resume"]) == 0                       # the long-run points: new
+    assert "2 points: 2 computed, 0 from the store" in capsys.readouterr().out
+    with SweepStore(store) as st:
+        assert len(st) == 4
+    with pytest.raises(SystemExit) as info:                      # argparse: usage, exit 2
+        main(args + ["--method", "bogus"])
+    assert info.value.code == 2 and "invalid choice" in capsys.readouterr().err
