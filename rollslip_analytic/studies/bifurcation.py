@@ -182,6 +182,15 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
     -------
     BifurcationDiagram
 
+    Notes
+    -----
+    A rolling transient decays like ``exp(-c t / (2 m_eff))``: with the thesis's
+    damping (time constant 1000 s, about 130 periods) 1000 periods leave about 5e-4 of
+    it, far above the period tolerance, so ``period`` is 0 there although the motion is
+    tending to a period-1 orbit; the RMS and slips are barely affected.  Longer runs or
+    :func:`~rollslip_analytic.dynamics.orbits.find_periodic_orbit` from
+    :attr:`BifurcationDiagram.final_states` settle it.
+
     Raises
     ------
     ValueError
@@ -193,8 +202,11 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
 
     Examples
     --------
+    A strongly damped rolling disk settles onto its period-1 linear response:
+
     >>> from rollslip_analytic import DiskParams
-    >>> d = bifurcation_diagram(DiskParams.thesis(mu_s=10.0), "omega", [0.80, 0.83],
+    >>> base = DiskParams.thesis(mu_s=10.0, c=0.3)
+    >>> d = bifurcation_diagram(base, "omega", [0.80, 0.83],
     ...                         periods=200, samples=10, window=50)
     >>> d.samples.shape, d.period.tolist(), d.slips_per_period.tolist()
     ((2, 10, 3), [1, 1], [0.0, 0.0])
