@@ -120,7 +120,7 @@ def attractor_point(base: dict, changes: dict, transient_periods: int, periods: 
 def _guarded_chunk(base: dict, chunk: list, args: tuple) -> list:
     """:func:`attractor_point` for each ``(index, changes)`` of ``chunk``; an exception
     becomes ``(index, False, text, elapsed)`` so that one bad point does not stop a map."""
-    out = []
+    out: list[tuple[Any, bool, Any, float]] = []
     for idx, changes in chunk:
         t0 = time.perf_counter()
         try:

@@ -112,7 +112,7 @@ def field_point(base: dict, changes: dict, periods: int, discard: int,
 def _chunk(base: dict, chunk: list, periods: int, discard: int, y0: tuple | None) -> list:
     """``(index, ok, payload, elapsed)`` per ``(index, changes)`` of ``chunk``; an
     exception is recorded, not raised."""
-    out = []
+    out: list[tuple[Any, bool, Any, float]] = []
     for idx, changes in chunk:
         t0 = time.perf_counter()
         try:
@@ -191,8 +191,12 @@ def sweep_fields(base_params: DiskParams, axes: dict, periods: int = THESIS_PERI
             raise ValueError(f"axes: {changes!r} leaves omega={p.omega!r}; need omega > 0")
         points.append((idx, changes))
 
-    owned_store = store is not None and not isinstance(store, SweepStore)
-    st = SweepStore(store) if owned_store else store
+    owned_store = False
+    st: SweepStore | None = None
+    if isinstance(store, SweepStore):
+        st = store
+    elif store is not None:
+        st, owned_store = SweepStore(store), True
     arrays = {name: np.full(shape, np.nan) for name in METRIC_NAMES}
     errors: dict = {}
     cpu, n_reused = 0.0, 0
