@@ -128,3 +128,21 @@ def test_a_value_the_parameters_reject_is_named_before_work():
         bifurcation_diagram(BASE, "mu_s", [0.01, 0.001])       # mu_s < mu_k
     with pytest.raises(ValueError, match="base_params"):
         bifurcation_diagram({"omega": 1.0}, "omega", [0.8])
+
+
+def test_up_carries_the_final_state_at_forcing_phase_zero():
+    from rollslip_analytic.studies.steps import run_step
+    vals = [0.815, 0.818]
+    up = bifurcation_diagram(BASE, "omega", vals, mode="up", periods=100, samples=5, window=20)
+    rest = bifurcation_diagram(BASE, "omega", vals, mode="rest", periods=100, samples=5,
+                               window=20)
+    # the first step of a chain starts from rest like mode="rest": identical
+    np.testing.assert_array_equal(up.samples[0], rest.samples[0])
+    # the second starts at t = 0 (forcing phase 0) from the first step's final state
+    # (taken at t = 100 T, phase 0 of the old forcing): the same computation, identical
+    nxt = run_step(BASE.to_dict(), {"omega": 0.818}, up.final_states[0].tolist(), 100, 5, 20,
+                   2)
+    np.testing.assert_array_equal(up.samples[1], np.array(nxt["samples"]))
+    assert up.rms_displacement[1] == nxt["rms_displacement"]
+    # and it is not the run from rest
+    assert not np.array_equal(up.samples[1], rest.samples[1])
