@@ -219,8 +219,11 @@ def response_spectrum(params: DiskParams, periods: int = 4096, transient_periods
         Start at ``t = 0``; default rest at ``x = L``.
     window : {"hann", "none"}
         Taper before the FFT.  ``"none"``: the harmonics of ``omega`` fall exactly on
-        bins (the window is a whole number of periods), best for periodic motions;
-        ``"hann"``: less leakage for irregular ones.
+        bins (the window is a whole number of periods), best for periodic motions and
+        for splitting the power between the harmonics and the rest; ``"hann"``: less
+        far leakage for irregular ones, but each strong harmonic is spread over its two
+        neighbouring bins (at the thesis's irregular case that puts a third of the power
+        beside the harmonics, against 1% untapered).
 
     Returns
     -------
