@@ -11,15 +11,23 @@ from .studies.metrics import SteadyStateMetrics, steady_state_metrics
 from .studies.result import SweepResult
 from .studies.sweep import sweep
 from .studies.steady import SteadyState, steady_state
+from .studies.bifurcation import BifurcationDiagram, bifurcation_diagram
+from .studies.attractor import AttractorMap, attractor_map
+from .studies.field_sweep import FieldSweepResult, sweep_fields
 from .studies.store import SweepStore
-from .dynamics import (LyapunovResult, MapJacobian, PeriodicOrbit, PoincareMap, ShootingError,
-                       find_periodic_orbit, lyapunov_exponents, poincare_map)
+from .dynamics import (FourierCoefficients, LyapunovResult, MapJacobian, PeriodicOrbit,
+                       PoincareMap, ShootingError, Spectrum, find_periodic_orbit,
+                       fourier_coefficients, lyapunov_exponents, poincare_map,
+                       response_spectrum)
 
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
            "solve_ode", "EventSearchError", "SegmentLimitError",
            "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore",
            "poincare_map", "PoincareMap", "MapJacobian", "find_periodic_orbit", "PeriodicOrbit",
-           "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState"]
+           "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState",
+           "bifurcation_diagram", "BifurcationDiagram", "attractor_map", "AttractorMap",
+           "sweep_fields", "FieldSweepResult", "fourier_coefficients", "FourierCoefficients",
+           "response_spectrum", "Spectrum"]
 
 
 def __getattr__(name: str) -> object:
