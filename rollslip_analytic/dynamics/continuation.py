@@ -1,0 +1,607 @@
+"""Pseudo-arclength continuation of periodic orbits in one parameter, through regime changes.
+
+:func:`continue_orbit` follows a :class:`~rollslip_analytic.dynamics.orbits.PeriodicOrbit`
+of the stroboscopic map ``P^k`` as one :class:`~rollslip_analytic.model.params.DiskParams`
+field ``lam`` varies.  The unknowns are the section point ``u`` on the manifold of its
+regime (``(x, x')`` on the rolling manifold, ``theta' = x'/R``; ``(x, x', theta')`` for a
+slipping section point; :mod:`~rollslip_analytic.dynamics.poincare`) and ``lam``.  The
+equations are ``G(u, lam) = P^k(u; lam) - u = 0`` plus the pseudo-arclength condition
+``tau . (X - X_pred) = 0`` (``X = (u, lam)`` in scaled units, ``tau`` the unit tangent of
+the branch).  Newton's method uses the exact Jacobian ``dG/du = J - I`` of the map
+(segment transition and saltation matrices) and the parameter derivative ``dG/dlam`` by a
+**central difference** of exact map evaluations, step ``1e-6`` times the parameter scale:
+its truncation error (~1e-12 relative, far from resonance more) only slows Newton's
+quadratic convergence to a linear one with that rate; the converged points solve
+``G = 0`` to the residual tolerance whatever the derivative's error.  When ``lam +- h``
+run through a different segment sequence than ``lam`` the one-sided difference on the
+side with the same sequence is used.
+
+Scaled units: the state is divided by the scales ``(L, omega L, omega L / R)`` of
+:func:`~rollslip_analytic.dynamics.periodicity.state_scales` (of the start), the parameter
+by ``|stop - lam0|``; arclength is measured in those units.
+
+**Events** (``Branch.events``, a list of ``(value, kind)``):
+
+* ``fold``: the tangent's parameter component changes sign (a real multiplier through
+  ``+1``); the value is the vertex of the quadratic ``lam(s)`` with the end slopes;
+* ``period_doubling``: ``det(J + I)`` changes sign (a real multiplier through ``-1``);
+* ``torus``: the number of non-real multipliers outside the unit circle changes;
+  these two are placed by linear interpolation between the two branch points;
+* ``grazing``: the segment sequence of the orbit changes (a maximum of ``|P_r|`` in a
+  roll reaches ``mu_s m g`` tangentially, or a segment shrinks to zero length).  The
+  parameter value is located by bisection between the last point with the old sequence
+  and a value where it no longer holds, each trial a Newton solve at fixed ``lam``,
+  to a bracket of width :data:`LOCATE_TOL`; the event's value is the bracket's midpoint.
+  If shooting just past it finds an orbit with the new sequence next to the old one the
+  branch goes on (a continuous change); otherwise the orbit does not persist (a finite
+  slip starts at once: ``docs/model.md``, section 7) and, with ``jump=True``, the motion
+  started from the last orbit is run for ``transient_periods`` periods past the graze and
+  shot for a period-``k`` orbit; the branch goes on from it as a new ``piece`` or ends;
+* ``end``: the branch stops (the reason is in ``Branch.notes``, aligned with ``events``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..exact.solver import solve
+from ..model.errors import SolverError
+from ..model.forces import rolling_force_and_rate
+from ..model.switching import END_REASON_CODE, EndReason
+from ..model.params import PARAM_FIELDS, DiskParams, finite_real
+from .orbits import PeriodicOrbit, ShootingError, _multipliers, _slips_per_period, \
+    find_periodic_orbit
+from .periodicity import mirror_state, state_scales
+from .poincare import MapJacobian, full_state, poincare_map, reduce_state
+
+__all__ = ["Branch", "continue_orbit", "EVENT_KINDS", "LOCATE_TOL"]
+
+#: The event kinds of :attr:`Branch.events`.
+EVENT_KINDS = ("fold", "period_doubling", "torus", "grazing", "end")
+#: Width of the parameter bracket a grazing point is located in (absolute, in the
+#: parameter's unit): the event value is within half of it of the sequence change.
+LOCATE_TOL = 1e-10
+#: Corrector convergence: scaled max-norm residual ``|P^k(z) - z|``.  Above the rounding
+#: of an exact map evaluation (~1e-15) times the orbit's conditioning ``1/|1 - mu|``
+#: (~1e2 for the thesis's weakly damped rolling orbits); a last Newton step is kept when it
+#: lowers the residual further.
+TOL = 1e-12
+_MAX_NEWTON = 10
+_FD_REL = 1e-6          # parameter difference step, relative to the parameter scale
+_GROW, _SHRINK = 1.5, 0.5
+_MIN_STEP = 1e-9        # smallest arclength step before a failure is a boundary
+_NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous change
+#: Past a change the orbit is shot at ``b + offset |stop - start|`` for these offsets in
+#: turn (clear of the rulebook's tie band at a switch first, then closer).
+_CROSS_OFFSETS = (1e-6, 1e-8, 0.0)
+_JUMP_OFFSET = 1e-6     # a jump is shot from b + this * |stop - start|
+_SAME = 1e-3            # a shot past a graze this close to the old orbit found no new one
+#: An onset whose rate ``|dP_r/dt|`` is below this fraction of ``(1 - gamma) F omega``
+#: is close to tangential: the graze is then placed where that rate, a smooth function
+#: of the parameter along the branch, extrapolates to zero from the two closest points.
+_TANGENT_RATE = 1e-2
+_SECANT_REACH = 1e3     # the secant is trusted this many point spacings ahead at most
+_ONSET = END_REASON_CODE[EndReason.SLIP_ONSET]
+_CRAWL, _CRAWL_STEPS = 1e-4, 20   # this many steps below this fraction of max_step: a boundary
+
+
+class _Fail(Exception):
+    """A map evaluation left the piece's manifold or could not be done."""
+
+
+@dataclass(frozen=True, eq=False)
+class Branch:
+    """A branch of periodic orbits computed by :func:`continue_orbit`.
+
+    Attributes
+    ----------
+    param : str
+        The continued :class:`DiskParams` field.
+    base : DiskParams
+        The start orbit's parameters (the others stay fixed).
+    periods : int
+        Forcing periods per orbit period ``k``.
+    phase : float
+        Section phase (fraction of the forcing period).
+    values : numpy.ndarray
+        Parameter value at every branch point, shape ``(n,)``.
+    z : numpy.ndarray
+        Section point ``(x, x', theta')``, shape ``(n, 3)``.
+    multipliers : tuple of numpy.ndarray
+        The non-trivial Floquet multipliers at every point, largest modulus first
+        (two on a rolling section, two or three on a slipping one).
+    stable : numpy.ndarray
+        Bool, shape ``(n,)``: every multiplier inside the unit circle.
+    slips_per_period : numpy.ndarray
+        Shape ``(n,)``.
+    sequences : tuple of tuple of str
+        The segment sequence over one orbit period at every point.
+    pieces : numpy.ndarray
+        Int, shape ``(n,)``: the continuous piece each point belongs to (a new piece
+        starts after a jump at a grazing point).
+    events : list of (float, str)
+        ``(value, kind)``, kinds in :data:`EVENT_KINDS`, in the order met.
+    notes : tuple of str
+        What happened at every event (aligned with ``events``): the sequences on
+        either side of a graze, the reason of the ``end``.
+    """
+
+    param: str
+    base: DiskParams
+    periods: int
+    phase: float
+    values: np.ndarray
+    z: np.ndarray
+    multipliers: tuple[np.ndarray, ...]
+    stable: np.ndarray
+    slips_per_period: np.ndarray
+    sequences: tuple[tuple[str, ...], ...]
+    pieces: np.ndarray
+    events: list[tuple[float, str]] = field(default_factory=list)
+    notes: tuple[str, ...] = ()
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def params_at(self, i: int) -> DiskParams:
+        """The parameters of branch point ``i``."""
+        return self.base.replace(**{self.param: float(self.values[i])})
+
+    def orbit(self, i: int) -> PeriodicOrbit:
+        """The periodic orbit at branch point ``i``, shot again from its section point."""
+        return find_periodic_orbit(self.params_at(i), self.periods, z0=self.z[i],
+                                   phase=self.phase)
+
+
+@dataclass
+class _Point:
+    """One converged branch point (internal)."""
+
+    lam: float
+    u: np.ndarray
+    z: np.ndarray
+    mj: MapJacobian
+    Jt: np.ndarray          # scaled dG/du
+    Gl: np.ndarray          # scaled dG/dlam
+    seq: tuple[str, ...]
+    tau: np.ndarray | None = None
+
+
+class _Problem:
+    """``G(u, lam)`` on one manifold, in scaled units."""
+
+    def __init__(self, base: DiskParams, param: str, periods: int, phase: float,
+                 manifold: str, scales: np.ndarray, lscale: float) -> None:
+        self.base, self.param, self.k, self.phase = base, param, periods, phase
+        self.manifold = manifold
+        self.n = 2 if manifold == "roll" else 3
+        self.s = scales
+        self.ls = lscale
+        self.h = _FD_REL * lscale
+
+    def params(self, lam: float) -> DiskParams:
+        try:
+            return self.base.replace(**{self.param: lam})
+        except ValueError as exc:
+            raise _Fail(str(exc)) from None
+
+    def embed(self, u: np.ndarray, p: DiskParams) -> np.ndarray:
+        return np.array([u[0], u[1], u[1] / p.R]) if self.n == 2 else np.array(u, float)
+
+    def _map(self, u: np.ndarray, lam: float) -> tuple[np.ndarray, MapJacobian]:
+        p = self.params(lam)
+        z = self.embed(u, p)
+        try:
+            mj = poincare_map(p, self.k, self.phase).jacobian(z)
+        except (FloatingPointError, SolverError, ValueError) as exc:
+            raise _Fail(str(exc)) from None
+        if mj.manifold != self.manifold:
+            raise _Fail("the section point changed regime")
+        return z, mj
+
+    def point(self, X: np.ndarray) -> tuple[_Point, float]:
+        """The branch data at scaled ``X`` and its scaled 3-D residual."""
+        u, lam = X[:self.n] * self.s[:self.n], X[-1] * self.ls
+        z, mj = self._map(u, lam)
+        seq = tuple(mj.regimes)
+        n = self.n
+        Jt = (mj.J - np.eye(n)) * self.s[:n][None, :] / self.s[:n][:, None]
+        sides = []
+        for sgn in (1.0, -1.0):
+            try:
+                zs, ms = self._map(u, lam + sgn * self.h)
+            except _Fail:
+                continue
+            if tuple(ms.regimes) == seq:
+                sides.append((sgn, (ms.z_next - zs)[:n]))
+        G = (mj.z_next - z)[:n]
+        if len(sides) == 2:
+            Gl = (sides[0][1] - sides[1][1]) / (2.0 * self.h)
+        elif len(sides) == 1:
+            Gl = sides[0][0] * (sides[0][1] - G) / self.h
+        else:
+            raise _Fail("no parameter derivative with the same segment sequence")
+        Gl = Gl * self.ls / self.s[:n]
+        res = float(np.max(np.abs(mj.z_next - z) / self.s))
+        return _Point(lam, u, z, mj, Jt, Gl, seq), res
+
+    def scaled(self, pt: _Point) -> np.ndarray:
+        return np.append(pt.u / self.s[:self.n], pt.lam / self.ls)
+
+    def correct(self, Xp: np.ndarray, tau: np.ndarray | None) -> _Point | None:
+        """Newton from ``Xp`` with the arclength condition along ``tau`` (or at fixed
+        parameter when ``tau`` is None); None if it does not converge."""
+        X = Xp.copy()
+        n = self.n
+        row = np.zeros(n + 1)
+        row[-1] = 1.0
+        best: _Point | None = None
+        best_res = math.inf
+        for _ in range(_MAX_NEWTON + 1):
+            try:
+                pt, res = self.point(X)
+            except _Fail:
+                return best
+            if best is not None and not res < best_res:
+                return best if best_res <= TOL else None
+            if res <= TOL and best is not None and best_res <= TOL:
+                return pt
+            best, best_res = pt, res
+            G = (pt.mj.z_next - pt.z)[:n] / self.s[:n]
+            A = np.zeros((n + 1, n + 1))
+            A[:n, :n], A[:n, n] = pt.Jt, pt.Gl
+            if tau is None:
+                A[n] = row
+                rhs = np.append(-G, 0.0)
+            else:
+                A[n] = tau
+                rhs = np.append(-G, -float(tau @ (X - Xp)))
+            try:
+                dX = np.linalg.solve(A, rhs)
+            except np.linalg.LinAlgError:
+                return best if best_res <= TOL else None
+            if not np.all(np.isfinite(dX)):
+                return best if best_res <= TOL else None
+            X = X + dX
+        return best if best_res <= TOL else None
+
+    def tangent(self, pt: _Point, prev: np.ndarray | None, direction: float) -> np.ndarray:
+        n = self.n
+        A = np.hstack([pt.Jt, pt.Gl[:, None]])
+        if prev is None:
+            t = np.linalg.svd(A)[2][-1]
+            if t[-1] * direction < 0:
+                t = -t
+        else:
+            B = np.vstack([A, prev])
+            t = np.linalg.solve(B, np.append(np.zeros(n), 1.0))
+        return t / np.linalg.norm(t)
+
+
+# ---------------------------------------------------------------------- bookkeeping
+class _Recorder:
+    def __init__(self, k: int) -> None:
+        self.k = k
+        self.rows: list[tuple] = []
+        self.events: list[tuple[float, str]] = []
+        self.notes: list[str] = []
+        self.piece = 0
+
+    def add(self, pt: _Point) -> None:
+        mult, _ = _multipliers(pt.mj)
+        mult.setflags(write=False)
+        self.rows.append((pt.lam, pt.z, mult, bool(np.all(np.abs(mult) < 1.0)),
+                          _slips_per_period(pt.mj.solution, self.k), pt.seq, self.piece))
+
+    def event(self, value: float, kind: str, note: str) -> None:
+        self.events.append((float(value), kind))
+        self.notes.append(note)
+
+
+def _stability_events(rec: _Recorder, a: _Point, b: _Point, ds: float, ls: float) -> None:
+    """Folds, period doublings and tori between two points of one piece."""
+    if a.tau is not None and b.tau is not None and a.tau[-1] * b.tau[-1] < 0:
+        sig = a.tau[-1] / (a.tau[-1] - b.tau[-1]) * ds
+        rec.event(a.lam + 0.5 * a.tau[-1] * sig * ls, "fold",
+                  f"fold: the branch turns back between {a.lam!r} and {b.lam!r}")
+    if a.mj.J.shape != b.mj.J.shape:
+        return
+    n = a.mj.J.shape[0]
+    da, db = np.linalg.det(a.mj.J + np.eye(n)), np.linalg.det(b.mj.J + np.eye(n))
+    if da * db < 0:
+        rec.event(a.lam + (b.lam - a.lam) * da / (da - db), "period_doubling",
+                  "a real multiplier crosses -1")
+    ma, _ = _multipliers(a.mj)
+    mb, _ = _multipliers(b.mj)
+    ca = [abs(m) for m in ma if abs(m.imag) > 1e-12 * max(1.0, abs(m))]
+    cb = [abs(m) for m in mb if abs(m.imag) > 1e-12 * max(1.0, abs(m))]
+    if ca and cb and (max(ca) > 1.0) != (max(cb) > 1.0):
+        fa, fb = max(ca) - 1.0, max(cb) - 1.0
+        rec.event(a.lam + (b.lam - a.lam) * fa / (fa - fb), "torus",
+                  "a complex pair of multipliers crosses the unit circle")
+
+
+def _onset_rate(p: DiskParams, pt: _Point) -> float:
+    """The smallest normalised outward rate ``s dP_r/dt / ((1 - gamma) |F| omega)`` at a slip
+    onset of the orbit (``s`` the new slip's direction; ``inf`` without onsets)."""
+    tb = pt.mj.solution.table
+    scale = p.one_minus_gamma * abs(p.F) * p.omega
+    rates = []
+    for i in range(len(tb) - 1):
+        if int(tb.end_reason[i]) == _ONSET:
+            s = 1.0 if int(tb.regime[i + 1]) == 1 else -1.0
+            rate = rolling_force_and_rate(p, float(tb.t_end[i]), float(tb.y_end[i][0]),
+                                          float(tb.y_end[i][1]))[1]
+            rates.append(s * rate / scale)
+    return min(rates) if rates and scale > 0.0 else math.inf
+
+
+def _tangent_onset(prob: "_Problem", p1: _Point, p2: _Point) -> float | None:
+    """Where the orbit's slowest slip onset becomes tangential: the zero of its outward
+    rate ``r(lam)`` (smooth along the branch, zero at the graze), by a secant through
+    ``p1`` and ``p2``, the two points closest to it; None when that onset is not close
+    to tangential or the secant does not point ahead."""
+    r1, r2 = _onset_rate(prob.params(p1.lam), p1), _onset_rate(prob.params(p2.lam), p2)
+    if not (0.0 < r2 < _TANGENT_RATE and 0.0 < r1 < 2 * _TANGENT_RATE) or r1 == r2 \
+            or p1.lam == p2.lam:
+        return None
+    lam = p2.lam + (p2.lam - p1.lam) * r2 / (r1 - r2)
+    ahead = (lam - p2.lam) * math.copysign(1.0, p2.lam - p1.lam)
+    return lam if 0.0 <= ahead <= _SECANT_REACH * abs(p2.lam - p1.lam) else None
+
+
+def _same_cycle(a: tuple[str, ...], b: tuple[str, ...]) -> bool:
+    """Whether two segment sequences are one cycle seen from different sections (the
+    section crossed a switch: not a change of the orbit)."""
+    def cyc(s: tuple[str, ...]) -> tuple[str, ...]:
+        return s[:-1] if len(s) > 1 and s[0] == s[-1] else s
+    ca, cb = cyc(a), cyc(b)
+    return len(ca) == len(cb) and any(ca == cb[i:] + cb[:i] for i in range(len(cb)))
+
+
+def _restartable(prob: "_Problem", orbit: PeriodicOrbit) -> bool:
+    """Whether the corrector converges at ``orbit`` on its own manifold (a piece can
+    start there)."""
+    q = _Problem(prob.base, prob.param, prob.k, prob.phase, orbit.manifold, prob.s, prob.ls)
+    lam = float(getattr(orbit.params, prob.param))
+    X = np.append(orbit.z[:q.n] / q.s[:q.n], lam / q.ls)
+    return q.correct(X, None) is not None
+
+
+def _mirror_point(prob: "_Problem", pt: _Point) -> np.ndarray:
+    """The section point of the mirror image of ``pt``'s orbit."""
+    p = prob.params(pt.lam)
+    t_half = (prob.phase + 0.5) * p.period
+    return mirror_state(p, reduce_state(pt.mj.solution(t_half)))
+
+
+def _check_args(orbit: Any, param: Any, stop: Any, max_step: Any, max_points: Any,
+                transient_periods: Any) -> tuple[str, float, float, int, int]:
+    if not isinstance(orbit, PeriodicOrbit):
+        raise ValueError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
+    if not isinstance(param, str) or param not in PARAM_FIELDS:
+        raise ValueError(f"param must be one of the DiskParams fields {PARAM_FIELDS}, got "
+                         f"{param!r}")
+    lam0 = float(getattr(orbit.params, param))
+    stopf = finite_real("stop", stop)
+    if stopf == lam0:
+        raise ValueError(f"stop must differ from the orbit's {param}={lam0!r}, got {stop!r}")
+    try:
+        orbit.params.replace(**{param: stopf})
+    except ValueError as exc:
+        raise ValueError(f"stop={stop!r} is not a valid {param}: {exc}") from None
+    span = abs(stopf - lam0)
+    if max_step is None:
+        step = span / 50.0
+    else:
+        step = finite_real("max_step", max_step)
+        if not step > 0.0:
+            raise ValueError(f"max_step must be > 0, got {max_step!r}")
+    for name, val, least in (("max_points", max_points, 2),
+                             ("transient_periods", transient_periods, 1)):
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < least:
+            raise ValueError(f"{name} must be an integer >= {least}, got {val!r}")
+    return param, stopf, step, int(max_points), int(transient_periods)
+
+
+# ---------------------------------------------------------------------- the driver
+def continue_orbit(orbit: PeriodicOrbit, param: str, stop: float, max_step: float | None = None,
+                   *, max_points: int = 2000, jump: bool = True,
+                   transient_periods: int = 1000) -> Branch:
+    """Follow a periodic orbit by pseudo-arclength continuation in one parameter.
+
+    Parameters
+    ----------
+    orbit : PeriodicOrbit
+        The start (:func:`~rollslip_analytic.dynamics.orbits.find_periodic_orbit`).
+    param : str
+        The :class:`DiskParams` field continued (one of ``PARAM_FIELDS``).
+    stop : float
+        The parameter value to continue to; the branch ends there (an ``end`` event).
+    max_step : float, optional
+        Largest step along the branch, in parameter units (the state part counts in
+        the scaled units of the module docstring); default ``|stop - start| / 50``.
+    max_points : int
+        Largest number of branch points.
+    jump : bool
+        At a graze where the orbit does not persist: run past it and go on from the
+        orbit the motion settles on (a new piece), instead of ending there.
+    transient_periods : int
+        Forcing periods of that run before shooting.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    ValueError
+        Naming the argument, for an ``orbit`` that is not a :class:`PeriodicOrbit`, a
+        ``param`` not in ``PARAM_FIELDS``, a ``stop`` that is not a valid value of it or
+        equals the start, a ``max_step <= 0``, bad ``max_points`` or
+        ``transient_periods``; before any work.
+    """
+    param, stop, step, max_points, n_tr = _check_args(orbit, param, stop, max_step,
+                                                      max_points, transient_periods)
+    lam0 = float(getattr(orbit.params, param))
+    ls = abs(stop - lam0)
+    direction = math.copysign(1.0, stop - lam0)
+    scales = state_scales(orbit.params)
+    base, k, ph = orbit.params, orbit.periods, orbit.phase
+    rec = _Recorder(k)
+    current: PeriodicOrbit | None = orbit
+    while current is not None and len(rec.rows) < max_points:
+        current = _run_piece(current, base, param, k, ph, scales, ls, stop, direction,
+                             step / ls, max_points, rec, jump, n_tr)
+    if len(rec.rows) >= max_points and (not rec.events or rec.events[-1][1] != "end"):
+        rec.event(rec.rows[-1][0], "end", f"max_points={max_points} reached")
+    vals, zs, mults, stab, slips, seqs, pcs = zip(*rec.rows)
+    arrs = [np.array(vals, float), np.array(zs, float), np.array(stab, bool),
+            np.array(slips, float), np.array(pcs, int)]
+    for a in arrs:
+        a.setflags(write=False)
+    return Branch(param=param, base=base, periods=k, phase=ph, values=arrs[0], z=arrs[1],
+                  multipliers=tuple(mults), stable=arrs[2], slips_per_period=arrs[3],
+                  sequences=tuple(seqs), pieces=arrs[4], events=list(rec.events),
+                  notes=tuple(rec.notes))
+
+
+def _run_piece(orbit: PeriodicOrbit, base: DiskParams, param: str, k: int, ph: float,
+               scales: np.ndarray, ls: float, stop: float, direction: float, smax: float,
+               max_points: int, rec: _Recorder, jump: bool, n_tr: int
+               ) -> PeriodicOrbit | None:
+    """Continue one piece; return the orbit a next piece starts from, or None."""
+    prob = _Problem(base, param, k, ph, orbit.manifold, scales, ls)
+    lo, hi = sorted((float(getattr(base, param)), stop))
+    X0 = np.append(orbit.z[:prob.n] / scales[:prob.n], float(getattr(orbit.params, param)) / ls)
+    cur = prob.correct(X0, None)
+    if cur is None:
+        rec.event(X0[-1] * ls, "end", "the start orbit did not converge again")
+        return None
+    cur.tau = prob.tangent(cur, None, direction)
+    rec.add(cur)
+    ds = 0.25 * smax
+    ds_fail, crawl = smax, 0
+    prev: _Point | None = None
+    while len(rec.rows) < max_points:
+        Xc = prob.scaled(cur)
+        Xp = Xc + ds * cur.tau
+        lam_p = Xp[-1] * ls
+        if (lam_p - stop) * direction >= 0.0:          # the last step: land on stop
+            Xp = Xc + cur.tau * (stop - cur.lam) / (cur.tau[-1] * ls)
+            Xp[-1] = stop / ls
+            new = prob.correct(Xp, None)
+            if new is not None and new.seq == cur.seq:
+                new.tau = prob.tangent(new, cur.tau, direction)
+                _stability_events(rec, cur, new, float(np.linalg.norm(Xp - Xc)), ls)
+                rec.add(new)
+                rec.event(stop, "end", f"reached stop={stop!r}")
+                return None
+            if ds > _MIN_STEP:
+                ds *= _SHRINK
+                continue
+            return _boundary(prob, cur, new, stop, rec, jump, n_tr, direction, prev)
+        new = prob.correct(Xp, cur.tau)
+        ok = new is not None and float(np.max(np.abs(prob.scaled(new) - Xp))) <= ds
+        if ok and new.seq == cur.seq:
+            new.tau = prob.tangent(new, cur.tau, direction)
+            _stability_events(rec, cur, new, ds, ls)
+            rec.add(new)
+            prev, cur = cur, new
+            if not lo - 1e-12 * ls <= cur.lam <= hi + 1e-12 * ls:
+                rec.event(cur.lam, "end", "the branch left the range between its start and "
+                          "stop (it turned back past the start)")
+                return None
+            crawl = crawl + 1 if ds < _CRAWL * smax else 0
+            if crawl > _CRAWL_STEPS:      # creeping up to a boundary (a grazing singularity)
+                lam_out = float(prob.scaled(cur)[-1] + ds_fail * cur.tau[-1]) * ls
+                return _boundary(prob, cur, None, lam_out, rec, jump, n_tr, direction, prev)
+            ds = min(ds * _GROW, smax)
+            continue
+        if ok or ds <= _MIN_STEP:
+            return _boundary(prob, cur, new if ok else None, lam_p, rec, jump, n_tr, direction,
+                             prev)
+        ds_fail = ds
+        ds *= _SHRINK
+    return None
+
+
+def _boundary(prob: _Problem, cur: _Point, new: _Point | None, lam_out: float,
+              rec: _Recorder, jump: bool, n_tr: int, direction: float,
+              prev: _Point | None = None) -> PeriodicOrbit | None:
+    """Locate a segment-sequence change after ``cur`` and cross it (or end)."""
+    b = new.lam if new is not None else lam_out
+    a, edge = cur.lam, cur
+    dudl = cur.tau[:prob.n] / cur.tau[-1] if cur.tau[-1] != 0.0 else np.zeros(prob.n)
+    while abs(b - a) > LOCATE_TOL:
+        m = 0.5 * (a + b)
+        Xm = np.append(edge.u / prob.s[:prob.n] + dudl * (m - edge.lam) / prob.ls, m / prob.ls)
+        q = prob.correct(Xm, None)
+        if q is not None and q.seq == cur.seq:
+            a, edge = m, q
+        else:
+            b = m
+    lam_star = 0.5 * (a + b)
+    pair = (cur, edge) if edge is not cur else (prev, cur)
+    if pair[0] is not None:
+        lam_t = _tangent_onset(prob, pair[0], pair[1])
+        if lam_t is not None:
+            lam_star = lam_t
+            if (lam_t - b) * (b - a) > 0.0:   # the singular end fooled the bisection
+                b = lam_t
+    if edge is not cur:
+        edge.tau = cur.tau
+        rec.add(edge)
+    dzdl = prob.embed(dudl, prob.params(edge.lam)) if prob.n == 2 else dudl
+    dzdl = dzdl * prob.s / prob.ls          # d z / d lam (unscaled)
+    travel = math.copysign(1.0, b - a) if b != a else direction
+    for off in _CROSS_OFFSETS:                # shoot just past the change
+        lam_b = b + travel * off * prob.ls
+        try:
+            nxt: PeriodicOrbit | None = find_periodic_orbit(
+                prob.params(lam_b), prob.k, z0=edge.z + dzdl * (lam_b - edge.lam),
+                phase=prob.phase)
+        except (ShootingError, FloatingPointError, SolverError, _Fail):
+            continue
+        pred = edge.z + dzdl * (lam_b - edge.lam)
+        if nxt.regime_sequence != cur.seq and nxt.periods == prob.k and \
+                float(np.max(np.abs(nxt.z - pred) / prob.s)) <= _NEAR and \
+                _restartable(prob, nxt):
+            if not _same_cycle(cur.seq, nxt.regime_sequence):
+                rec.event(lam_star, "grazing", f"segment sequence {cur.seq} -> "
+                          f"{nxt.regime_sequence}: the orbit continues")
+            return nxt
+    what = f"segment sequence {cur.seq} ends: the orbit does not persist past it"
+    if not jump:
+        rec.event(lam_star, "grazing", what)
+        rec.event(lam_star, "end", what)
+        return None
+    lam_j = b + travel * _JUMP_OFFSET * prob.ls
+    try:
+        p_j = prob.params(lam_j)
+        T = p_j.period
+        t0 = ph_t = prob.phase * T
+        sol = solve(p_j, t0 + n_tr * T, y0=full_state(edge.z), t0=ph_t, keep=1.0)
+        nxt = find_periodic_orbit(p_j, prob.k, z0=reduce_state(sol.table.y_end[-1]),
+                                  phase=prob.phase)
+    except (ShootingError, FloatingPointError, SolverError, _Fail):
+        nxt = None
+    if nxt is not None and min(float(np.max(np.abs(nxt.z - w) / prob.s))
+                               for w in (edge.z, _mirror_point(prob, edge))) <= _SAME:
+        rec.event(lam_star, "grazing", what)
+        rec.event(lam_star, "end", f"{what}; shooting past it returns to the same orbit family "
+                  f"(or its mirror image)")
+        return None
+    if nxt is None or nxt.periods != prob.k:
+        rec.event(lam_star, "grazing", what)
+        rec.event(lam_star, "end", f"{what}; no period-{prob.k} orbit found after "
+                  f"{n_tr} periods past it")
+        return None
+    rec.event(lam_star, "grazing", f"{what}; the motion jumps to an orbit with sequence "
+              f"{nxt.regime_sequence} (a new piece from {lam_j!r})")
+    rec.piece += 1
+    return nxt
