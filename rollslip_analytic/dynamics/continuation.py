@@ -50,28 +50,21 @@ import numpy as np
 
 from ..exact.solver import solve
 from ..model.errors import SolverError
-from ..model.forces import rolling_force_and_rate
-from ..model.switching import END_REASON_CODE, EndReason
 from ..model.params import PARAM_FIELDS, DiskParams, finite_real
+from ._arclength import (TOL, _Fail, _mirror_point, _Point, _Problem, _restartable,
+                         _same_cycle, _tangent_onset)
 from .orbits import PeriodicOrbit, ShootingError, _multipliers, _slips_per_period, \
     find_periodic_orbit
-from .periodicity import mirror_state, state_scales
-from .poincare import MapJacobian, full_state, poincare_map, reduce_state
+from .periodicity import state_scales
+from .poincare import full_state, reduce_state
 
-__all__ = ["Branch", "continue_orbit", "EVENT_KINDS", "LOCATE_TOL"]
+__all__ = ["Branch", "continue_orbit", "EVENT_KINDS", "LOCATE_TOL", "TOL"]
 
 #: The event kinds of :attr:`Branch.events`.
 EVENT_KINDS = ("fold", "period_doubling", "torus", "grazing", "end")
 #: Width of the parameter bracket a grazing point is located in (absolute, in the
 #: parameter's unit): the event value is within half of it of the sequence change.
 LOCATE_TOL = 1e-10
-#: Corrector convergence: scaled max-norm residual ``|P^k(z) - z|``.  Above the rounding
-#: of an exact map evaluation (~1e-15) times the orbit's conditioning ``1/|1 - mu|``
-#: (~1e2 for the thesis's weakly damped rolling orbits); a last Newton step is kept when it
-#: lowers the residual further.
-TOL = 1e-12
-_MAX_NEWTON = 10
-_FD_REL = 1e-6          # parameter difference step, relative to the parameter scale
 _GROW, _SHRINK = 1.5, 0.5
 _MIN_STEP = 1e-9        # smallest arclength step before a failure is a boundary
 _NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous change
@@ -80,17 +73,7 @@ _NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous 
 _CROSS_OFFSETS = (1e-6, 1e-8, 0.0)
 _JUMP_OFFSET = 1e-6     # a jump is shot from b + this * |stop - start|
 _SAME = 1e-3            # a shot past a graze this close to the old orbit found no new one
-#: An onset whose rate ``|dP_r/dt|`` is below this fraction of ``(1 - gamma) F omega``
-#: is close to tangential: the graze is then placed where that rate, a smooth function
-#: of the parameter along the branch, extrapolates to zero from the two closest points.
-_TANGENT_RATE = 1e-2
-_SECANT_REACH = 1e3     # the secant is trusted this many point spacings ahead at most
-_ONSET = END_REASON_CODE[EndReason.SLIP_ONSET]
 _CRAWL, _CRAWL_STEPS = 1e-4, 20   # this many steps below this fraction of max_step: a boundary
-
-
-class _Fail(Exception):
-    """A map evaluation left the piece's manifold or could not be done."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,131 +140,6 @@ class Branch:
                                    phase=self.phase)
 
 
-@dataclass
-class _Point:
-    """One converged branch point (internal)."""
-
-    lam: float
-    u: np.ndarray
-    z: np.ndarray
-    mj: MapJacobian
-    Jt: np.ndarray          # scaled dG/du
-    Gl: np.ndarray          # scaled dG/dlam
-    seq: tuple[str, ...]
-    tau: np.ndarray | None = None
-
-
-class _Problem:
-    """``G(u, lam)`` on one manifold, in scaled units."""
-
-    def __init__(self, base: DiskParams, param: str, periods: int, phase: float,
-                 manifold: str, scales: np.ndarray, lscale: float) -> None:
-        self.base, self.param, self.k, self.phase = base, param, periods, phase
-        self.manifold = manifold
-        self.n = 2 if manifold == "roll" else 3
-        self.s = scales
-        self.ls = lscale
-        self.h = _FD_REL * lscale
-
-    def params(self, lam: float) -> DiskParams:
-        try:
-            return self.base.replace(**{self.param: lam})
-        except ValueError as exc:
-            raise _Fail(str(exc)) from None
-
-    def embed(self, u: np.ndarray, p: DiskParams) -> np.ndarray:
-        return np.array([u[0], u[1], u[1] / p.R]) if self.n == 2 else np.array(u, float)
-
-    def _map(self, u: np.ndarray, lam: float) -> tuple[np.ndarray, MapJacobian]:
-        p = self.params(lam)
-        z = self.embed(u, p)
-        try:
-            mj = poincare_map(p, self.k, self.phase).jacobian(z)
-        except (FloatingPointError, SolverError, ValueError) as exc:
-            raise _Fail(str(exc)) from None
-        if mj.manifold != self.manifold:
-            raise _Fail("the section point changed regime")
-        return z, mj
-
-    def point(self, X: np.ndarray) -> tuple[_Point, float]:
-        """The branch data at scaled ``X`` and its scaled 3-D residual."""
-        u, lam = X[:self.n] * self.s[:self.n], X[-1] * self.ls
-        z, mj = self._map(u, lam)
-        seq = tuple(mj.regimes)
-        n = self.n
-        Jt = (mj.J - np.eye(n)) * self.s[:n][None, :] / self.s[:n][:, None]
-        sides = []
-        for sgn in (1.0, -1.0):
-            try:
-                zs, ms = self._map(u, lam + sgn * self.h)
-            except _Fail:
-                continue
-            if tuple(ms.regimes) == seq:
-                sides.append((sgn, (ms.z_next - zs)[:n]))
-        G = (mj.z_next - z)[:n]
-        if len(sides) == 2:
-            Gl = (sides[0][1] - sides[1][1]) / (2.0 * self.h)
-        elif len(sides) == 1:
-            Gl = sides[0][0] * (sides[0][1] - G) / self.h
-        else:
-            raise _Fail("no parameter derivative with the same segment sequence")
-        Gl = Gl * self.ls / self.s[:n]
-        res = float(np.max(np.abs(mj.z_next - z) / self.s))
-        return _Point(lam, u, z, mj, Jt, Gl, seq), res
-
-    def scaled(self, pt: _Point) -> np.ndarray:
-        return np.append(pt.u / self.s[:self.n], pt.lam / self.ls)
-
-    def correct(self, Xp: np.ndarray, tau: np.ndarray | None) -> _Point | None:
-        """Newton from ``Xp`` with the arclength condition along ``tau`` (or at fixed
-        parameter when ``tau`` is None); None if it does not converge."""
-        X = Xp.copy()
-        n = self.n
-        row = np.zeros(n + 1)
-        row[-1] = 1.0
-        best: _Point | None = None
-        best_res = math.inf
-        for _ in range(_MAX_NEWTON + 1):
-            try:
-                pt, res = self.point(X)
-            except _Fail:
-                return best
-            if best is not None and not res < best_res:
-                return best if best_res <= TOL else None
-            if res <= TOL and best is not None and best_res <= TOL:
-                return pt
-            best, best_res = pt, res
-            G = (pt.mj.z_next - pt.z)[:n] / self.s[:n]
-            A = np.zeros((n + 1, n + 1))
-            A[:n, :n], A[:n, n] = pt.Jt, pt.Gl
-            if tau is None:
-                A[n] = row
-                rhs = np.append(-G, 0.0)
-            else:
-                A[n] = tau
-                rhs = np.append(-G, -float(tau @ (X - Xp)))
-            try:
-                dX = np.linalg.solve(A, rhs)
-            except np.linalg.LinAlgError:
-                return best if best_res <= TOL else None
-            if not np.all(np.isfinite(dX)):
-                return best if best_res <= TOL else None
-            X = X + dX
-        return best if best_res <= TOL else None
-
-    def tangent(self, pt: _Point, prev: np.ndarray | None, direction: float) -> np.ndarray:
-        n = self.n
-        A = np.hstack([pt.Jt, pt.Gl[:, None]])
-        if prev is None:
-            t = np.linalg.svd(A)[2][-1]
-            if t[-1] * direction < 0:
-                t = -t
-        else:
-            B = np.vstack([A, prev])
-            t = np.linalg.solve(B, np.append(np.zeros(n), 1.0))
-        return t / np.linalg.norm(t)
-
-
 # ---------------------------------------------------------------------- bookkeeping
 class _Recorder:
     def __init__(self, k: int) -> None:
@@ -304,7 +162,7 @@ class _Recorder:
 
 def _stability_events(rec: _Recorder, a: _Point, b: _Point, ds: float, ls: float) -> None:
     """Folds, period doublings and tori between two points of one piece."""
-    if a.tau is not None and b.tau is not None and a.tau[-1] * b.tau[-1] < 0:
+    if a.tau.size and b.tau.size and a.tau[-1] * b.tau[-1] < 0:
         sig = a.tau[-1] / (a.tau[-1] - b.tau[-1]) * ds
         rec.event(a.lam + 0.5 * a.tau[-1] * sig * ls, "fold",
                   f"fold: the branch turns back between {a.lam!r} and {b.lam!r}")
@@ -324,59 +182,6 @@ def _stability_events(rec: _Recorder, a: _Point, b: _Point, ds: float, ls: float
         rec.event(a.lam + (b.lam - a.lam) * fa / (fa - fb), "torus",
                   "a complex pair of multipliers crosses the unit circle")
 
-
-def _onset_rate(p: DiskParams, pt: _Point) -> float:
-    """The smallest normalised outward rate ``s dP_r/dt / ((1 - gamma) |F| omega)`` at a slip
-    onset of the orbit (``s`` the new slip's direction; ``inf`` without onsets)."""
-    tb = pt.mj.solution.table
-    scale = p.one_minus_gamma * abs(p.F) * p.omega
-    rates = []
-    for i in range(len(tb) - 1):
-        if int(tb.end_reason[i]) == _ONSET:
-            s = 1.0 if int(tb.regime[i + 1]) == 1 else -1.0
-            rate = rolling_force_and_rate(p, float(tb.t_end[i]), float(tb.y_end[i][0]),
-                                          float(tb.y_end[i][1]))[1]
-            rates.append(s * rate / scale)
-    return min(rates) if rates and scale > 0.0 else math.inf
-
-
-def _tangent_onset(prob: "_Problem", p1: _Point, p2: _Point) -> float | None:
-    """Where the orbit's slowest slip onset becomes tangential: the zero of its outward
-    rate ``r(lam)`` (smooth along the branch, zero at the graze), by a secant through
-    ``p1`` and ``p2``, the two points closest to it; None when that onset is not close
-    to tangential or the secant does not point ahead."""
-    r1, r2 = _onset_rate(prob.params(p1.lam), p1), _onset_rate(prob.params(p2.lam), p2)
-    if not (0.0 < r2 < _TANGENT_RATE and 0.0 < r1 < 2 * _TANGENT_RATE) or r1 == r2 \
-            or p1.lam == p2.lam:
-        return None
-    lam = p2.lam + (p2.lam - p1.lam) * r2 / (r1 - r2)
-    ahead = (lam - p2.lam) * math.copysign(1.0, p2.lam - p1.lam)
-    return lam if 0.0 <= ahead <= _SECANT_REACH * abs(p2.lam - p1.lam) else None
-
-
-def _same_cycle(a: tuple[str, ...], b: tuple[str, ...]) -> bool:
-    """Whether two segment sequences are one cycle seen from different sections (the
-    section crossed a switch: not a change of the orbit)."""
-    def cyc(s: tuple[str, ...]) -> tuple[str, ...]:
-        return s[:-1] if len(s) > 1 and s[0] == s[-1] else s
-    ca, cb = cyc(a), cyc(b)
-    return len(ca) == len(cb) and any(ca == cb[i:] + cb[:i] for i in range(len(cb)))
-
-
-def _restartable(prob: "_Problem", orbit: PeriodicOrbit) -> bool:
-    """Whether the corrector converges at ``orbit`` on its own manifold (a piece can
-    start there)."""
-    q = _Problem(prob.base, prob.param, prob.k, prob.phase, orbit.manifold, prob.s, prob.ls)
-    lam = float(getattr(orbit.params, prob.param))
-    X = np.append(orbit.z[:q.n] / q.s[:q.n], lam / q.ls)
-    return q.correct(X, None) is not None
-
-
-def _mirror_point(prob: "_Problem", pt: _Point) -> np.ndarray:
-    """The section point of the mirror image of ``pt``'s orbit."""
-    p = prob.params(pt.lam)
-    t_half = (prob.phase + 0.5) * p.period
-    return mirror_state(p, reduce_state(pt.mj.solution(t_half)))
 
 
 def _check_args(orbit: Any, param: Any, stop: Any, max_step: Any, max_points: Any,
@@ -478,10 +283,11 @@ def _run_piece(orbit: PeriodicOrbit, base: DiskParams, param: str, k: int, ph: f
     prob = _Problem(base, param, k, ph, orbit.manifold, scales, ls)
     lo, hi = sorted((float(getattr(base, param)), stop))
     X0 = np.append(orbit.z[:prob.n] / scales[:prob.n], float(getattr(orbit.params, param)) / ls)
-    cur = prob.correct(X0, None)
-    if cur is None:
+    start = prob.correct(X0, None)
+    if start is None:
         rec.event(X0[-1] * ls, "end", "the start orbit did not converge again")
         return None
+    cur: _Point = start
     cur.tau = prob.tangent(cur, None, direction)
     rec.add(cur)
     ds = 0.25 * smax
@@ -507,7 +313,7 @@ def _run_piece(orbit: PeriodicOrbit, base: DiskParams, param: str, k: int, ph: f
             return _boundary(prob, cur, new, stop, rec, jump, n_tr, direction, prev)
         new = prob.correct(Xp, cur.tau)
         ok = new is not None and float(np.max(np.abs(prob.scaled(new) - Xp))) <= ds
-        if ok and new.seq == cur.seq:
+        if new is not None and ok and new.seq == cur.seq:
             new.tau = prob.tangent(new, cur.tau, direction)
             _stability_events(rec, cur, new, ds, ls)
             rec.add(new)
@@ -559,10 +365,11 @@ def _boundary(prob: _Problem, cur: _Point, new: _Point | None, lam_out: float,
     dzdl = prob.embed(dudl, prob.params(edge.lam)) if prob.n == 2 else dudl
     dzdl = dzdl * prob.s / prob.ls          # d z / d lam (unscaled)
     travel = math.copysign(1.0, b - a) if b != a else direction
+    nxt: PeriodicOrbit | None
     for off in _CROSS_OFFSETS:                # shoot just past the change
         lam_b = b + travel * off * prob.ls
         try:
-            nxt: PeriodicOrbit | None = find_periodic_orbit(
+            nxt = find_periodic_orbit(
                 prob.params(lam_b), prob.k, z0=edge.z + dzdl * (lam_b - edge.lam),
                 phase=prob.phase)
         except (ShootingError, FloatingPointError, SolverError, _Fail):
