@@ -9,35 +9,47 @@ equations are ``G(u, lam) = P^k(u; lam) - u = 0`` plus the pseudo-arclength cond
 ``tau . (X - X_pred) = 0`` (``X = (u, lam)`` in scaled units, ``tau`` the unit tangent of
 the branch).  Newton's method uses the exact Jacobian ``dG/du = J - I`` of the map
 (segment transition and saltation matrices) and the parameter derivative ``dG/dlam`` by a
-**central difference** of exact map evaluations, step ``1e-6`` times the parameter scale:
-its truncation error (~1e-12 relative, far from resonance more) only slows Newton's
-quadratic convergence to a linear one with that rate; the converged points solve
-``G = 0`` to the residual tolerance whatever the derivative's error.  When ``lam +- h``
-run through a different segment sequence than ``lam`` the one-sided difference on the
-side with the same sequence is used.
+**central difference** of exact map evaluations with step ``h = 1e-6 |stop - lam0|``.  Its
+truncation error, ``~(h / w)^2`` relative for orbits that change over a parameter width
+``w`` (``w ~ 1e-3`` in omega at the thesis's rolling resonance), only turns Newton's
+quadratic convergence into a fast linear one: the converged points solve ``G = 0`` to the
+residual tolerance :data:`TOL` whatever the derivative's error.  When ``lam +- h`` run
+through a different segment sequence than ``lam``, the one-sided difference on the side
+with the same sequence is used.
 
 Scaled units: the state is divided by the scales ``(L, omega L, omega L / R)`` of
 :func:`~rollslip_analytic.dynamics.periodicity.state_scales` (of the start), the parameter
-by ``|stop - lam0|``; arclength is measured in those units.
+by ``|stop - lam0|``; arclength is measured in those units.  Steps grow by 1.5 after a
+converged step (up to ``max_step``) and halve after a failed one.
 
-**Events** (``Branch.events``, a list of ``(value, kind)``):
+**Events** (``Branch.events``, a list of ``(value, kind)``, in the order met):
 
 * ``fold``: the tangent's parameter component changes sign (a real multiplier through
   ``+1``); the value is the vertex of the quadratic ``lam(s)`` with the end slopes;
 * ``period_doubling``: ``det(J + I)`` changes sign (a real multiplier through ``-1``);
 * ``torus``: the number of non-real multipliers outside the unit circle changes;
-  these two are placed by linear interpolation between the two branch points;
+  these two are placed by linear interpolation between the two branch points, so they
+  are located to a step (the multipliers on both sides are in the branch);
 * ``grazing``: the segment sequence of the orbit changes (a maximum of ``|P_r|`` in a
-  roll reaches ``mu_s m g`` tangentially, or a segment shrinks to zero length).  The
-  parameter value is located by bisection between the last point with the old sequence
-  and a value where it no longer holds, each trial a Newton solve at fixed ``lam``,
-  to a bracket of width :data:`LOCATE_TOL`; the event's value is the bracket's midpoint.
-  If shooting just past it finds an orbit with the new sequence next to the old one the
-  branch goes on (a continuous change); otherwise the orbit does not persist (a finite
-  slip starts at once: ``docs/model.md``, section 7) and, with ``jump=True``, the motion
-  started from the last orbit is run for ``transient_periods`` periods past the graze and
-  shot for a period-``k`` orbit; the branch goes on from it as a new ``piece`` or ends;
-* ``end``: the branch stops (the reason is in ``Branch.notes``, aligned with ``events``).
+  roll reaches ``mu_s m g`` tangentially, a slip onset becomes tangential, or a segment
+  shrinks to zero length).  It is located by bisection in ``lam`` between the last point
+  with the old sequence and a value where Newton at fixed ``lam`` no longer finds it, to
+  a bracket of width :data:`LOCATE_TOL`; the event's value is the bracket's midpoint.
+  Near a tangential slip onset the orbit's map is singular (the onset's saltation matrix
+  grows like the inverse of the onset rate ``dP_r/dt``, and so does a multiplier), Newton
+  fails before the graze and the branch creeps up to it; there the value is the zero of
+  the onset rate, a smooth function of ``lam`` along the branch, by a secant through the
+  two points closest to it.  If shooting just past the change finds an orbit with the new
+  sequence next to the old one (the tangent prediction) the branch goes on; otherwise the
+  orbit does not persist (a finite slip starts at once: ``docs/model.md``, section 7) and,
+  with ``jump=True``, the motion started from the last orbit is run for
+  ``transient_periods`` periods past the graze and shot for a period-``k`` orbit; the
+  branch goes on from that orbit as a new ``piece``, or ends.  A change that only moves a
+  switch across the section (the same cyclic sequence seen from another instant, the
+  section point going from rolling to slipping) is crossed the same way, without event;
+* ``end``: the branch stops: ``stop`` reached, the branch turned back past its start,
+  ``max_points``, or an orbit that does not persist (the reason is in ``Branch.notes``,
+  aligned with ``events``).
 """
 
 from __future__ import annotations
@@ -66,6 +78,8 @@ EVENT_KINDS = ("fold", "period_doubling", "torus", "grazing", "end")
 #: parameter's unit): the event value is within half of it of the sequence change.
 LOCATE_TOL = 1e-10
 _GROW, _SHRINK = 1.5, 0.5
+_REFINE_ITER = 40       # regula falsi iterations placing a fold, PD or torus...
+_REFINE_TOL = 1e-11     # ...until the arclength bracket is this narrow (scaled units)
 _MIN_STEP = 1e-9        # smallest arclength step before a failure is a boundary
 _NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous change
 #: Past a change the orbit is shot at ``b + offset |stop - start|`` for these offsets in
@@ -160,28 +174,67 @@ class _Recorder:
         self.notes.append(note)
 
 
-def _stability_events(rec: _Recorder, a: _Point, b: _Point, ds: float, ls: float) -> None:
-    """Folds, period doublings and tori between two points of one piece."""
+def _pd_test(pt: _Point) -> float:
+    n = pt.mj.J.shape[0]
+    return float(np.linalg.det(pt.mj.J + np.eye(n)))
+
+
+def _torus_test(pt: _Point) -> float:
+    m, _ = _multipliers(pt.mj)
+    c = [abs(v) for v in m if abs(v.imag) > 1e-12 * max(1.0, abs(v))]
+    return max(c) - 1.0 if c else math.nan
+
+
+def _refine(prob: _Problem, a: _Point, b: _Point, test: Any) -> tuple[float, bool]:
+    """The parameter where ``test`` changes sign between ``a`` and ``b``, by regula falsi
+    (Illinois) in the arclength ``sigma`` along ``a``'s tangent, each trial a corrected
+    branch point (so it works through a fold); ``(value, refined)``, the linear
+    interpolation in ``lam`` when a trial fails."""
+    Xa = prob.scaled(a)
+    s0, s1 = 0.0, float(a.tau @ (prob.scaled(b) - Xa))
+    f0, f1 = test(a), test(b)
+    lam = a.lam + (b.lam - a.lam) * f0 / (f0 - f1)
+    side = 0
+    for _ in range(_REFINE_ITER):
+        s = s1 - f1 * (s1 - s0) / (f1 - f0)
+        pt = prob.correct(Xa + s * a.tau, a.tau)
+        if pt is None or pt.seq != a.seq:
+            return lam, False
+        pt.tau = prob.tangent(pt, a.tau, 1.0)
+        fs = test(pt)
+        if not math.isfinite(fs):
+            return lam, False
+        lam = pt.lam
+        if abs(s1 - s0) <= _REFINE_TOL or fs == 0.0:
+            return lam, True
+        if (fs < 0.0) == (f1 < 0.0):
+            s1, f1 = s, fs
+            f0 = f0 * 0.5 if side == 1 else f0
+            side = 1
+        else:
+            s0, f0 = s, fs
+            f1 = f1 * 0.5 if side == -1 else f1
+            side = -1
+    return lam, True
+
+
+def _stability_events(rec: _Recorder, prob: _Problem, a: _Point, b: _Point) -> None:
+    """Folds, period doublings and tori between two points of one piece, each placed by
+    :func:`_refine` (the multipliers on both sides are those of ``a`` and ``b``)."""
+    where = f"between the branch points at {a.lam!r} and {b.lam!r}"
     if a.tau.size and b.tau.size and a.tau[-1] * b.tau[-1] < 0:
-        sig = a.tau[-1] / (a.tau[-1] - b.tau[-1]) * ds
-        rec.event(a.lam + 0.5 * a.tau[-1] * sig * ls, "fold",
-                  f"fold: the branch turns back between {a.lam!r} and {b.lam!r}")
+        lam, _ = _refine(prob, a, b, lambda p: float(p.tau[-1]))
+        rec.event(lam, "fold", f"fold: the branch turns back {where}")
     if a.mj.J.shape != b.mj.J.shape:
         return
-    n = a.mj.J.shape[0]
-    da, db = np.linalg.det(a.mj.J + np.eye(n)), np.linalg.det(b.mj.J + np.eye(n))
-    if da * db < 0:
-        rec.event(a.lam + (b.lam - a.lam) * da / (da - db), "period_doubling",
-                  "a real multiplier crosses -1")
-    ma, _ = _multipliers(a.mj)
-    mb, _ = _multipliers(b.mj)
-    ca = [abs(m) for m in ma if abs(m.imag) > 1e-12 * max(1.0, abs(m))]
-    cb = [abs(m) for m in mb if abs(m.imag) > 1e-12 * max(1.0, abs(m))]
-    if ca and cb and (max(ca) > 1.0) != (max(cb) > 1.0):
-        fa, fb = max(ca) - 1.0, max(cb) - 1.0
-        rec.event(a.lam + (b.lam - a.lam) * fa / (fa - fb), "torus",
-                  "a complex pair of multipliers crosses the unit circle")
-
+    if _pd_test(a) * _pd_test(b) < 0:
+        lam, _ = _refine(prob, a, b, _pd_test)
+        rec.event(lam, "period_doubling", f"a real multiplier crosses -1 {where}")
+    ta, tb = _torus_test(a), _torus_test(b)
+    if ta * tb < 0:
+        lam, _ = _refine(prob, a, b, _torus_test)
+        rec.event(lam, "torus", f"a complex pair of multipliers crosses the unit circle "
+                  f"{where}")
 
 
 def _check_args(orbit: Any, param: Any, stop: Any, max_step: Any, max_points: Any,
@@ -303,7 +356,7 @@ def _run_piece(orbit: PeriodicOrbit, base: DiskParams, param: str, k: int, ph: f
             new = prob.correct(Xp, None)
             if new is not None and new.seq == cur.seq:
                 new.tau = prob.tangent(new, cur.tau, direction)
-                _stability_events(rec, cur, new, float(np.linalg.norm(Xp - Xc)), ls)
+                _stability_events(rec, prob, cur, new)
                 rec.add(new)
                 rec.event(stop, "end", f"reached stop={stop!r}")
                 return None
@@ -315,7 +368,7 @@ def _run_piece(orbit: PeriodicOrbit, base: DiskParams, param: str, k: int, ph: f
         ok = new is not None and float(np.max(np.abs(prob.scaled(new) - Xp))) <= ds
         if new is not None and ok and new.seq == cur.seq:
             new.tau = prob.tangent(new, cur.tau, direction)
-            _stability_events(rec, cur, new, ds, ls)
+            _stability_events(rec, prob, cur, new)
             rec.add(new)
             prev, cur = cur, new
             if not lo - 1e-12 * ls <= cur.lam <= hi + 1e-12 * ls:

@@ -221,12 +221,16 @@ def test_004_grazing_values_do_not_depend_on_the_section():
     base = DiskParams.thesis(omega=0.815, mu_s=0.004)
     o0, o36 = (find_periodic_orbit(base, phase=ph) for ph in (0.0, 0.36))
     up0, up36 = (continue_orbit(o, "omega", 0.83) for o in (o0, o36))
-    # 1e-9: both are located to ~1e-11 (onset-rate secant), measured 5e-12 apart
+    # 1e-9: tangential onsets are placed by the onset-rate secant (measured 5e-12 apart
+    # here, 1.1e-10 on the way down)
     assert abs(_event(up0, "grazing") - _event(up36, "grazing")) < 1e-9
-    # folds are placed by a quadratic vertex between points (~1e-7 here)
-    assert abs(_event(up0, "fold") - _event(up36, "fold")) < 1e-6
+    # 1e-9: folds and period doublings are refined on the branch to an arclength
+    # bracket of 1e-11 (measured 1e-16 apart)
+    for kind in ("fold", "period_doubling"):
+        assert abs(_event(up0, kind) - _event(up36, kind)) < 1e-9
     down0, down36 = (continue_orbit(o, "omega", 0.80) for o in (o0, o36))
-    assert abs(_event(down0, "grazing") - _event(down36, "grazing")) < 1e-9
+    for kind in ("grazing", "period_doubling"):
+        assert abs(_event(down0, kind) - _event(down36, kind)) < 1e-9
     seqs = set(down36.sequences[: int(np.sum(down36.pieces == 0))])
     assert {("roll", "slip-", "roll"), ("slip-", "roll", "slip-")} <= seqs
     assert [k for _, k in down36.events] == [k for _, k in down0.events]
@@ -255,3 +259,9 @@ def test_sequence_change_at_the_section_is_crossed_and_checked_by_shooting():
         assert d < 1e-10
         assert shot.manifold == ("roll" if j < i else "slip")
         assert shot.stable == bool(br.stable[j]) and shot.slips_per_period == 1.0
+
+
+def test_max_points_ends_the_branch(rolling_orbit):
+    br = continue_orbit(rolling_orbit, "omega", 0.9, max_points=3)
+    assert len(br) == 3 and br.events[-1][1] == "end" and "max_points" in br.notes[-1]
+    assert br.values[0] == 0.80 and np.all(np.diff(br.values) > 0)
