@@ -84,7 +84,10 @@ _MIN_STEP = 1e-9        # smallest arclength step before a failure is a boundary
 _NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous change
 #: Past a change the orbit is shot at ``b + offset |stop - start|`` for these offsets in
 #: turn (clear of the rulebook's tie band at a switch first, then closer).
-_CROSS_OFFSETS = (1e-6, 1e-8, 0.0)
+_CROSS_OFFSETS = (1e-8, 1e-6, 0.0)
+#: ...and it is the same orbit only if the time it spends in each regime moved by less
+#: than this fraction of its period (a finite slip born at a graze moves it by more)
+_NEAR_TIME = 1e-3
 _JUMP_OFFSET = 1e-6     # a jump is shot from b + this * |stop - start|
 _SAME = 1e-3            # a shot past a graze this close to the old orbit found no new one
 _CRAWL, _CRAWL_STEPS = 1e-4, 20   # this many steps below this fraction of max_step: a boundary
@@ -235,6 +238,13 @@ def _stability_events(rec: _Recorder, prob: _Problem, a: _Point, b: _Point) -> N
         lam, _ = _refine(prob, a, b, _torus_test)
         rec.event(lam, "torus", f"a complex pair of multipliers crosses the unit circle "
                   f"{where}")
+
+
+def _regime_times(sol: Any, period: float) -> np.ndarray:
+    """Fractions of ``period`` a run spends rolling, in slip+ and in slip-."""
+    tb = sol.table
+    d = np.asarray(tb.t_end) - np.asarray(tb.t_start)
+    return np.array([d[np.asarray(tb.regime) == c].sum() for c in (0, 1, 2)]) / period
 
 
 def _check_args(orbit: Any, param: Any, stop: Any, max_step: Any, max_points: Any,
@@ -428,9 +438,11 @@ def _boundary(prob: _Problem, cur: _Point, new: _Point | None, lam_out: float,
         except (ShootingError, FloatingPointError, SolverError, _Fail):
             continue
         pred = edge.z + dzdl * (lam_b - edge.lam)
+        moved = np.abs(_regime_times(nxt.solution, nxt.period)
+                       - _regime_times(edge.mj.solution, nxt.period))
         if nxt.regime_sequence != cur.seq and nxt.periods == prob.k and \
                 float(np.max(np.abs(nxt.z - pred) / prob.s)) <= _NEAR and \
-                _restartable(prob, nxt):
+                float(np.max(moved)) <= _NEAR_TIME and _restartable(prob, nxt):
             if not _same_cycle(cur.seq, nxt.regime_sequence):
                 rec.event(lam_star, "grazing", f"segment sequence {cur.seq} -> "
                           f"{nxt.regime_sequence}: the orbit continues")
