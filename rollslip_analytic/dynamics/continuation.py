@@ -312,6 +312,18 @@ def continue_orbit(orbit: PeriodicOrbit, param: str, stop: float, max_step: floa
         ``param`` not in ``PARAM_FIELDS``, a ``stop`` that is not a valid value of it or
         equals the start, a ``max_step <= 0``, bad ``max_points`` or
         ``transient_periods``; before any work.
+
+    Examples
+    --------
+    The rolling orbit at ``mu_s = 0.01`` continued toward the rolling resonance ends
+    where ``max |P_r|`` reaches ``mu_s m g`` (a finite slip starts there):
+
+    >>> from rollslip_analytic import DiskParams
+    >>> from rollslip_analytic.dynamics import find_periodic_orbit
+    >>> orbit = find_periodic_orbit(DiskParams.thesis(omega=0.78, mu_s=0.01))
+    >>> branch = continue_orbit(orbit, "omega", 0.86)
+    >>> [(round(v, 9), kind) for v, kind in branch.events]
+    [(0.812487903, 'grazing'), (0.812487903, 'end')]
     """
     param, stop, step, max_points, n_tr = _check_args(orbit, param, stop, max_step,
                                                       max_points, transient_periods)

@@ -265,3 +265,33 @@ def test_max_points_ends_the_branch(rolling_orbit):
     br = continue_orbit(rolling_orbit, "omega", 0.9, max_points=3)
     assert len(br) == 3 and br.events[-1][1] == "end" and "max_points" in br.notes[-1]
     assert br.values[0] == 0.80 and np.all(np.diff(br.values) > 0)
+
+
+def test_continuous_regime_change_at_mu_s_equal_mu_k_checked_by_shooting():
+    """With mu_s = mu_k a slip starts with zero contact acceleration and grows from zero
+    length: past the rolling orbit's graze the orbit persists, with two short slips per
+    period.  The branch crosses the change at the closed-form graze, and points on either
+    side are the orbits shot from the end of a transient from rest."""
+    base = DiskParams.thesis(omega=0.80, mu_s=0.003, F=0.001)
+    br = continue_orbit(find_periodic_orbit(base), "F", 0.006)
+    assert [k for _, k in br.events] == ["grazing", "end"]
+    assert "continues" in br.notes[0] and np.all(br.pieces == 0)
+    # 1e-9 absolute in F [N]: the bisection bracket is 1e-10 wide (measured 7e-12 off)
+    assert abs(br.events[0][0] - _closed_form_graze(base, "F", 0.002, 0.006)) < 1e-9
+    rolling = np.array([s == ("roll",) for s in br.sequences])
+    i = int(np.argmin(rolling))                  # the first point past the graze
+    assert rolling[:i].all() and not rolling[i:].any()
+    _check_rolling_branch(br, rolling)
+    assert set(br.sequences[i:]) == {("roll", "slip-", "roll", "slip+", "roll")}
+    assert np.all(br.slips_per_period[i:] == 2.0) and br.stable.all()
+    # the orbit moves continuously through the change: the multipliers on the two
+    # sides of it differ by O(step) (1e-6: the bracket is 1e-10 wide)
+    np.testing.assert_allclose(np.sort_complex(br.multipliers[i]),
+                               np.sort_complex(br.multipliers[i - 1]), rtol=0, atol=1e-6)
+    assert scaled_distance(br.params_at(i), br.z[i], br.z[i - 1]) < 1e-6
+    for j in (i - 3, len(br) - 1):             # one point on each side
+        p = br.params_at(j)
+        shot = find_periodic_orbit(p, transient_periods=600)
+        # 1e-10: two converged exact orbits (residual <= 1e-11, conditioning ~10)
+        assert scaled_distance(p, shot.z, br.z[j]) < 1e-10
+        assert shot.regime_sequence == br.sequences[j]
