@@ -91,7 +91,7 @@ class _Problem:
 
     def point(self, X: np.ndarray) -> tuple[_Point, float]:
         """The branch data at scaled ``X`` and its scaled 3-D residual."""
-        u, lam = X[:self.n] * self.s[:self.n], X[-1] * self.ls
+        u, lam = X[:self.n] * self.s[:self.n], float(X[-1] * self.ls)
         z, mj = self._map(u, lam)
         seq = tuple(mj.regimes)
         n = self.n

@@ -224,7 +224,7 @@ def _refine(prob: _Problem, a: _Point, b: _Point, test: Any) -> tuple[float, boo
 def _stability_events(rec: _Recorder, prob: _Problem, a: _Point, b: _Point) -> None:
     """Folds, period doublings and tori between two points of one piece, each placed by
     :func:`_refine` (the multipliers on both sides are those of ``a`` and ``b``)."""
-    where = f"between the branch points at {a.lam!r} and {b.lam!r}"
+    where = f"between the branch points at {float(a.lam)!r} and {float(b.lam)!r}"
     if a.tau.size and b.tau.size and a.tau[-1] * b.tau[-1] < 0:
         lam, _ = _refine(prob, a, b, lambda p: float(p.tau[-1]))
         rec.event(lam, "fold", f"fold: the branch turns back {where}")
@@ -486,6 +486,6 @@ def _boundary(prob: _Problem, cur: _Point, new: _Point | None, lam_out: float,
                   f"{n_tr} periods past it")
         return None
     rec.event(lam_star, "grazing", f"{what}; the motion jumps to an orbit with sequence "
-              f"{nxt.regime_sequence} (a new piece from {lam_j!r})")
+              f"{nxt.regime_sequence} (a new piece from {float(lam_j)!r})")
     rec.piece += 1
     return nxt
