@@ -15,8 +15,8 @@ from .studies.bifurcation import BifurcationDiagram, bifurcation_diagram
 from .studies.attractor import AttractorMap, attractor_map
 from .studies.field_sweep import FieldSweepResult, sweep_fields
 from .studies.store import SweepStore
-from .dynamics import (FourierCoefficients, LyapunovResult, MapJacobian, PeriodicOrbit,
-                       PoincareMap, ShootingError, Spectrum, find_periodic_orbit,
+from .dynamics import (Branch, FourierCoefficients, LyapunovResult, MapJacobian, PeriodicOrbit,
+                       PoincareMap, ShootingError, Spectrum, continue_orbit, find_periodic_orbit,
                        fourier_coefficients, lyapunov_exponents, poincare_map,
                        response_spectrum)
 
@@ -27,7 +27,7 @@ __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedFo
            "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState",
            "bifurcation_diagram", "BifurcationDiagram", "attractor_map", "AttractorMap",
            "sweep_fields", "FieldSweepResult", "fourier_coefficients", "FourierCoefficients",
-           "response_spectrum", "Spectrum"]
+           "response_spectrum", "Spectrum", "continue_orbit", "Branch"]
 
 
 def __getattr__(name: str) -> object:
