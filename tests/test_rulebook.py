@@ -437,9 +437,29 @@ def test_frictionless_quartic_slip_start_numeric_solver():
     assert sol.segments[0].regime is Regime.SLIP_NEG
 
 
+def test_frictionless_quartic_slip_start_is_proven_from_the_fourth_derivative():
+    """Found by ``rollslip verify --examples 10000`` (benchmarks/results/verify_10000): a
+    frictionless start at vc = 0 with x' = F omega / k, where the applied force and its
+    first two derivatives vanish, so vc of the slip grows like t^4.  The start step proved
+    a first interval from vc' or vc'' only; the slip ended at once, the forced end made it a
+    roll the zero friction cone could not hold, and the scan stalled.  The slip start is
+    now proven from the first non-vanishing derivative; both solvers agree."""
+    p = DiskParams(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
+                   mu_k=0.0, I=0.5, g=9.81)
+    y0 = (0.1962, 0.1962, 0.0, 0.1962)
+    a = solve(p, 6.283185307179586, y0)
+    b = solve_ode(p, 6.283185307179586, y0, rtol=1e-12)
+    assert a.regimes == b.regimes == (Regime.SLIP_NEG, Regime.SLIP_POS)
+    # the reversal time to the numerical solver's accuracy (rtol 1e-12 over ~6 s: measured
+    # 1e-13-level differences; 1e-9 leaves room for its event location)
+    assert a.switch_times[0] == pytest.approx(b.switch_times[0], abs=1e-9)
+
+
 @pytest.mark.xfail(strict=True, raises=EventSearchError,
-                   reason="exact solver: its start step proves a first interval from vc' or "
-                          "vc'' only, not from a zero of order 4 (the slip ends at once)")
+                   reason="exact solver: the start of this undamped frictionless run is proven "
+                          "(fourth derivative of vc), but at its reversals vc vanishes to high "
+                          "order again and the scan meets more than MAX_RESUME rounding-level "
+                          "zeros of vc (t = 12.57 s)")
 def test_frictionless_quartic_slip_start_exact_solver():
     p, v = _FREE, _FREE.F * _FREE.omega / _FREE.k
     a = solve(p, 30.0, y0=(p.L, v, 0.0, v / p.R))

@@ -18,11 +18,11 @@ import numpy as np
 
 from ..model.jit import kernel
 from ..model.rules import EPS
-from ._bounds import envelope, global_exit_bound, probe
-from ._core import exit3
-from .layout import (CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_T0, CF_V0, CF_VC0,
-                     CF_Y0, RC_A, RC_C, RC_CAP, RC_FTERMS, RC_HP, RC_KEXIT, RC_P, RC_Q, RC_S,
-                     RC_SFACT, RC_TAR)
+from ._bounds import derivative_bound, envelope, global_exit_bound, probe
+from ._core import core, exit3
+from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
+                     CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_FTERMS, RC_HP, RC_KEXIT, RC_L,
+                     RC_P, RC_Q, RC_S, RC_SFACT, RC_TAR, RC_W)
 from .taylor import SAFE, first_root, start_step, steps
 
 __all__ = ["find_exit", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
@@ -63,6 +63,60 @@ def _start_noise(rc: np.ndarray, cf: np.ndarray, H: float) -> float:
         return 16.0 * EPS * abs(rc[RC_KEXIT]) * (abs(rc[RC_A]) + abs(rc[RC_P] * cf[CF_V0])
                                                  + abs(rc[RC_Q] * cf[CF_Y0]) + abs(rc[RC_C]))
     return 16.0 * EPS * (abs(cf[CF_V0]) + abs(cf[CF_VC0]) + (abs(rc[RC_A]) + abs(rc[RC_TAR])) * H)
+
+
+@kernel
+def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
+                      noise: float) -> float:
+    """A first interval ``(sig, sig + h]`` proven inside a slip that starts on the boundary
+    with ``vc`` vanishing to order 3 or 4 (its first two derivatives at rounding level:
+    e.g. a frictionless start where the applied force and its first two derivatives
+    vanish, ``vc ~ t^4``); 0 if none is proven.
+
+    With ``g = -s vc`` and its first non-negligible derivative ``g^(k)`` (``k = 3, 4``)
+    negative, ``g(sig + h) <= g^(k) h^k/k! + M h^(k+1)/(k+1)! < 0`` for
+    ``h < (k+1) |g^(k)| / M``, ``M`` the bound of ``|g^(k+1)| = |y^(k+2)|`` on the window;
+    the lower-order terms, each within its rounding, are accepted where together they stay
+    below the exit function's evaluation error ``noise`` (a crossing that small is a tie,
+    as in ``start_step``): ``h`` is shortened until they do."""
+    A, p, q, w, C = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W], rc[RC_C]
+    if sig == 0.0:
+        y, yd, sa, ca = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI]
+    else:
+        y, yd, sa, ca, _ = core(rc, cf, sig, False)
+    # y^(0..5) from the regime's ODE, and the sizes of their terms (their rounding scale)
+    d = np.empty(6)
+    T = np.empty(6)
+    aA = abs(A)
+    d[0], d[1] = y, yd
+    T[0], T[1] = abs(y) + abs(rc[RC_L]), abs(yd)
+    d[2] = A * sa - p * yd - q * y + C
+    T[2] = aA + abs(p * yd) + q * T[0] + abs(C)
+    d[3] = A * w * ca - p * d[2] - q * d[1]
+    T[3] = aA * w + p * T[2] + q * T[1]
+    d[4] = -A * w * w * sa - p * d[3] - q * d[2]
+    T[4] = aA * w * w + p * T[3] + q * T[2]
+    d[5] = -A * w * w * w * ca - p * d[4] - q * d[3]
+    T[5] = aA * w * w * w + p * T[4] + q * T[3]
+    s, taR = rc[RC_S], rc[RC_TAR]
+    for k in range(1, 5):
+        gk = -s * (d[2] - taR) if k == 1 else -s * d[k + 1]
+        nk = 16.0 * EPS * ((T[2] + abs(taR)) if k == 1 else T[k + 1])
+        if abs(gk) <= nk:
+            continue
+        if gk > 0.0 or k <= 2:
+            return 0.0          # outward, or an order start_step has judged already
+        M = derivative_bound(rc, cf, k + 2, sig, sig + H)
+        h = H if not M > 0.0 else min(H, (k + 1) * (-gk) / M * SAFE)
+        # shorten h until each lower-order term is at most noise / (k - 1)
+        fact = 1.0
+        for j in range(1, k):
+            fact *= j
+            nj = 16.0 * EPS * ((T[2] + abs(taR)) if j == 1 else T[j + 1])
+            if nj > 0.0:
+                h = min(h, math.pow(noise / (k - 1) * fact / nj, 1.0 / j) * SAFE)
+        return h
+    return 0.0
 
 
 @kernel
@@ -321,7 +375,10 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             if sig != sig0:
                 return EVENT, sig
             # start on the boundary: prove a first interval, or exit at once
-            h0 = start_step(d1, d2, M2, M3, H, _start_noise(rc, cf, H))
+            noise = _start_noise(rc, cf, H)
+            h0 = start_step(d1, d2, M2, M3, H, noise)
+            if h0 <= 0.0 and not rolling:
+                h0 = _high_order_start(rc, cf, sig, H, noise)
             if h0 <= 0.0:
                 return EVENT, sig
             if rolling:

@@ -14,24 +14,91 @@ compiled code and the interpreter round identically (no contraction into
 fused multiply-adds, no reassociation).  Integer powers are written as
 products or ``math.pow`` (the interpreter and the compiler call the same
 ``pow``), never ``**`` on floats.
+
+**Stale caches.**  numba keys a function's cached machine code on its own source
+file only, but a kernel function inlines callees and constants from other
+modules: after an edit of ``exact/_scan.py`` alone, the cached ``exact/_run.py``
+code would still run the old scan.  So the kernel's cache files carry a digest
+of every source the kernel is built from (:data:`KERNEL_SOURCES`); where the
+digest stored next to a cache differs, that folder's kernel cache files are
+deleted before numba reads them, and the kernel is compiled afresh.
 """
 
 from __future__ import annotations
 
+import glob
+import hashlib
 import os
+import pathlib
 from typing import Any, Callable, TypeVar
 
 import numba
 
-__all__ = ["kernel", "JIT_ENABLED"]
+__all__ = ["kernel", "JIT_ENABLED", "KERNEL_SOURCES", "kernel_digest"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 #: Whether the kernel is compiled (``False`` under ``NUMBA_DISABLE_JIT=1``).
 JIT_ENABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") in ("", "0")
 
+_PKG = pathlib.Path(__file__).resolve().parent.parent
+#: The sources the compiled kernel is built from (its functions, and the modules whose
+#: constants it freezes at compile time), relative to the package.
+KERNEL_SOURCES = ("model/*.py", "exact/*.py", "studies/metrics.py")
+
+_DIGEST_FILE = "rollslip_kernel.digest"
+_digest: str | None = None
+_checked: set[str] = set()
+
+
+def kernel_digest() -> str:
+    """The SHA-256 of the kernel's sources (:data:`KERNEL_SOURCES`), computed once."""
+    global _digest
+    if _digest is None:
+        h = hashlib.sha256()
+        for pattern in KERNEL_SOURCES:
+            for path in sorted(_PKG.glob(pattern)):
+                h.update(path.relative_to(_PKG).as_posix().encode())
+                h.update(path.read_bytes())
+        _digest = h.hexdigest()
+    return _digest
+
+
+def _refresh(cache_dir: str, stem: str) -> None:
+    """Delete ``stem``'s cache files in ``cache_dir`` if they were made from other
+    kernel sources than these (once per folder and module)."""
+    key = os.path.join(cache_dir, stem)
+    if key in _checked:
+        return
+    _checked.add(key)
+    stamp = os.path.join(cache_dir, f"{stem}.{_DIGEST_FILE}")
+    digest = kernel_digest()
+    try:
+        with open(stamp, encoding="ascii") as fh:
+            if fh.read().strip() == digest:
+                return
+    except OSError:
+        pass
+    try:
+        for old in glob.glob(os.path.join(glob.escape(cache_dir), f"{glob.escape(stem)}.*.nb[ic]")):
+            os.remove(old)
+        os.makedirs(cache_dir, exist_ok=True)
+        with open(stamp, "w", encoding="ascii") as fh:
+            fh.write(digest + "\n")
+    except OSError:     # a read-only or vanished folder: numba copes (or recompiles)
+        pass
+
 
 def kernel(func: F) -> F:
-    """Compile ``func`` for the kernel (numba ``njit``, cached, no fastmath);
-    the function itself when the JIT is disabled."""
-    return numba.njit(cache=True, nogil=True)(func)  # type: ignore[return-value]
+    """Compile ``func`` for the kernel (numba ``njit``, cached, no fastmath); the
+    function itself when the JIT is disabled."""
+    disp = numba.njit(cache=True, nogil=True)(func)
+    if JIT_ENABLED:
+        try:
+            cache_dir = disp._cache._cache_path
+            stem = pathlib.Path(func.__code__.co_filename).stem
+        except AttributeError:      # numba internals changed: no stale-cache guard
+            pass
+        else:
+            _refresh(cache_dir, stem)
+    return disp  # type: ignore[return-value]
