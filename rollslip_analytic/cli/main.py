@@ -3,7 +3,9 @@
 ``rollslip simulate`` runs the exact solver (thesis parameters by default) and
 prints a summary; ``sweep`` and ``figures`` reproduce the thesis's frequency
 study; ``orbit`` and ``lyapunov`` find periodic orbits with their Floquet
-multipliers and the Lyapunov spectrum; ``verify`` and ``bench`` run the
+multipliers and the Lyapunov spectrum; ``bifurcation``, ``map`` and ``continue``
+draw bifurcation diagrams (from rest or swept up and down), attractor maps over two
+parameters and continued branches of periodic orbits; ``verify`` and ``bench`` run the
 cross-checks and the benchmark.  Every
 subcommand module offers ``add_<name>_parser(subparsers)``, which sets
 ``func=`` on its parser; :func:`main` runs that ``func`` under the common fault
@@ -31,6 +33,7 @@ from .verify import add_verify_parser
 from .bench import add_bench_parser
 from .common import run_command
 from .dynamics import add_lyapunov_parser, add_orbit_parser
+from .global_dynamics import add_bifurcation_parser, add_continue_parser, add_map_parser
 from .simulate import add_simulate_parser
 from .sweep import add_figures_parser, add_sweep_parser
 
@@ -39,7 +42,8 @@ __all__ = ["COMMANDS", "build_parser", "main"]
 #: The subcommands, in the order of ``rollslip --help``: each adds its parser to the
 #: subparsers object and sets ``func=`` there.
 COMMANDS: tuple[Callable, ...] = (add_simulate_parser, add_sweep_parser, add_figures_parser,
-                                  add_orbit_parser, add_lyapunov_parser, add_verify_parser,
+                                  add_orbit_parser, add_lyapunov_parser, add_bifurcation_parser,
+                                  add_map_parser, add_continue_parser, add_verify_parser,
                                   add_bench_parser)
 
 

@@ -70,7 +70,7 @@ def test_version(capsys):
 
 
 @pytest.mark.parametrize("command", ["simulate", "sweep", "figures", "orbit", "lyapunov",
-                                     "verify", "bench"])
+                                     "bifurcation", "map", "continue", "verify", "bench"])
 def test_unknown_option_shows_that_subcommands_usage(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--bogus", "3"])
@@ -87,8 +87,8 @@ def test_no_command_prints_help_and_exits_2(capsys):
 
 def test_every_subcommand_is_registered():
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
-    assert set(sub.choices) == {"simulate", "sweep", "figures", "orbit", "lyapunov", "verify",
-                                "bench"}
+    assert set(sub.choices) == {"simulate", "sweep", "figures", "orbit", "lyapunov",
+                                "bifurcation", "map", "continue", "verify", "bench"}
 
 
 # ====================================================================== defaults from one place
