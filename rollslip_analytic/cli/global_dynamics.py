@@ -400,7 +400,7 @@ def branch_report(branch: Branch, wall: float | None = None) -> str:
              f"events ({len(branch.events)}):"]
     for (value, kind), note in zip(branch.events, branch.notes):
         lines.append(f"  {kind:<16} {branch.param} = {value:.12g}   {note}")
-    seqs = []
+    seqs: list[tuple[str, ...]] = []
     for s in branch.sequences:
         if not seqs or seqs[-1] != s:
             seqs.append(s)

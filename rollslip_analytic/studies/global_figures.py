@@ -166,12 +166,16 @@ def plot_attractor_map(amap: AttractorMap, png_path: str, title: str = "") -> st
     axes = fig.subplots(3, 1, sharex=True)
     X, Y = _edges(amap.values[0]), _edges(amap.values[1])
     per = np.asarray(amap.period)
-    levels = [0, 1, 2, 3, 5, 9, 17, max(33, amap.max_period + 1)]
+    top = amap.max_period + 1
+    levels = [v for v in (1, 2, 3, 5, 9, 17, 33) if v < top] + [top]
     cmap = mpl.colormaps["viridis"].resampled(len(levels) - 1).with_extremes(under="0.85")
-    pnorm = BoundaryNorm(levels, cmap.N)
-    shown = np.where(per == 0, -1, per)     # "no period" in grey (below the lowest level)
-    im = axes[0].pcolormesh(X, Y, shown, cmap=cmap, norm=pnorm, shading="flat")
-    fig.colorbar(im, ax=axes[0], label="period [T] (grey: none)", extend="min")
+    shown = np.where(per == 0, 0.5, per)    # "no period" in grey (below the lowest level)
+    im = axes[0].pcolormesh(X, Y, shown, cmap=cmap, norm=BoundaryNorm(levels, cmap.N),
+                            shading="flat")
+    bar = fig.colorbar(im, ax=axes[0], label="period [T] (grey: none found)", extend="min")
+    bar.set_ticks([0.5 * (a + b) for a, b in zip(levels[:-1], levels[1:])])
+    bar.set_ticklabels([str(a) if b == a + 1 else f"{a}-{b - 1}"
+                        for a, b in zip(levels[:-1], levels[1:])])
     lyap = np.asarray(amap.lyapunov, float)
     finite = lyap[np.isfinite(lyap)]
     span = float(np.max(np.abs(finite))) if finite.size and np.max(np.abs(finite)) > 0 else 1.0
@@ -196,7 +200,8 @@ def plot_attractor_map(amap: AttractorMap, png_path: str, title: str = "") -> st
 
 def plot_branches(branches: Sequence[Branch], png_path: str, *,
                   rms: Sequence[np.ndarray] | None = None,
-                  diagrams: Sequence[BifurcationDiagram] = (), title: str = "") -> str:
+                  diagrams: Sequence[BifurcationDiagram] = (), title: str = "",
+                  xlim: tuple[float, float] | None = None) -> str:
     """Branches of periodic orbits, RMS of ``x - L`` against the parameter: stable
     solid, unstable dashed, events marked; optionally over the RMS response curves of
     bifurcation diagrams of the same parameter; saved as PNG.
@@ -213,6 +218,8 @@ def plot_branches(branches: Sequence[Branch], png_path: str, *,
         Drawn first, as markers, one colour per mode.
     title : str
         Default: the parameter and the events.
+    xlim : (float, float), optional
+        The parameter range shown (the RMS axis fitted to what is in it); default all.
 
     Returns
     -------
@@ -260,6 +267,16 @@ def plot_branches(branches: Sequence[Branch], png_path: str, *,
                     label=kind if ("ev", kind) not in labelled else None)
             labelled.add(("ev", kind))
     name = branches[0].param if branches else diagrams[0].param
+    if xlim is not None:
+        ax.set_xlim(*xlim)
+        ys = [a[(b.values >= xlim[0]) & (b.values <= xlim[1])] for b, a in zip(branches, amps)]
+        ys += [d.rms_displacement[(d.values >= xlim[0]) & (d.values <= xlim[1])]
+               for d in diagrams]
+        y = np.concatenate([np.asarray(v, float) for v in ys]) if ys else np.array([])
+        y = y[np.isfinite(y)]
+        if y.size:
+            pad = 0.05 * (y.max() - y.min() or 1.0)
+            ax.set_ylim(y.min() - pad, y.max() + pad)
     ax.set_xlabel(_label(name))
     ax.set_ylabel("RMS of x - L [m]")
     ax.grid(True, alpha=0.3)
