@@ -2,8 +2,7 @@
 the library's own numbers, the figures written, and the faults (one line on stderr, exit
 code 2, no traceback), those on arguments answered before any work.
 
-Runtime: a few seconds (tiny grids, short runs); the one test with a process pool is
-marked slow.
+Runtime: a few seconds (tiny grids, short runs; one map on a two-process pool).
 """
 
 from __future__ import annotations
@@ -100,7 +99,6 @@ def test_continue_prints_the_branch_events(capsys):
     assert "segment sequences in order: roll" in out
 
 
-@pytest.mark.slow
 def test_map_on_two_workers_matches_serial(capsys):
     assert main([*MAP, "--workers", "2"]) == 0
     pooled = capsys.readouterr().out
