@@ -22,6 +22,7 @@ import time
 
 import numpy as np
 
+from ..model.params import DiskParams
 from ..dynamics import LyapunovResult, PeriodicOrbit, find_periodic_orbit, lyapunov_exponents
 from .common import (CommandError, add_param_options, check_output_path, finite_float,
                      int_at_least, non_negative_int, params_from_args, positive_int)
@@ -107,7 +108,7 @@ def add_lyapunov_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     return ap
 
 
-def _before_work(args: argparse.Namespace):
+def _before_work(args: argparse.Namespace) -> DiskParams:
     """The parameters and the figure path, checked (and matplotlib found) before any work."""
     check_output_path("--figure", args.figure)
     if args.figure:

@@ -95,7 +95,7 @@ def kernel(func: F) -> F:
     disp = numba.njit(cache=True, nogil=True)(func)
     if JIT_ENABLED:
         try:
-            cache_dir = disp._cache._cache_path
+            cache_dir = getattr(disp, "_cache")._cache_path
             stem = pathlib.Path(func.__code__.co_filename).stem
         except AttributeError:      # numba internals changed: no stale-cache guard
             pass

@@ -272,11 +272,11 @@ def plot_branches(branches: Sequence[Branch], png_path: str, *,
         ys = [a[(b.values >= xlim[0]) & (b.values <= xlim[1])] for b, a in zip(branches, amps)]
         ys += [d.rms_displacement[(d.values >= xlim[0]) & (d.values <= xlim[1])]
                for d in diagrams]
-        y = np.concatenate([np.asarray(v, float) for v in ys]) if ys else np.array([])
-        y = y[np.isfinite(y)]
-        if y.size:
-            pad = 0.05 * (y.max() - y.min() or 1.0)
-            ax.set_ylim(y.min() - pad, y.max() + pad)
+        yy = np.concatenate([np.asarray(v, float) for v in ys]) if ys else np.array([])
+        yy = yy[np.isfinite(yy)]
+        if yy.size:
+            pad = 0.05 * (yy.max() - yy.min() or 1.0)
+            ax.set_ylim(yy.min() - pad, yy.max() + pad)
     ax.set_xlabel(_label(name))
     ax.set_ylabel("RMS of x - L [m]")
     ax.grid(True, alpha=0.3)

@@ -6,7 +6,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Iterator, Mapping
+from typing import Any, Iterator, Mapping, cast
 
 import numpy as np
 
@@ -197,7 +197,7 @@ slips_per_period, theta_drift : ndarray
                    mu_s_values=_readonly(np.array(mus)), periods=first["periods"],
                    discard=first["discard"], errors=MappingProxyType(errors),
                    stats=MappingProxyType({}),
-                   **{k: _readonly(v) for k, v in arrays.items()})
+                   **cast("dict[str, Any]", {k: _readonly(v) for k, v in arrays.items()}))
 
     def summary_rows(self) -> list[dict]:
         """One summary per ``mu_s``.

@@ -24,7 +24,7 @@ import time
 import traceback as _traceback
 from functools import partial
 from types import MappingProxyType
-from typing import Callable, TypeAlias
+from typing import Any, Callable, TypeAlias, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -374,8 +374,8 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
 
     shape = (len(mus), len(omegas))
     arrays = {name: np.full(shape, np.nan) for name in METRIC_NAMES}
-    steady = np.full(shape, "", dtype=object) if spec is not None else None
-    orbit_periods = np.zeros(shape, dtype=np.int64) if spec is not None else None
+    steady: Any = np.full(shape, "", dtype=object) if spec is not None else None
+    orbit_periods: Any = np.zeros(shape, dtype=np.int64) if spec is not None else None
     errors = {}
     for i, mu in enumerate(mus):
         for j, w in enumerate(omegas):
@@ -388,7 +388,7 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
                     orbit_periods[i, j] = payload.get("orbit_periods") or 0
             else:
                 errors[(i, j)] = payload
-    shooting = {} if spec is None else {
+    shooting: dict[str, Any] = {} if spec is None else {
         "method": method, "steady_method": _readonly(steady),
         "orbit_periods": _readonly(orbit_periods)}
     stats = {"n_points": len(points), "n_computed": len(points) - n_reused, "n_reused": n_reused,
@@ -397,4 +397,4 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
     return SweepResult(base_params=base_params, omegas=_readonly(omegas), mu_s_values=_readonly(mus),
                        periods=periods, discard=discard, errors=MappingProxyType(errors),
                        stats=MappingProxyType(stats), **shooting,
-                       **{k: _readonly(v) for k, v in arrays.items()})
+                       **cast("dict[str, Any]", {k: _readonly(v) for k, v in arrays.items()}))

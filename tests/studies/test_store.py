@@ -204,11 +204,13 @@ def test_keyboard_interrupt_keeps_finished_points(tmp_path):
 
 # The killed sweep: 24 failing points (mu_s < mu_k; instant) then 48 real points at the
 # slip-heavy low mu_s, run in-process by a real Python subprocess.  Resumability does not
-# depend on the run length, so 600 periods (average over 300..600) keep the test quick while
-# each point still takes several milliseconds, far longer than the 5 ms polling interval.
+# depend on the run length; the run is long enough per point that the sweep is still going
+# when the test interrupts it (600 periods took ~1 ms a point with the compiled kernel, and a
+# whole sweep could finish between two 5 ms polls).
 KILL_OMEGAS = np.linspace(0.805, 0.83, 24)
 KILL_MUS = [0.001, 0.004, 0.006]
-KILL_RUN = dict(periods=600, discard=300)
+# 6000 periods (~10 ms a point), averaged over the last 200 (cheap metrics)
+KILL_RUN = dict(periods=6000, discard=5800)
 
 _KILL_SCRIPT = textwrap.dedent("""
     import sys
@@ -216,7 +218,7 @@ _KILL_SCRIPT = textwrap.dedent("""
     from rollslip_analytic import DiskParams
     from rollslip_analytic.studies.sweep import sweep
     sweep(DiskParams.thesis(), np.linspace(0.805, 0.83, 24), [0.001, 0.004, 0.006],
-          periods=600, discard=300, executor="serial", store=sys.argv[1], progress=False)
+          periods=6000, discard=5800, executor="serial", store=sys.argv[1], progress=False)
     print("finished")
 """)
 
@@ -259,7 +261,7 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     store = str(tmp_path / "cli.sqlite")
     args = [sys.executable, "-m", "rollslip_analytic", "sweep", "--omega-min", "0.805",
             "--omega-max", "0.83", "--n-omega", "24", "--mu-s", "0.004", "0.006",
-            "--periods", "600", "--discard", "300", "--workers", "2", "--store", store,
+            "--periods", "6000", "--discard", "5800", "--workers", "2", "--store", store,
             "--no-progress"]
     proc = subprocess.Popen(args + ["--csv", str(tmp_path / "first.csv")], env=subprocess_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -290,8 +292,8 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     assert ok.returncode == 0, ok.stderr
     assert f"{done} from the store" in ok.stdout
     resumed = SweepResult.from_csv(csv_path)
-    reference = sweep(BASE, np.linspace(0.805, 0.83, 24), [0.004, 0.006], periods=600,
-                      discard=300)
+    reference = sweep(BASE, np.linspace(0.805, 0.83, 24), [0.004, 0.006], periods=6000,
+                      discard=5800)
     _assert_same(resumed, reference)
 
 
