@@ -209,8 +209,8 @@ def test_keyboard_interrupt_keeps_finished_points(tmp_path):
 # whole sweep could finish between two 5 ms polls).
 KILL_OMEGAS = np.linspace(0.805, 0.83, 24)
 KILL_MUS = [0.001, 0.004, 0.006]
-# 30000 periods (~50 ms a point), averaged over the last 200 (cheap metrics)
-KILL_RUN = dict(periods=30000, discard=29800)
+# 6000 periods (~10 ms a point), averaged over the last 200 (cheap metrics)
+KILL_RUN = dict(periods=6000, discard=5800)
 
 _KILL_SCRIPT = textwrap.dedent("""
     import sys
@@ -218,7 +218,7 @@ _KILL_SCRIPT = textwrap.dedent("""
     from rollslip_analytic import DiskParams
     from rollslip_analytic.studies.sweep import sweep
     sweep(DiskParams.thesis(), np.linspace(0.805, 0.83, 24), [0.001, 0.004, 0.006],
-          periods=30000, discard=29800, executor="serial", store=sys.argv[1], progress=False)
+          periods=6000, discard=5800, executor="serial", store=sys.argv[1], progress=False)
     print("finished")
 """)
 
@@ -261,10 +261,13 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     store = str(tmp_path / "cli.sqlite")
     args = [sys.executable, "-m", "rollslip_analytic", "sweep", "--omega-min", "0.805",
             "--omega-max", "0.83", "--n-omega", "24", "--mu-s", "0.004", "0.006",
-            "--periods", "30000", "--discard", "29800", "--workers", "2", "--store", store,
+            "--periods", "6000", "--discard", "5800", "--workers", "2", "--store", store,
             "--no-progress"]
+    # (SIGINT restored to its default in the child: a test run started in the background of a
+    # non-interactive shell inherits SIGINT ignored, and Python then keeps ignoring it)
     proc = subprocess.Popen(args + ["--csv", str(tmp_path / "first.csv")], env=subprocess_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_rows(store, 5, proc)
         os.kill(proc.pid, signal.SIGINT)               # what Ctrl-C sends to the parent
@@ -292,8 +295,8 @@ def test_ctrl_c_on_the_command_line_then_resume(tmp_path):
     assert ok.returncode == 0, ok.stderr
     assert f"{done} from the store" in ok.stdout
     resumed = SweepResult.from_csv(csv_path)
-    reference = sweep(BASE, np.linspace(0.805, 0.83, 24), [0.004, 0.006], periods=30000,
-                      discard=29800)
+    reference = sweep(BASE, np.linspace(0.805, 0.83, 24), [0.004, 0.006], periods=6000,
+                      discard=5800)
     _assert_same(resumed, reference)
 
 
