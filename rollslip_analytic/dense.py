@@ -26,7 +26,8 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from .model.params import DiskParams
 
-__all__ = ["DenseOutput", "TableDense", "register_table_dense", "table_dense"]
+__all__ = ["DenseOutput", "TableDense", "register_table_dense", "table_dense",
+           "resolve_table_dense"]
 
 
 class DenseOutput(abc.ABC):
@@ -173,3 +174,22 @@ def table_dense(name: str) -> TableDense:
         raise ValueError(f"no table dense output is registered as {name!r} (known: {known}); "
                          "import the module that provides it (rollslip_analytic does for "
                          "its own)") from None
+
+
+def resolve_table_dense(dense: Any, n_coef: int) -> TableDense:
+    """``dense`` (a :class:`TableDense` or a registered name) checked against a table
+    with ``n_coef`` coefficient columns.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, an object that is not a table dense output, or a
+        ``coef_names`` of another width.
+    """
+    obj = table_dense(dense) if isinstance(dense, str) else dense
+    if not isinstance(obj, TableDense):
+        raise ValueError(f"dense must be a TableDense or a registered name, got {dense!r}")
+    if n_coef != len(obj.coef_names):
+        raise ValueError(f"the table has {n_coef} coef columns but the {obj.name!r} dense "
+                         f"output reads {len(obj.coef_names)} ({', '.join(obj.coef_names)})")
+    return obj

@@ -26,14 +26,14 @@ import math
 import numpy as np
 
 from ..model.jit import kernel
-from ._core import core
+from ._core import core, higher
 from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF_BAI, CF_BAR,
                      CF_BBI, CF_BBR, CF_BKIND, CF_CAP0, CF_CPHI, CF_DDA0, CF_DDA1, CF_DDB0,
                      CF_DDB1, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_ENV, CF_FA,
                      CF_FAI, CF_FAR, CF_FB, CF_FBI, CF_FBR, CF_HA0, CF_HA1, CF_HB0, CF_HB1,
                      CF_LA, CF_LB, CF_LIMINF, CF_M0CAP, CF_RA, CF_RB, CF_SBEAT, CF_SPHI, CF_V0,
                      CF_VC0, CF_WI, CF_WR, CF_Y0, KIND_CRITICAL, KIND_UNDER, RC_A, RC_A1I,
-                     RC_A1R, RC_A2I, RC_A2R, RC_BEAT, RC_C, RC_DD, RC_FMAG0, RC_FMAG1, RC_HP,
+                     RC_A1R, RC_A2I, RC_A2R, RC_BEAT, RC_DD, RC_FMAG0, RC_FMAG1, RC_HP,
                      RC_INVDI, RC_INVDR, RC_IR2, RC_KAPPA, RC_KEXIT, RC_KIND, RC_LIP0, RC_LIP1,
                      RC_LSLOW, RC_OM, RC_P, RC_PR0I, RC_PR0R, RC_PR1I, RC_PR1R, RC_PW0I,
                      RC_PW0R, RC_PW1I, RC_PW1R, RC_Q, RC_RMAG0, RC_RMAG1, RC_S, RC_TAR, RC_W)
@@ -139,13 +139,11 @@ def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
     """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
     at local time ``sig``, and rigorous bounds of ``|f''|``, ``|f'''|`` on
     ``[sig, sig + H]``.  One closed-form evaluation; none at ``sig = 0``."""
-    A, p, q, w, C = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W], rc[RC_C]
     if sig == 0.0:
         y, yd, s_abs, c_abs, E = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0
     else:
         y, yd, s_abs, c_abs, E = core(rc, cf, sig, False)
-    ydd = A * s_abs - p * yd - q * y + C
-    yddd = A * w * c_abs - p * ydd - q * yd
+    ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
     if cf[CF_BKIND] == BOUND_NONE:
         bound_constants(rc, cf)
     if cf[CF_BKIND] == BOUND_SIGNAL:
@@ -176,7 +174,6 @@ def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
     ks = k * BOUND_SAFETY
     s = rc[RC_S]
     if s == 0.0:
-        y4 = -A * w * w * s_abs - p * yddd - q * ydd
         return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb
     vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig
     return s * vc, s * (ydd - rc[RC_TAR]), s * yddd, ks * Ma, ks * Mb

@@ -23,7 +23,7 @@ from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI,
                      RC_P, RC_Q, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH, RC_WL, RC_YC)
 from .phases import PHASE_EXACT_ABOVE, product_error, reduced_phase_parts
 
-__all__ = ["cf_init", "homogeneous", "core", "theta_of", "state", "exit3", "derivatives",
+__all__ = ["cf_init", "homogeneous", "core", "higher", "theta_of", "state", "exit3", "derivatives",
            "evaluate"]
 
 _product_error = product_error          # (compiled: exact.phases is part of the kernel)
@@ -179,18 +179,28 @@ def state(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, flo
 
 
 @kernel
+def higher(rc: np.ndarray, y: float, yd: float, s_abs: float, c_abs: float
+           ) -> tuple[float, float, float]:
+    """The second, third and fourth derivatives of ``y = x - L`` from ``y``, its rate and
+    ``sin``, ``cos`` of ``omega t`` at one instant: the regime's ODE
+    ``y2 = A sin(omega t) - p y1 - q y + C`` and its derivatives (written once here)."""
+    A, p, q, w = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W]
+    ydd = A * s_abs - p * yd - q * y + rc[RC_C]
+    yddd = A * w * c_abs - p * ydd - q * yd
+    return ydd, yddd, -A * w * w * s_abs - p * yddd - q * ydd
+
+
+@kernel
 def exit3(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, float]:
     """The exit quantity and its first two time derivatives at local time ``sig``:
     rolling ``P_r`` (from ``y''``), slip ``s`` ``s vc`` (carried from its start value,
     so a slip started at a switch has exactly ``vc = 0`` at ``sig = 0``)."""
     y, yd, s_abs, c_abs, _ = core(rc, cf, sig, False)
-    A, p, q, w = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W]
-    ydd = A * s_abs - p * yd - q * y + rc[RC_C]
-    yddd = A * w * c_abs - p * ydd - q * yd
+    ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
     s = rc[RC_S]
     if s == 0.0:
         k = rc[RC_KEXIT]
-        return k * ydd, k * yddd, k * (-A * w * w * s_abs - p * yddd - q * ydd)
+        return k * ydd, k * yddd, k * y4
     taR = rc[RC_TAR]
     vc = cf[CF_VC0] + (yd - cf[CF_V0]) - taR * sig
     return s * vc, s * (ydd - taR), s * yddd
@@ -201,10 +211,7 @@ def derivatives(rc: np.ndarray, cf: np.ndarray, sig: float
                 ) -> tuple[float, float, float, float, float]:
     """``y = x - L`` and its first four derivatives at local time ``sig``."""
     y, yd, s_abs, c_abs, _ = core(rc, cf, sig, False)
-    A, p, q, w = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W]
-    ydd = A * s_abs - p * yd - q * y + rc[RC_C]
-    yddd = A * w * c_abs - p * ydd - q * yd
-    y4 = -A * w * w * s_abs - p * yddd - q * ydd
+    ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
     return y, yd, ydd, yddd, y4
 
 

@@ -19,7 +19,7 @@ import numpy as np
 from ..model.jit import kernel
 from ..model.rules import EPS
 from ._bounds import derivative_bound, envelope, global_exit_bound, probe
-from ._core import core, exit3
+from ._core import core, exit3, higher
 from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
                      CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_FTERMS, RC_HP, RC_KEXIT, RC_L,
                      RC_P, RC_Q, RC_S, RC_SFACT, RC_TAR, RC_W)
@@ -90,11 +90,9 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     aA = abs(A)
     d[0], d[1] = y, yd
     T[0], T[1] = abs(y) + abs(rc[RC_L]), abs(yd)
-    d[2] = A * sa - p * yd - q * y + C
+    d[2], d[3], d[4] = higher(rc, y, yd, sa, ca)
     T[2] = aA + abs(p * yd) + q * T[0] + abs(C)
-    d[3] = A * w * ca - p * d[2] - q * d[1]
     T[3] = aA * w + p * T[2] + q * T[1]
-    d[4] = -A * w * w * sa - p * d[3] - q * d[2]
     T[4] = aA * w * w + p * T[3] + q * T[2]
     d[5] = -A * w * w * w * ca - p * d[4] - q * d[3]
     T[5] = aA * w * w * w + p * T[4] + q * T[3]

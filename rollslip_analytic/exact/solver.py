@@ -66,7 +66,7 @@ from ..model.inputs import (check_max_segments, check_params, check_state, check
 from ..model.packed import params_vector
 from ..model.params import DiskParams, finite_real
 from ..model.regimes import Regime
-from ..model.switching import MAX_RESUME, MAX_ZERO_RUN, State, run_start
+from ..model.switching import MAX_RESUME, State, run_start
 from ..solution import EndReason, Segment, SegmentTable, Solution
 from .table_dense import CLOSED_FORM
 

@@ -20,7 +20,6 @@ from ..dense import DenseOutput, register_table_dense
 from ..model.packed import params_vector
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE
-from ..solution import SegmentTable
 from . import _core
 from .closed_form import ClosedForm
 from .layout import COEF_NAMES, regime_table

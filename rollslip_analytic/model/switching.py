@@ -56,7 +56,6 @@ last segment.
 from __future__ import annotations
 
 import enum
-import math
 from typing import TYPE_CHECKING, Sequence, Union, cast
 
 from . import rules as _rules

@@ -15,20 +15,19 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from ..dense import TableDense, table_dense
-from ..model.forces import contact_velocity_array as _vc, rolling_force_array as _rolling_force
+from ..dense import TableDense, resolve_table_dense
 from ..model.inputs import check_params, check_times as _real_times
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE, Regime
 from . import export
 from .segment import Segment
 from .table import SegmentTable, check_span, tiling_error
+from .contact import SIGN_OF_CODE, contact_quantity
 from .views import SegmentViews
 
 __all__ = ["Solution"]
 
-#: ``sign`` of each regime code (``REGIME_BY_CODE``), for array lookups.
-_SIGN_OF_CODE = np.array([r.sign for r in REGIME_BY_CODE], dtype=int)
+#: The Regime of each regime code (``REGIME_BY_CODE``), for array lookups.
 _REGIME_OBJ = np.array(REGIME_BY_CODE, dtype=object)
 _SCALAR_TYPES = (float, np.float64)
 
@@ -140,14 +139,7 @@ class Solution:
         check_params(params)
         if not isinstance(table, SegmentTable):
             raise ValueError(f"table must be a SegmentTable, got {type(table).__name__}")
-        dense_obj = table_dense(dense) if isinstance(dense, str) else dense
-        if not isinstance(dense_obj, TableDense):
-            raise ValueError(f"dense must be a TableDense or a registered name, got {dense!r}")
-        k = table.coef.shape[1]
-        if k != len(dense_obj.coef_names):
-            raise ValueError(f"the table has {k} coef columns but the {dense_obj.name!r} dense "
-                             f"output reads {len(dense_obj.coef_names)} "
-                             f"({', '.join(dense_obj.coef_names)})")
+        dense_obj = resolve_table_dense(dense, table.coef.shape[1])
         t0f, tef = check_span(method, t0, t_end)
         self = object.__new__(cls)
         self._init(params, table, t0f, tef, method, stats, dense_obj, None)
@@ -315,8 +307,9 @@ class Solution:
         res = res.reshape(res.shape[:-1] + shape)
         return res[()] if res.ndim == 0 else res
 
-    def _states(self, idx: np.ndarray, ts: np.ndarray) -> np.ndarray:
-        """States ``(4, m)`` at times ``ts`` grouped by segment ``idx``."""
+    def states_in(self, idx: np.ndarray, ts: np.ndarray) -> np.ndarray:
+        """States ``(4, m)`` at times ``ts`` inside the segments ``idx`` (grouped by segment;
+        the times are not checked): one call of the table evaluator, where there is one."""
         if ts.size == 0:
             return np.empty((4, 0))
         if self._dense is not None:
@@ -348,9 +341,9 @@ class Solution:
         """
         if type(t) in _SCALAR_TYPES:        # the short path
             i = self._scalar(t, side)
-            return self._states(np.array([i]), np.array([t], dtype=float))[:, 0]
+            return self.states_in(np.array([i]), np.array([t], dtype=float))[:, 0]
         shape, ts, idx, order = self._sorted(t, side)
-        return self._unsorted(self._states(idx, ts), order, shape)
+        return self._unsorted(self.states_in(idx, ts), order, shape)
 
     def regime_at(self, t: Any, side: str = "right") -> Regime | np.ndarray:
         """The regime at time(s) ``t`` (it jumps at switches: see ``side``).
@@ -383,31 +376,8 @@ class Solution:
             An ``int`` for a scalar ``t``, else an array of ``t``'s shape.
         """
         idx = self.segment_index(t, side=side)
-        signs = _SIGN_OF_CODE[self._table.regime[idx]]
+        signs = SIGN_OF_CODE[self._table.regime[idx]]
         return int(signs) if np.ndim(idx) == 0 else signs
-
-    def _derived(self, t: Any, side: str, what: str) -> Any:
-        """``vc``, the contact force ``P`` or the power ``P vc`` at times ``t``,
-        evaluating states only where the quantity needs them."""
-        shape, ts, idx, order = self._sorted(t, side)
-        p = self.params
-        codes = self._table.regime[idx]
-        roll = codes == 0
-        if what == "force":
-            out = _SIGN_OF_CODE[codes] * p.kinetic_force
-            if roll.any():
-                tr = ts[roll]
-                y = self._states(idx[roll], tr)
-                out[roll] = _rolling_force(p, tr, y[0], y[1])
-        else:
-            out = np.zeros(ts.size)
-            slip = ~roll
-            if slip.any():
-                y = self._states(idx[slip], ts[slip])
-                vc = _vc(p, y[1], y[3])
-                out[slip] = vc if what == "vc" else (
-                    (p.kinetic_force * _SIGN_OF_CODE[codes[slip]]) * vc)
-        return self._unsorted(out, order, shape)
 
     def contact_velocity(self, t: Any, side: str = "right") -> float | np.ndarray:
         """The contact velocity ``vc = x' - R theta'`` [m/s] at time(s) ``t``.
@@ -424,21 +394,21 @@ class Solution:
         numpy.ndarray
             A NumPy float for a scalar ``t``, else an array of ``t``'s shape.
         """
-        return self._derived(t, side, "vc")  # type: ignore[no-any-return]
+        return contact_quantity(self, t, side, "vc")  # type: ignore[no-any-return]
 
     def contact_force(self, t: Any, side: str = "right") -> float | np.ndarray:
         """The contact force ``P`` [N] at time(s) ``t``, positive toward ``-x``:
         ``P_r`` while rolling, ``s mu_k m g`` while slipping in direction ``s``
         (``docs/model.md`` section 3); it jumps at switches.  Arguments and return
         as for :meth:`contact_velocity`."""
-        return self._derived(t, side, "force")  # type: ignore[no-any-return]
+        return contact_quantity(self, t, side, "force")  # type: ignore[no-any-return]
 
     def power(self, t: Any, side: str = "right") -> float | np.ndarray:
         """Power dissipated at the contact, ``P vc`` [W], at time(s) ``t``:
         ``mu_k m g |vc|`` while slipping (``P = s mu_k m g``, ``sign(vc) = s``), 0
         while rolling; it jumps at switches.  Arguments and return as for
         :meth:`contact_velocity`."""
-        return self._derived(t, side, "power")  # type: ignore[no-any-return]
+        return contact_quantity(self, t, side, "power")  # type: ignore[no-any-return]
 
     # ------------------------------------------------------------------ export
     def to_records(self) -> list[dict[str, Any]]:

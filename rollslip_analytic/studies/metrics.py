@@ -147,21 +147,6 @@ def _per_segment(values: np.ndarray, cuts: Any) -> list[float]:
                      np.asarray(cuts, dtype=np.int64)).tolist()
 
 
-def _states(solution: Solution, idx: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """The states at times ``t`` inside segments ``idx`` (sorted by segment): one call of
-    the table evaluator where there is one, else each segment's own dense output."""
-    dense = solution.dense
-    if dense is not None:
-        return dense.evaluate(solution.params, solution.table, idx, t)
-    out = np.empty((4, t.size))
-    if t.size:
-        cuts = np.flatnonzero(idx[1:] != idx[:-1]) + 1
-        segs = solution.segments
-        for lo, hi in zip([0, *cuts.tolist()], [*cuts.tolist(), t.size]):
-            out[:, lo:hi] = segs[int(idx[lo])].dense(t[lo:hi])
-    return out
-
-
 def _window(solution: Solution, t_start: float | None, t_end: float | None,
             periods: Sequence[float]) -> tuple[float, float]:
     """The window ``[a, b]`` of :func:`steady_state_metrics`, checked against the solution."""
@@ -260,7 +245,7 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     tt = (starts[:, None] + hp[:, None] * xi[None, :]).ravel()
     weights = (wi[None, :] * hp[:, None]).ravel()
     node_seg = np.repeat(piece_seg, xi.size)
-    y = _states(solution, seg[node_seg], tt)
+    y = solution.states_in(seg[node_seg], tt)
     disp = y[0] - L
     vc = np.where(sign[node_seg] != 0, y[1] - R * y[3], 0.0)
     pw = (sign[node_seg] * fk) * vc
