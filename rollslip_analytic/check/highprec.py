@@ -98,7 +98,8 @@ def _check_dps(dps: Any) -> int:
 #: float64 inputs taken as exact), so the force functions evaluate in mpmath without
 #: the float64 rounding of ``m_eff`` or ``1 - gamma``.
 MPFields = namedtuple("MPFields", "m R I k c L F omega g mu_s mu_k m_eff one_minus_gamma "
-                                  "kinetic_force static_limit")
+                                  "kinetic_force static_limit F_mean harmonics normal_load "
+                                  "normal_harmonics single_harmonic")
 
 
 def mp_fields(params: DiskParams, dps: int = DEFAULT_DPS) -> MPFields:
@@ -116,9 +117,13 @@ def mp_fields(params: DiskParams, dps: int = DEFAULT_DPS) -> MPFields:
     with mpmath.workdps(int(dps)):
         m, R, I, g = (mpf(v) for v in (params.m, params.R, params.I, params.g))
         mu_s, mu_k = mpf(params.mu_s), mpf(params.mu_k)
+        n_mean = m * g if params.N_mean is None else mpf(params.N_mean)
+        harm = tuple((j, mpf(a), mpf(ph)) for j, a, ph in params.harmonics)
+        normal = tuple((j, mpf(b), mpf(ps)) for j, b, ps in params.normal_harmonics)
         return MPFields(m, R, I, mpf(params.k), mpf(params.c), mpf(params.L), mpf(params.F),
                         mpf(params.omega), g, mu_s, mu_k, m + I / (R * R), I / (I + m * R * R),
-                        mu_k * m * g, mu_s * m * g)
+                        mu_k * n_mean, mu_s * n_mean, mpf(params.F_mean), harm, n_mean,
+                        normal, params.single_harmonic)
 
 
 # ---------------------------------------------------------------------------- coefficients

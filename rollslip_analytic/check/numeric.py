@@ -62,6 +62,15 @@ METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 
 
 # ---------------------------------------------------------------------------- arguments
+
+def _check_supported(params: DiskParams) -> None:
+    """``NotImplementedError`` for a varying normal load (its friction and moving limit
+    are not in the numerical check yet); shear harmonics and preloads are."""
+    if params.varying_load:
+        raise NotImplementedError(
+            "the numerical check does not support a varying normal load yet "
+            f"(normal_harmonics={params.normal_harmonics!r})")
+
 def _check_method(method: Any) -> str:
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -192,6 +201,7 @@ def integrate_segment(params: DiskParams, regime: Regime, t_start: float, y_star
         makes no progress (time, regime and state in the message).
     """
     check_params(params)
+    _check_supported(params)
     try:
         regime = Regime(regime)
     except ValueError:
@@ -271,6 +281,7 @@ def solve_ode(params: DiskParams, t_end: float, y0: ArrayLike | None = None, t0:
         ``solve_ivp`` fails, or the state becomes non-finite.
     """
     check_params(params)
+    _check_supported(params)
     t0, t_end = check_time_span(t0, t_end)
     y = check_state(params, y0)
     method = _check_method(method)

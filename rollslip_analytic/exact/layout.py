@@ -73,6 +73,11 @@ def regime_table(params: DiskParams) -> np.ndarray:
     tab = params._derived.get("_regime_table")
     if tab is not None:
         return tab
+    if params.harmonics or params.normal_harmonics:
+        raise NotImplementedError(
+            "the exact kernel does not support shear harmonics or a varying normal load "
+            f"yet (harmonics={params.harmonics!r}, normal_harmonics="
+            f"{params.normal_harmonics!r}); F_mean and a constant N_mean are supported")
     tab = np.zeros((3, N_RC))
     for row, regime in zip(tab, _ORDER):
         rc = regime_constants(params, regime)

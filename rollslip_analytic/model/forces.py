@@ -9,14 +9,18 @@ place.  Conventions (see ``docs/model.md``): ``x`` is the centre's position,
 ``x' = R theta'``), forcing ``F sin(omega t)`` in absolute time, and the contact
 force ``P`` is positive when it points toward ``-x``.
 
-* applied force ``Q = F sin(omega t) - c x' - k (x - L)``;
+* shear forcing ``F(t) = F sin(omega t)``, or in general ``F_mean + F sin(omega t) +
+  sum_j A_j sin(j omega t + phi_j)`` (:func:`shear_forcing`), and normal load
+  ``N(t) = m g``, or ``N_mean + sum_j B_j sin(j omega t + psi_j)`` (:func:`normal_load`);
+* applied force ``Q = F(t) - c x' - k (x - L)``;
 * rolling force ``P_r = (1 - gamma) Q``, the contact force that rolling needs,
   with ``1 - gamma = I / (I + m R^2)`` (``params.one_minus_gamma``);
 * its rate under the rolling dynamics, ``dP_r/dt = (1 - gamma) (F omega
   cos(omega t) - c x''_roll - k x')`` with ``x''_roll = Q / m_eff``;
 * contact velocity ``vc = x' - R theta'``;
-* contact force ``P``: ``P_r`` while rolling, ``s mu_k m g`` while slipping in
-  direction ``s = sign(vc)``; contact power ``P vc``;
+* contact force ``P``: ``P_r`` while rolling, ``s mu_k N(t)`` while slipping in
+  direction ``s = sign(vc)``; contact power ``P vc``; the static limit is
+  ``mu_s N(t)``;
 * mechanical energy ``m x'^2/2 + I theta'^2/2 + k (x - L)^2/2``.
 
 The scalar functions take the number system as ``lib`` (any module with
@@ -41,7 +45,8 @@ from .params import DiskParams
 #: three share no static protocol for their arithmetic.
 Real = Any
 
-__all__ = ["applied_from", "applied_rate_from", "applied_accel_from",
+__all__ = ["harmonic_from", "shear_forcing", "normal_load", "kinetic_friction",
+           "applied_from", "applied_rate_from", "applied_accel_from",
            "applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
            "rolling_force_rate",
            "contact_velocity", "contact_force", "slip_velocity_rate", "mechanical_energy",
@@ -53,37 +58,92 @@ __all__ = ["applied_from", "applied_rate_from", "applied_accel_from",
 # Plain arithmetic of numbers (no ``lib``): the interpreter runs them on floats,
 # arrays and ``mpf``; the compiled rulebook (:mod:`.rules`) runs the same source
 # through numba.
+def harmonic_from(amp: float, jw: float, sn: Real, cs: Real
+                  ) -> tuple[Real, Real, Real, Real]:
+    """One harmonic ``a(t) = amp sin(jw t + phase)`` and its first three time derivatives,
+    from ``sn``, ``cs``, the sine and cosine of ``jw t + phase``: the one place a
+    harmonic term and its rates are written (the thesis's ``F sin(omega t)`` is the
+    harmonic ``amp = F``, ``jw = omega``, phase 0)."""
+    v = amp * sn
+    d1 = amp * jw * cs
+    jw2 = jw * jw
+    return v, d1, -v * jw2, -d1 * jw2
+
+
 def applied_from(fs: Real, c: float, k: float, L: float, x: Real, x_dot: Real) -> Real:
-    """``Q = F sin(omega t) - c x' - k (x - L)`` from ``fs = F sin(omega t)``: the one
-    place ``Q`` is written."""
+    """``Q = F(t) - c x' - k (x - L)`` from ``fs = F(t)`` (``F sin(omega t)`` for the
+    single-harmonic model): the one place ``Q`` is written."""
     return fs - c * x_dot - k * (x - L)
 
 
-def applied_rate_from(F: float, w: float, cw: Real, c: float, k: float, m_eff: float,
-                      Q: Real, x_dot: Real) -> Real:
-    """``Q' = F omega cos(omega t) - c Q/m_eff - k x'`` under the rolling dynamics
-    (``m_eff x'' = Q``), from ``cw = cos(omega t)``."""
-    return F * w * cw - c * (Q / m_eff) - k * x_dot
+def applied_rate_from(fd: Real, c: float, k: float, m_eff: float, Q: Real, x_dot: Real
+                      ) -> Real:
+    """``Q' = F'(t) - c Q/m_eff - k x'`` under the rolling dynamics (``m_eff x'' = Q``),
+    from ``fd = F'(t)``."""
+    return fd - c * (Q / m_eff) - k * x_dot
 
 
-def applied_accel_from(fs: Real, w: float, c: float, k: float, m_eff: float, Q: Real,
-                       Qd: Real) -> Real:
-    """``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` under the rolling dynamics."""
-    return -fs * (w * w) - c * (Qd / m_eff) - k * (Q / m_eff)
+def applied_accel_from(fdd: Real, c: float, k: float, m_eff: float, Q: Real, Qd: Real) -> Real:
+    """The second rate of ``Q`` under the rolling dynamics, ``F''(t) - (c Q' + k Q) /
+    m_eff``, from ``fdd``, the forcing's second rate."""
+    return fdd - c * (Qd / m_eff) - k * (Q / m_eff)
+
+
+# ------------------------------------------------------------------ the loading
+def shear_forcing(params: DiskParams, t: Real, lib: ModuleType = math
+                  ) -> tuple[Real, Real, Real, Real]:
+    """The shear forcing ``F(t) = F_mean + F sin(omega t) + sum_j A_j sin(j omega t +
+    phi_j)`` [N] and its first three time derivatives (``docs/model.md`` section 1), as
+    a tuple of four.  For the single-harmonic model these are exactly ``F sin(omega t)``
+    and its rates, as always computed."""
+    p = params
+    w = p.omega
+    wt = w * t
+    f, fd, fdd, f3 = harmonic_from(p.F, w, lib.sin(wt), lib.cos(wt))
+    if p.harmonics or p.F_mean != 0.0:
+        f = f + p.F_mean
+        for j, amp, phase in p.harmonics:
+            arg = j * wt + phase
+            a, a1, a2, a3 = harmonic_from(amp, j * w, lib.sin(arg), lib.cos(arg))
+            f, fd, fdd, f3 = f + a, fd + a1, fdd + a2, f3 + a3
+    return f, fd, fdd, f3
+
+
+def normal_load(params: DiskParams, t: Real, lib: ModuleType = math
+                ) -> tuple[Real, Real, Real]:
+    """The normal load ``N(t) = N_mean + sum_j B_j sin(j omega t + psi_j)`` [N] and its
+    first two time derivatives; ``(m g, 0, 0)`` by default (``N_mean`` resolved)."""
+    p = params
+    n = p.normal_load
+    if not p.normal_harmonics:
+        return n, 0.0, 0.0
+    wt = p.omega * t
+    nd = ndd = 0.0
+    for j, amp, phase in p.normal_harmonics:
+        arg = j * wt + phase
+        a, a1, a2, _ = harmonic_from(amp, j * p.omega, lib.sin(arg), lib.cos(arg))
+        n, nd, ndd = n + a, nd + a1, ndd + a2
+    return n, nd, ndd
+
+
+def kinetic_friction(params: DiskParams, t: Real, lib: ModuleType = math) -> Real:
+    """``mu_k N(t)`` [N], the size of the friction force while slipping (``mu_k m g``
+    by default, :attr:`DiskParams.kinetic_force`)."""
+    if not params.normal_harmonics:
+        return params.kinetic_force
+    return params.mu_k * normal_load(params, t, lib)[0]
 
 
 # ------------------------------------------------------------------ scalars (float in, float out)
-def _forcing_and_applied(params: DiskParams, wt: Real, x: Real, x_dot: Real,
-                         lib: ModuleType) -> tuple[Real, Real]:
-    """``(F sin(omega t), Q)`` at phase ``wt = omega t``."""
-    fs = params.F * lib.sin(wt)
-    return fs, applied_from(fs, params.c, params.k, params.L, x, x_dot)
-
-
 def applied_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
                   lib: ModuleType = math) -> Real:
-    """``Q = F sin(omega t) - c x' - k (x - L)`` [N] at one instant."""
-    return _forcing_and_applied(params, params.omega * t, x, x_dot, lib)[1]
+    """``Q = F(t) - c x' - k (x - L)`` [N] at one instant."""
+    p = params
+    if p.single_harmonic:
+        fs = p.F * lib.sin(p.omega * t)
+    else:
+        fs = shear_forcing(p, t, lib)[0]
+    return applied_from(fs, p.c, p.k, p.L, x, x_dot)
 
 
 def rolling_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
@@ -95,26 +155,26 @@ def rolling_force(params: DiskParams, t: Real, x: Real, x_dot: Real,
 def rolling_force_and_rate(params: DiskParams, t: Real, x: Real, x_dot: Real,
                            lib: ModuleType = math) -> tuple[Real, Real]:
     """``(P_r, dP_r/dt)`` at one instant, the rate under the rolling dynamics,
-    ``dP_r/dt = (1 - gamma) (F omega cos(omega t) - c Q/m_eff - k x')``."""
+    ``dP_r/dt = (1 - gamma) (F'(t) - c Q/m_eff - k x')``."""
     p = params
-    wt = p.omega * t
-    Q = _forcing_and_applied(p, wt, x, x_dot, lib)[1]
-    Qd = applied_rate_from(p.F, p.omega, lib.cos(wt), p.c, p.k, p.m_eff, Q, x_dot)
+    fs, fd, _, _ = shear_forcing(p, t, lib)
+    Q = applied_from(fs, p.c, p.k, p.L, x, x_dot)
+    Qd = applied_rate_from(fd, p.c, p.k, p.m_eff, Q, x_dot)
     omg = p.one_minus_gamma
     return omg * Q, omg * Qd
 
 
 def rolling_force_rates(params: DiskParams, t: Real, x: Real, x_dot: Real,
                         lib: ModuleType = math) -> tuple[Real, Real, Real]:
-    """``(P_r, dP_r/dt, d2P_r/dt2)`` at one instant under the rolling dynamics,
-    with ``Q'' = -F omega^2 sin(omega t) - (c Q' + k Q) / m_eff`` (rolling has
-    ``m_eff x'' = Q``, hence ``m_eff x''' = Q'``)."""
+    """``P_r`` and its first two rates at one instant under the rolling dynamics, from
+    :func:`applied_accel_from` (rolling has ``m_eff x'' = Q``, so ``m_eff`` times the
+    third rate of ``x`` is ``Q'``)."""
     p = params
-    wt = p.omega * t
-    fs, Q = _forcing_and_applied(p, wt, x, x_dot, lib)
+    fs, fd, fdd, _ = shear_forcing(p, t, lib)
+    Q = applied_from(fs, p.c, p.k, p.L, x, x_dot)
     me = p.m_eff
-    Qd = applied_rate_from(p.F, p.omega, lib.cos(wt), p.c, p.k, me, Q, x_dot)
-    Qdd = applied_accel_from(fs, p.omega, p.c, p.k, me, Q, Qd)
+    Qd = applied_rate_from(fd, p.c, p.k, me, Q, x_dot)
+    Qdd = applied_accel_from(fdd, p.c, p.k, me, Q, Qd)
     omg = p.one_minus_gamma
     return omg * Q, omg * Qd, omg * Qdd
 
@@ -132,17 +192,17 @@ def contact_velocity(params: DiskParams, x_dot: Real, theta_dot: Real) -> Real:
 
 def contact_force(params: DiskParams, slip_sign: int, t: float, x: float, x_dot: float) -> float:
     """Contact force ``P`` [N]: ``P_r`` for ``slip_sign == 0`` (rolling), else
-    ``slip_sign * mu_k m g``."""
+    ``slip_sign * mu_k N(t)``."""
     if slip_sign == 0:
         return rolling_force(params, t, x, x_dot)
-    return slip_sign * params.kinetic_force
+    return slip_sign * kinetic_friction(params, t)
 
 
 def slip_velocity_rate(params: DiskParams, s: int, t: Real, x: Real, x_dot: Real,
                        lib: ModuleType = math) -> Real:
-    """``vc' = x'' - R theta''`` [m/s^2] while slipping in direction ``s``, with
-    ``m x'' = Q - s mu_k m g`` and ``I theta'' = s mu_k m g R``."""
-    fk = params.kinetic_force
+    """The rate of ``vc = x' - R theta'`` [m/s^2] while slipping in direction ``s``, with
+    ``m x'' = Q - s mu_k N(t)`` and ``I theta'' = s mu_k N(t) R``."""
+    fk = kinetic_friction(params, t, lib)
     return (applied_force(params, t, x, x_dot, lib) - s * fk) / params.m \
         - s * fk * params.R ** 2 / cast(float, params.I)
 

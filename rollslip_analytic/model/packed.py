@@ -7,6 +7,14 @@ computes them (``m_eff``, ``1 - gamma``, ``mu_s m g``, ``mu_k m g``), so the
 compiled and the interpreted rules see the same numbers.  Regimes and end
 reasons are small integers there: :data:`REGIME_CODES` and :data:`REASON_CODES`
 are the one place they are defined.
+
+The loading beyond the single sinusoid (``DiskParams.F_mean``, ``harmonics``,
+``N_mean``, ``normal_harmonics``) follows the fixed part: ``F_MEAN``, ``N_MEAN``,
+the counts ``N_FH`` (shear harmonics) and ``N_NH`` (normal-load harmonics), then
+from ``HARM`` one triple ``(j, A_j, phi_j)`` per shear harmonic and after them
+one triple ``(j, B_j, psi_j)`` per normal-load harmonic (:func:`shear_term`,
+:func:`normal_term` give their offsets).  With the loading unset the counts are
+zero and the fixed part is bit for bit what it always was.
 """
 
 from __future__ import annotations
@@ -19,18 +27,33 @@ from .params import DiskParams
 
 __all__ = ["M", "K", "C", "R", "I", "L", "F", "W", "MU_S", "MU_K", "G", "M_EFF", "OMG",
            "THR", "FK", "RESUME", "N_PARAMS", "ROLL", "SLIP_POS", "SLIP_NEG", "SLIP_ONSET",
-           "STICK", "REVERSAL", "T_END", "NO_END", "params_vector"]
+           "STICK", "REVERSAL", "T_END", "NO_END", "F_MEAN", "N_MEAN", "N_FH", "N_NH", "HARM",
+           "shear_term", "normal_term", "params_vector"]
 
 # indices into the vector
 M, K, C, R, I, L, F, W, MU_S, MU_K, G = range(11)
 M_EFF, OMG, THR, FK, RESUME = range(11, 16)
+#: The fixed part's length (the single-harmonic model's whole vector before the loading).
 N_PARAMS = 16
+F_MEAN, N_MEAN, N_FH, N_NH = range(16, 20)
+#: Offset of the first harmonic triple.
+HARM = 20
 
 #: Regime codes: rolling, positive slip, negative slip (``Regime`` in this order).
 ROLL, SLIP_POS, SLIP_NEG = 0, 1, 2
 #: End-reason codes (``EndReason`` in this order), and "the event is no end".
 SLIP_ONSET, STICK, REVERSAL, T_END = 0, 1, 2, 3
 NO_END = -1
+
+
+def shear_term(i: int) -> int:
+    """Offset of shear harmonic ``i`` (0-based): ``P[o], P[o+1], P[o+2] = j, A_j, phi_j``."""
+    return HARM + 3 * i
+
+
+def normal_term(P: np.ndarray, i: int) -> int:
+    """Offset of normal-load harmonic ``i`` (0-based) in ``P``: ``j, B_j, psi_j``."""
+    return HARM + 3 * (int(P[N_FH]) + i)
 
 
 def params_vector(params: DiskParams) -> np.ndarray:
@@ -43,14 +66,19 @@ def params_vector(params: DiskParams) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(N_PARAMS,)``; shared, not to be modified.
+        Shape ``(HARM + 3 (len(harmonics) + len(normal_harmonics)),)``; shared, not to
+        be modified.
     """
     vec = params._derived.get("_vector")
     if vec is None:
         p = params
-        vec = np.array([p.m, p.k, p.c, p.R, p.I, p.L, p.F, p.omega, p.mu_s, p.mu_k, p.g,
-                        p.m_eff, p.one_minus_gamma, p.static_limit, p.kinetic_force,
-                        2.0 * math.pi / max(p.omega, math.sqrt(p.k / p.m)) / 16.0],
-                       dtype=np.float64)
+        head = [p.m, p.k, p.c, p.R, p.I, p.L, p.F, p.omega, p.mu_s, p.mu_k, p.g,
+                p.m_eff, p.one_minus_gamma, p.static_limit, p.kinetic_force,
+                2.0 * math.pi / max(p.omega, math.sqrt(p.k / p.m)) / 16.0,
+                p.F_mean, p.normal_load, float(len(p.harmonics)),
+                float(len(p.normal_harmonics))]
+        for j, amp, phase in p.harmonics + p.normal_harmonics:
+            head += [float(j), amp, phase]
+        vec = np.array(head, dtype=np.float64)
         p._derived["_vector"] = vec
     return vec

@@ -18,16 +18,24 @@ the parameters involved in the message, so no solver meets an ``inf`` later.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, cast
 
 import numpy as np
 
-__all__ = ["DiskParams", "PARAM_FIELDS", "finite_real", "is_real"]
+from . import load_terms as _loading
+from .realnum import checked_scale, finite_real, is_real
 
-#: The eleven fields of :class:`DiskParams`, in order; the one list of them.
+__all__ = ["DiskParams", "PARAM_FIELDS", "LOAD_FIELDS", "finite_real", "is_real"]
+
+#: The eleven scalar fields of :class:`DiskParams`, in order; the one list of them.
 PARAM_FIELDS: tuple[str, ...] = ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g")
+
+#: The loading fields beyond the single sinusoid (``docs/model.md`` section 1): a mean shear
+#: force, further shear harmonics, a mean normal load and its harmonics.  Unset (their
+#: defaults), the model is the single-harmonic one with normal force ``m g``.
+LOAD_FIELDS: tuple[str, ...] = ("F_mean", "harmonics", "N_mean", "normal_harmonics")
+
 
 #: The thesis parameter set except the two swept values ``omega`` and ``mu_s``
 #: (``docs/model.md`` section 8); :meth:`DiskParams.thesis` is its one user.
@@ -35,77 +43,6 @@ _THESIS_BASE: Mapping[str, float | None] = {
     "m": 1.0, "R": 0.5, "k": 1.0, "c": 0.003, "L": 1.0, "F": 0.003, "mu_k": 0.003,
     "I": None, "g": 9.81,
 }
-
-
-def _type_name(value: object) -> str:
-    return type(value).__name__
-
-
-def is_real(value: Any) -> bool:
-    """Whether ``value`` is a real number: a :class:`numbers.Real` that is not a boolean."""
-    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
-
-
-def finite_real(name: str, value: Any) -> float:
-    """``value`` as a finite float, or ``ValueError`` naming ``name`` and the value.
-
-    Parameters
-    ----------
-    name : str
-        The argument's name, used in the error message.
-    value : int, float, numpy integer or floating scalar, 0-d real array
-        Any real number (:class:`numbers.Real`, e.g. also ``fractions.Fraction``).
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    ValueError
-        For strings (``"1.0"`` is not a number here), booleans (``True`` is
-        not a length), ``None``, complex numbers and other objects, for NaN and
-        infinities, and for integers too large for a float64.
-    """
-    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
-        value = value[()]
-    if not is_real(value):
-        raise ValueError(f"{name} must be a real number, got {value!r} ({_type_name(value)})")
-    try:
-        out = float(value)
-    except OverflowError:  # an int (or Fraction) beyond the float64 range
-        text = repr(value)
-        shown = text if len(text) <= 40 else f"{text[:12]}... ({len(text)} characters)"
-        raise ValueError(f"{name}={shown} overflows float64") from None
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return out
-
-
-
-def _extremeness(value: float) -> float:
-    """How far ``value`` is from 1 in decades (0 for 0): the likelier culprit first."""
-    return abs(math.log10(abs(value))) if value != 0.0 and math.isfinite(value) else 0.0
-
-
-def _checked_scale(label: str, value: float, involved: Mapping[str, float],
-                   nonzero: bool = True) -> float:
-    """``value`` if it is a usable float64, else ``ValueError`` naming the scale and the
-    parameters it is computed from (the most extreme first).
-
-    ``nonzero`` says that the exact value is not zero, so a computed ``0.0`` is an
-    underflow."""
-    if math.isnan(value):
-        what = "is not a number (nan)"
-    elif math.isinf(value):
-        what = f"overflows float64 ({value!r})"
-    elif nonzero and value == 0.0:
-        what = "underflows float64 (0.0)"
-    else:
-        return value
-    names = sorted(involved, key=lambda n: -_extremeness(involved[n]))
-    who = ", ".join(f"{n}={involved[n]!r}" for n in names)
-    raise ValueError(f"{who}: {label} {what}; rescale the units")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -129,7 +66,20 @@ class DiskParams:
         Moment of inertia about the axle [kg m^2]; ``None`` means a uniform
         disk, ``m R**2 / 2``.
     g : float
-        Gravitational acceleration [m/s^2]; the normal force is ``m g``.
+        Gravitational acceleration [m/s^2]; the normal force is ``m g`` unless
+        ``N_mean`` or ``normal_harmonics`` say otherwise.
+    F_mean : float
+        A constant shear force [N] (a preload) added to the forcing; 0 by default.
+    harmonics : sequence of (j, A_j, phi_j)
+        Further shear harmonics: the forcing is ``F(t) = F_mean + F sin(omega t)
+        + sum_j A_j sin(j omega t + phi_j)`` with integers ``j >= 1``, each once
+        (``j = 1`` only with ``F = 0``: it then takes the place of ``F``).
+        Stored as a tuple sorted by ``j``.  Empty by default.
+    N_mean : float or None
+        Mean normal load [N]; ``None`` (the default) means ``m g``.
+    normal_harmonics : sequence of (j, B_j, psi_j)
+        The normal load is ``N(t) = N_mean + sum_j B_j sin(j omega t + psi_j)``;
+        it must stay positive: ``N_mean > sum_j |B_j|``.  Empty by default.
 
     Raises
     ------
@@ -137,7 +87,11 @@ class DiskParams:
         On construction, naming the field and its value, for anything that is
         not a real number (strings, booleans, ``None``, complex), non-finite
         numbers, ``m, R, k, L, I, g <= 0``, ``c < 0``, ``omega < 0``,
-        ``mu_k < 0`` and ``mu_s < mu_k``; and, naming the parameters involved,
+        ``mu_k < 0`` and ``mu_s < mu_k``; for harmonics that are not
+        ``(j, amplitude, phase)`` triples with integer ``j >= 1`` given once, a
+        ``j = 1`` shear harmonic beside a non-zero ``F``, harmonics with
+        ``omega = 0``, ``N_mean <= 0`` and ``N_mean <= sum |B_j|`` (the
+        load would not stay positive); and, naming the parameters involved,
         when a derived scale (``m R^2``, ``m_eff``, ``k/m``, the friction
         limits, ``F/k``, ``mu_s g/omega^2``, a nondimensional group...)
         overflows float64, underflows to zero or is NaN.
@@ -154,6 +108,10 @@ class DiskParams:
     mu_k: float
     I: float | None = None
     g: float = 9.81
+    F_mean: float = 0.0
+    harmonics: tuple[tuple[int, float, float], ...] = ()
+    N_mean: float | None = None
+    normal_harmonics: tuple[tuple[int, float, float], ...] = ()
     # set in __post_init__ (the class-level default stays None); holds the derived
     # floats and, under "_regime_constants", the cache of rollslip_analytic.exact.constants
     _derived: dict[str, Any] = field(default=cast("dict[str, Any]", None), init=False,
@@ -186,6 +144,7 @@ class DiskParams:
         derived = self._derived_scales(values)
         for name, val in values.items():
             object.__setattr__(self, name, val)
+        _loading.check_loading(self, values, derived)
         object.__setattr__(self, "_derived", derived)
         self._check_groups(values)
 
@@ -200,7 +159,7 @@ class DiskParams:
         v = values
 
         def chk(label: str, value: float, names: tuple[str, ...], nonzero: bool = True) -> float:
-            return _checked_scale(label, value, {n: v[n] for n in names}, nonzero)
+            return checked_scale(label, value, {n: v[n] for n in names}, nonzero)
 
         m, R, k, c, L, F, om = v["m"], v["R"], v["k"], v["c"], v["L"], v["F"], v["omega"]
         mu_s, mu_k, g = v["mu_s"], v["mu_k"], v["g"]
@@ -260,7 +219,7 @@ class DiskParams:
             ("d", ("m", "R", "I", "c", "k"), values["c"] > 0.0), ("l", ("L", "R"), True),
         )
         for name, who, nonzero in groups:
-            _checked_scale(name, getattr(self, name), {n: values[n] for n in who}, nonzero)
+            checked_scale(name, getattr(self, name), {n: values[n] for n in who}, nonzero)
 
     # ------------------------------------------------------------------ constructors
     @classmethod
@@ -303,13 +262,24 @@ class DiskParams:
         -------
         DiskParams
         """
-        current = {name: getattr(self, name) for name in PARAM_FIELDS}
+        current = {name: getattr(self, name) for name in PARAM_FIELDS + LOAD_FIELDS}
         current.update(changes)
         return DiskParams(**current)
 
-    def to_dict(self) -> dict[str, float]:
-        """The fields of :data:`PARAM_FIELDS` as a plain dict (``I`` resolved to a number)."""
-        return {name: getattr(self, name) for name in PARAM_FIELDS}
+    def to_dict(self) -> dict[str, Any]:
+        """The fields of :data:`PARAM_FIELDS` as a plain dict (``I`` resolved to a number),
+        and those of :data:`LOAD_FIELDS` that are set (harmonics as lists of
+        ``[j, amplitude, phase]``), so a single-harmonic model's dict is unchanged."""
+        out: dict[str, Any] = {name: getattr(self, name) for name in PARAM_FIELDS}
+        if self.F_mean != 0.0:
+            out["F_mean"] = self.F_mean
+        if self.harmonics:
+            out["harmonics"] = [list(t) for t in self.harmonics]
+        if self.N_mean is not None:
+            out["N_mean"] = self.N_mean
+        if self.normal_harmonics:
+            out["normal_harmonics"] = [list(t) for t in self.normal_harmonics]
+        return out
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "DiskParams":
@@ -318,14 +288,14 @@ class DiskParams:
         Parameters
         ----------
         data : mapping
-            Field values, e.g. the output of :meth:`to_dict`; missing ``I`` and
-            ``g`` take their defaults.
+            Field values, e.g. the output of :meth:`to_dict`; missing ``I``,
+            ``g`` and loading fields take their defaults.
 
         Returns
         -------
         DiskParams
         """
-        return cls(**{name: data[name] for name in PARAM_FIELDS if name in data})
+        return cls(**{name: data[name] for name in PARAM_FIELDS + LOAD_FIELDS if name in data})
 
     # ------------------------------------------------------------------ derived
     @property
@@ -390,13 +360,31 @@ class DiskParams:
 
     @property
     def static_limit(self) -> float:
-        """``mu_s m g`` [N]: the largest contact force rolling can sustain."""
-        return self.mu_s * self.m * self.g
+        """``mu_s N_mean`` [N] (``mu_s m g`` by default): the largest contact force rolling
+        can sustain under the mean normal load."""
+        return self._derived["static_limit"]
 
     @property
     def kinetic_force(self) -> float:
-        """``mu_k m g`` [N]: the friction force while slipping."""
-        return self.mu_k * self.m * self.g
+        """``mu_k N_mean`` [N] (``mu_k m g`` by default): the friction force while slipping
+        under the mean normal load."""
+        return self._derived["kinetic_force"]
+
+    @property
+    def normal_load(self) -> float:
+        """The mean normal load ``N_mean`` [N], resolved (``m g`` when unset)."""
+        return self._derived["N_mean"]
+
+    @property
+    def single_harmonic(self) -> bool:
+        """Whether the loading is the thesis's: ``F sin(omega t)`` alone, constant normal
+        load (``F_mean = 0``, no ``harmonics``, no ``normal_harmonics``)."""
+        return self.F_mean == 0.0 and not self.harmonics and not self.normal_harmonics
+
+    @property
+    def varying_load(self) -> bool:
+        """Whether the normal load varies in time (``normal_harmonics`` given)."""
+        return bool(self.normal_harmonics)
 
     @property
     def period(self) -> float:

@@ -10,7 +10,12 @@ rolling:  ``(p, q, A, C) = (c, k, F, 0) / m_eff``
 slip s:   ``(p, q, A, C) = (c/m, k/m, F/m, -s mu_k g)``
 
 (``docs/model.md`` section 3 for the equations, section 5 for their closed
-forms).  This module only holds these coefficients and the force formulas that
+forms).  A preload ``F_mean`` adds ``F_mean / m_eff`` (rolling), ``F_mean / m``
+(slip) to ``C``; a constant normal load ``N_mean`` makes the slip's ``-s mu_k g``
+read ``-s mu_k N_mean / m`` (and ``theta'' = s mu_k N_mean R / I``).  Further
+harmonics and a varying normal load add sinusoids of ``j omega`` to the right-hand
+side; they are not constant coefficients and are not held here.  This module only
+holds these coefficients and the force formulas that
 follow from the model; it knows nothing about how a solution is computed.
 """
 
@@ -130,13 +135,21 @@ def linear_coefficients(params: DiskParams, regime: Regime | str) -> LinearCoeff
     regime = Regime(regime)
     if regime is Regime.ROLL:
         me = params.m_eff
-        return LinearCoefficients(params.c / me, params.k / me, params.F / me, 0.0,
+        return LinearCoefficients(params.c / me, params.k / me, params.F / me,
+                                  params.F_mean / me if params.F_mean != 0.0 else 0.0,
                                   params.omega, 0.0)
     s = regime.sign
     m = params.m
-    return LinearCoefficients(params.c / m, params.k / m, params.F / m,
-                              -s * params.mu_k * params.g, params.omega,
-                              s * params.mu_k * m * params.g * params.R / cast(float, params.I))
+    if params.N_mean is None:         # the normal force m g, as always computed
+        C = -s * params.mu_k * params.g
+        theta_acc = s * params.mu_k * m * params.g * params.R / cast(float, params.I)
+    else:
+        C = -s * params.kinetic_force / m
+        theta_acc = s * params.kinetic_force * params.R / cast(float, params.I)
+    if params.F_mean != 0.0:
+        C = C + params.F_mean / m
+    return LinearCoefficients(params.c / m, params.k / m, params.F / m, C, params.omega,
+                              theta_acc)
 
 
 #: Elementwise aliases kept for the modules that still import them from here

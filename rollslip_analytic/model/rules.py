@@ -8,6 +8,13 @@ for the interpreter (with :class:`Regime` and :class:`EndReason`), and the
 numerical cross-check and the property suite use those wrappers: one rulebook
 for every solver.  The rules themselves are stated in :mod:`.switching`'s
 docstring and ``docs/model.md``, "Switching rules".
+
+The loading enters through :func:`shear_rates` (the forcing ``F(t)`` and its
+rates) and :func:`threshold_rates` (the static limit ``mu_s N(t)`` and its
+rates): with a varying normal load the friction cone moves, and "outward" means
+that ``|P_r| - mu_s N(t)`` increases.  With the single-harmonic model the two
+give ``F sin(omega t)`` and the constant ``mu_s m g`` computed as always, so every
+decision is bit for bit what it was.
 """
 
 from __future__ import annotations
@@ -16,12 +23,13 @@ import math
 
 import numpy as np
 
-from .forces import applied_accel_from, applied_from, applied_rate_from
+from .forces import applied_accel_from, applied_from, applied_rate_from, harmonic_from
 from .jit import kernel
-from .packed import (C, F, K, L, M_EFF, NO_END, OMG, R, REVERSAL, ROLL, SLIP_NEG,
-                     SLIP_ONSET, SLIP_POS, STICK, THR, W)
+from .packed import (C, F, F_MEAN, FK, HARM, K, L, M_EFF, MU_K, MU_S, N_FH, N_MEAN, N_NH, NO_END,
+                     OMG, R, REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, THR, W)
 
-__all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "rolling_rates", "vc_is_zero",
+__all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "shear_rates", "threshold_rates",
+           "kinetic_at", "forcing_size", "rolling_rates", "vc_is_zero",
            "slip_code", "tie_decision", "p_noise", "frictionless_decision", "frictionless_rest",
            "contact_decision", "touch", "onset", "slip_onset_regime", "forced_end",
            "next_regime", "initial_regime"]
@@ -38,18 +46,83 @@ TOUCH_ULPS = 16.0
 _applied = kernel(applied_from)
 _applied_rate = kernel(applied_rate_from)
 _applied_accel = kernel(applied_accel_from)
+_harmonic = kernel(harmonic_from)
+
+
+@kernel
+def shear_rates(P: np.ndarray, t: float) -> tuple[float, float, float, float]:
+    """The shear forcing ``F(t)`` and its first three rates (:func:`.forces.shear_forcing`)."""
+    w = P[W]
+    wt = w * t
+    f, fd, fdd, f3 = _harmonic(P[F], w, math.sin(wt), math.cos(wt))
+    n = int(P[N_FH])
+    if n > 0 or P[F_MEAN] != 0.0:
+        f = f + P[F_MEAN]
+        for i in range(n):
+            o = HARM + 3 * i
+            j = P[o]
+            arg = j * wt + P[o + 2]
+            a, a1, a2, a3 = _harmonic(P[o + 1], j * w, math.sin(arg), math.cos(arg))
+            f, fd, fdd, f3 = f + a, fd + a1, fdd + a2, f3 + a3
+    return f, fd, fdd, f3
+
+
+@kernel
+def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
+    """The static limit ``mu_s N(t)`` and its first two rates (:func:`.forces.normal_load`);
+    the constant ``P[THR]`` and zeros for a constant normal load."""
+    n = int(P[N_NH])
+    if n == 0:
+        return P[THR], 0.0, 0.0
+    w = P[W]
+    wt = w * t
+    N, Nd, Ndd = P[N_MEAN], 0.0, 0.0
+    o0 = HARM + 3 * int(P[N_FH])
+    for i in range(n):
+        o = o0 + 3 * i
+        j = P[o]
+        arg = j * wt + P[o + 2]
+        a, a1, a2, _ = _harmonic(P[o + 1], j * w, math.sin(arg), math.cos(arg))
+        N, Nd, Ndd = N + a, Nd + a1, Ndd + a2
+    mu = P[MU_S]
+    return mu * N, mu * Nd, mu * Ndd
+
+
+@kernel
+def kinetic_at(P: np.ndarray, t: float) -> float:
+    """``mu_k N(t)``, the friction force's size while slipping (``P[FK]`` when constant)."""
+    n = int(P[N_NH])
+    if n == 0:
+        return P[FK]
+    wt = P[W] * t
+    N = P[N_MEAN]
+    o0 = HARM + 3 * int(P[N_FH])
+    for i in range(n):
+        o = o0 + 3 * i
+        N += P[o + 1] * math.sin(P[o] * wt + P[o + 2])
+    return P[MU_K] * N
+
+
+@kernel
+def forcing_size(P: np.ndarray) -> float:
+    """A bound on ``|F(t)|``: ``|F| + |F_mean| + sum |A_j|`` (``|F|`` alone by default)."""
+    size = abs(P[F])
+    n = int(P[N_FH])
+    if n > 0 or P[F_MEAN] != 0.0:
+        size += abs(P[F_MEAN])
+        for i in range(n):
+            size += abs(P[HARM + 3 * i + 1])
+    return size
 
 
 @kernel
 def rolling_rates(P: np.ndarray, t: float, x: float, x_dot: float) -> tuple[float, float, float]:
     """``(P_r, dP_r/dt, d2P_r/dt2)`` under the rolling dynamics (:mod:`.forces`)."""
-    w = P[W]
-    wt = w * t
-    fs = P[F] * math.sin(wt)
+    fs, fd, fdd, _ = shear_rates(P, t)
     Q = _applied(fs, P[C], P[K], P[L], x, x_dot)
     me = P[M_EFF]
-    Qd = _applied_rate(P[F], w, math.cos(wt), P[C], P[K], me, Q, x_dot)
-    Qdd = _applied_accel(fs, w, P[C], P[K], me, Q, Qd)
+    Qd = _applied_rate(fd, P[C], P[K], me, Q, x_dot)
+    Qdd = _applied_accel(fdd, P[C], P[K], me, Q, Qd)
     omg = P[OMG]
     return omg * Q, omg * Qd, omg * Qdd
 
@@ -68,14 +141,15 @@ def slip_code(s: float) -> int:
 
 
 @kernel
-def tie_decision(Pr: float, dP: float) -> int:
-    """The tie rule: slip ``sign(P_r)`` when ``|P_r|`` moves outward (``sign(dP)`` at
-    ``P_r = 0``), roll otherwise (signs compared, never products)."""
+def tie_decision(Pr: float, dP: float, dthr: float) -> int:
+    """The tie rule: slip ``sign(P_r)`` when ``|P_r| - mu_s N(t)`` moves outward, i.e. the
+    rate of ``|P_r|`` exceeds the limit's rate ``dthr`` (``sign(dP)`` at ``P_r = 0``),
+    roll otherwise (rates compared, never products; ``dthr = 0`` for a constant load)."""
     if Pr == 0.0:
-        if dP == 0.0:
+        if not abs(dP) > dthr:
             return ROLL
         return SLIP_POS if dP > 0.0 else SLIP_NEG
-    if (Pr > 0.0 and dP > 0.0) or (Pr < 0.0 and dP < 0.0):
+    if (Pr > 0.0 and dP > dthr) or (Pr < 0.0 and dP < -dthr):
         return SLIP_POS if Pr > 0.0 else SLIP_NEG
     return ROLL
 
@@ -83,8 +157,9 @@ def tie_decision(Pr: float, dP: float) -> int:
 @kernel
 def p_noise(P: np.ndarray, x: float, x_dot: float, rel: float) -> float:
     """The evaluation error of ``P_r`` at a state: ``rel (1 - gamma)`` times the sizes
-    of its terms, ``|F| + |c x'| + k (|x| + |L|)``."""
-    return rel * P[OMG] * (abs(P[F]) + abs(P[C] * x_dot) + P[K] * (abs(x) + abs(P[L])))
+    of its terms, ``|F(t)| + |c x'| + k (|x| + |L|)`` (``|F(t)|`` bounded by
+    :func:`forcing_size`)."""
+    return rel * P[OMG] * (forcing_size(P) + abs(P[C] * x_dot) + P[K] * (abs(x) + abs(P[L])))
 
 
 @kernel
@@ -97,48 +172,67 @@ def frictionless_decision(P: np.ndarray, t: float, x: float, x_dot: float) -> in
     Q = Pr / P[OMG]
     if abs(dP) > rel * (abs(P[F] * P[W]) + abs(P[C] * Q) / P[M_EFF] + P[K] * abs(x_dot)):
         return SLIP_POS if dP > 0.0 else SLIP_NEG
-    if P[F] == 0.0 or P[W] == 0.0:
+    single = int(P[N_FH]) == 0
+    if P[W] == 0.0 or (P[F] == 0.0 and single):
         return ROLL          # P_r = 0 for ever (to rounding): rest at the equilibrium
     if d2P != 0.0:
         return SLIP_POS if d2P > 0.0 else SLIP_NEG
-    # Q = Q' = Q'' = 0 leave Q''' = -F omega^3 cos(omega t), omega > 0 here
-    up = (P[F] > 0.0) != (math.cos(P[W] * t) > 0.0)
-    return SLIP_POS if up else SLIP_NEG
+    if single:
+        # Q = Q' = Q'' = 0 leave Q''' = -F omega^3 cos(omega t), omega > 0 here
+        up = (P[F] > 0.0) != (math.cos(P[W] * t) > 0.0)
+        return SLIP_POS if up else SLIP_NEG
+    # Q = Q' = Q'' = 0 leave Q''' = F'''(t); positive if it vanishes too
+    return SLIP_NEG if shear_rates(P, t)[3] < 0.0 else SLIP_POS
 
 
 @kernel
 def frictionless_rest(P: np.ndarray, t: float, x: float, x_dot: float) -> bool:
     """Whether a roll from ``(t, x, x')`` has no exit: ``mu_s = 0`` and ``P_r = 0``
     identically (the frictionless rule rolls)."""
-    return P[THR] == 0.0 and frictionless_decision(P, t, x, x_dot) == ROLL
+    return P[MU_S] == 0.0 and frictionless_decision(P, t, x, x_dot) == ROLL
 
 
 @kernel
 def contact_decision(P: np.ndarray, t: float, x: float, x_dot: float) -> int:
     """The regime at an instant with ``vc = 0`` (see :mod:`.switching`)."""
-    thr = P[THR]
-    if thr == 0.0:
+    if P[MU_S] == 0.0:
         return frictionless_decision(P, t, x, x_dot)
+    thr, dthr, _ = threshold_rates(P, t)
     Pr, dP, _ = rolling_rates(P, t, x, x_dot)
     aP = abs(Pr)
     if abs(aP - thr) <= TIE_BAND * thr:
-        return tie_decision(Pr, dP)
+        return tie_decision(Pr, dP, dthr)
     if aP < thr:
         return ROLL
     return SLIP_POS if Pr > 0.0 else SLIP_NEG
 
 
 @kernel
-def touch(P: np.ndarray, Pr: float, dP: float, d2P: float, x: float, x_dot: float,
+def touch(P: np.ndarray, t: float, Pr: float, dP: float, d2P: float, x: float, x_dot: float,
           rel: float) -> bool:
-    """Whether ``|P_r|`` reaching ``mu_s m g`` with these rates is a tangential touch:
-    curvature inward and the excursion ``dP^2 / (2 |d2P|)`` within the evaluation
-    error of ``P_r`` (see :mod:`.switching`)."""
-    if Pr == 0.0 or not ((Pr > 0.0 and d2P < 0.0) or (Pr < 0.0 and d2P > 0.0)):
+    """Whether ``|P_r|`` reaching ``mu_s N(t)`` with these rates is a tangential touch:
+    the gap ``g = |P_r| - mu_s N(t)`` curving inward and its excursion ``g'^2 / (2 |g''|)``
+    within the evaluation error of ``P_r`` (plus that of the limit when it moves, ``rel``
+    times ``mu_s (N_mean + sum |B_j|)``; see :mod:`.switching`).  For a constant load
+    ``g' = sign(P_r) dP``, ``g'' = sign(P_r) d2P``: the tests are sign comparisons."""
+    if Pr == 0.0:
         return False
-    if (Pr > 0.0 and dP <= 0.0) or (Pr < 0.0 and dP >= 0.0):
+    noise = p_noise(P, x, x_dot, rel)
+    if int(P[N_NH]) == 0:
+        gd, gdd = (dP, d2P) if Pr > 0.0 else (-dP, -d2P)
+    else:
+        _, dthr, d2thr = threshold_rates(P, t)
+        gd, gdd = (dP - dthr, d2P - d2thr) if Pr > 0.0 else (-dP - dthr, -d2P - d2thr)
+        size = P[N_MEAN]
+        o0 = HARM + 3 * int(P[N_FH])
+        for i in range(int(P[N_NH])):
+            size += abs(P[o0 + 3 * i + 1])
+        noise += rel * P[MU_S] * size
+    if not gdd < 0.0:
+        return False
+    if gd <= 0.0:
         return True
-    return dP * dP <= 2.0 * abs(d2P) * p_noise(P, x, x_dot, rel)
+    return gd * gd <= 2.0 * abs(gdd) * noise
 
 
 @kernel
@@ -153,7 +247,7 @@ def onset(Pr: float, dP: float) -> int:
 @kernel
 def slip_onset_regime(P: np.ndarray, t: float, x: float, x_dot: float) -> int:
     """The slip a roll -> slip switch starts (see :mod:`.switching`)."""
-    if P[THR] == 0.0:
+    if P[MU_S] == 0.0:
         new = frictionless_decision(P, t, x, x_dot)
         return new if new != ROLL else SLIP_POS
     Pr, dP, _ = rolling_rates(P, t, x, x_dot)
@@ -176,11 +270,11 @@ def next_regime(P: np.ndarray, regime: int, t: float, x: float, x_dot: float,
     """The regime after an exit event of ``regime`` and the end reason (``NO_END``
     when the event is no real end; see :mod:`.switching`)."""
     if regime == ROLL:
-        if P[THR] == 0.0:
+        if P[MU_S] == 0.0:
             new = frictionless_decision(P, t, x, x_dot)
             return new, (NO_END if new == ROLL else SLIP_ONSET)
         Pr, dP, d2P = rolling_rates(P, t, x, x_dot)
-        if touch(P, Pr, dP, d2P, x, x_dot, rel):
+        if touch(P, t, Pr, dP, d2P, x, x_dot, rel):
             return ROLL, NO_END
         return onset(Pr, dP), SLIP_ONSET
     new = contact_decision(P, t, x, x_dot)

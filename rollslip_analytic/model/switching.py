@@ -48,6 +48,12 @@ differ in how they integrate and locate events, never in the rules.  The rules
   ``mu_s``) is no end: the slip goes on (``next_regime`` returns
   ``(regime, None)``).
 
+**Varying normal load** (``DiskParams.normal_harmonics``): every ``mu_s m g`` above
+reads ``mu_s N(t)`` at the instant decided, the band is ``TIE_BAND * mu_s N(t)``, and
+"outward" means that the gap ``|P_r| - mu_s N(t)`` grows: ``sign(P_r) dP_r/dt`` above
+the rate of ``mu_s N(t)`` (so a slip can start while ``|P_r|`` falls, when the limit
+falls faster).  A slip's friction is ``mu_k N(t)``.
+
 End reasons are used only as documented on :class:`EndReason`: ``SLIP_ONSET``
 ends a rolling segment, ``STICK`` and ``REVERSAL`` end a slip, ``T_END`` the
 last segment.
@@ -156,11 +162,12 @@ def vc_is_zero(params: DiskParams, x_dot: float, theta_dot: float) -> bool:
     return bool(_rules.vc_is_zero(_pv(params), float(x_dot), float(theta_dot)))
 
 
-def tie_decision(P: float, dP: float) -> Regime:
-    """The tie rule from ``P_r`` and ``dP_r/dt``: slip ``sign(P_r)`` when ``|P_r|``
-    moves outward (``sign(dP_r/dt)`` when ``P_r = 0``), roll otherwise (signs
-    compared, never products)."""
-    return _REGIMES[_rules.tie_decision(float(P), float(dP))]
+def tie_decision(P: float, dP: float, dthr: float = 0.0) -> Regime:
+    """The tie rule from ``P_r`` and ``dP_r/dt``: slip ``sign(P_r)`` when ``|P_r| -
+    mu_s N(t)`` moves outward, i.e. the rate of ``|P_r|`` exceeds ``dthr``, the rate of
+    the limit ``mu_s N(t)`` (0 for a constant normal load; ``sign(dP_r/dt)`` when
+    ``P_r = 0``), roll otherwise (rates compared, never products)."""
+    return _REGIMES[_rules.tie_decision(float(P), float(dP), float(dthr))]
 
 
 def frictionless_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Regime:
@@ -205,14 +212,17 @@ def contact_decision(params: DiskParams, t: float, x: float, x_dot: float) -> Re
 
 def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
                         rel: float = TOUCH_ULPS * EPS) -> bool:
-    """Whether ``|P_r|`` reaching ``mu_s m g`` at ``(t, x, x')`` is a tangential touch.
+    """Whether ``|P_r|`` reaching ``mu_s N(t)`` at ``(t, x, x')`` is a tangential touch.
 
-    The touch is tangential when the curvature of ``|P_r|`` points inward
-    (``sign(P_r) d2P_r/dt2 < 0``) and the excursion beyond the event point that
-    the rate allows, ``(dP_r/dt)^2 / (2 |d2P_r/dt2|)`` (zero when ``|P_r|`` is
-    already moving inward), is at most the evaluation error of ``P_r``,
-    ``rel * (1 - gamma) (|F| + |c x'| + k (|x| + |L|))`` (the terms of ``P_r``
-    as computed from the state: ``x - L`` carries the rounding of ``x``).
+    With the gap ``g = |P_r| - mu_s N(t)`` (``mu_s m g`` constant by default), the
+    touch is tangential when the gap's curvature points inward (``g'' < 0``; for a
+    constant load ``sign(P_r) d2P_r/dt2 < 0``) and the excursion beyond the event
+    point that its rate allows, ``g'^2 / (2 |g''|)`` (zero when the gap is already
+    closing), is at most the evaluation error of ``P_r``, ``rel * (1 - gamma)
+    (|F(t)| + |c x'| + k (|x| + |L|))`` (the terms of ``P_r`` as computed from the
+    state: ``x - L`` carries the rounding of ``x``; ``|F(t)|`` bounded by the sum of
+    the forcing's amplitudes), plus ``rel mu_s (N_mean + sum |B_j|)`` when the limit
+    moves.
 
     Parameters
     ----------
@@ -226,7 +236,7 @@ def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
     pv = _pv(params)
     x, x_dot = float(x), float(x_dot)
     P, dP, d2P = _rules.rolling_rates(pv, float(t), x, x_dot)
-    return bool(_rules.touch(pv, P, dP, d2P, x, x_dot, float(rel)))
+    return bool(_rules.touch(pv, float(t), P, dP, d2P, x, x_dot, float(rel)))
 
 
 

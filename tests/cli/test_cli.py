@@ -17,6 +17,7 @@ import sys
 import pytest
 
 import rollslip_analytic
+from rollslip_analytic.model.params import LOAD_FIELDS
 from rollslip_analytic import DiskParams
 from rollslip_analytic._version import __version__
 from rollslip_analytic.cli import common
@@ -93,7 +94,10 @@ def test_every_subcommand_is_registered():
 
 # ====================================================================== defaults from one place
 def test_parameter_options_are_the_dataclass_fields_with_thesis_defaults():
-    fields = [f.name for f in dataclasses.fields(DiskParams) if f.init]
+    # one option per scalar field; the loading fields (LOAD_FIELDS: harmonics, normal
+    # load) are sequences, not one number each, and are not options of their own
+    fields = [f.name for f in dataclasses.fields(DiskParams)
+              if f.init and f.name not in LOAD_FIELDS]
     assert list(common.param_fields()) == fields
     args = build_parser().parse_args(["simulate"])
     thesis = DiskParams.thesis()

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from rollslip_analytic import DiskParams
 from rollslip_analytic.model.inputs import default_max_segments
-from rollslip_analytic.model.params import PARAM_FIELDS, finite_real
+from rollslip_analytic.model.params import LOAD_FIELDS, PARAM_FIELDS, finite_real
 from rollslip_analytic.model.regimes import Regime, linear_coefficients
 
 BASE = dict(m=1.0, R=0.5, k=1.0, c=0.003, L=1.0, F=0.003, omega=0.815, mu_s=0.01, mu_k=0.003)
@@ -83,8 +83,9 @@ def test_replace_and_dict_round_trip():
 
 def test_param_fields_is_the_field_list():
     p = DiskParams.thesis()
-    assert PARAM_FIELDS == tuple(p.to_dict())
-    assert set(PARAM_FIELDS) == {f for f in p.__dataclass_fields__ if not f.startswith("_")}
+    assert PARAM_FIELDS == tuple(p.to_dict())      # unset loading fields are left out
+    assert set(PARAM_FIELDS) | set(LOAD_FIELDS) == {
+        f for f in p.__dataclass_fields__ if not f.startswith("_")}
 
 
 def test_finite_real_accepts_real_numbers_only():
