@@ -24,7 +24,9 @@ See ``docs/model.md`` sections 3, 5 and 6 for the model.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import math
+import os
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -37,6 +39,7 @@ from ..model.params import DiskParams, finite_real
 from .pool import is_executor, is_serial
 from .steps import (PERIOD_TOL, check_count, check_param_name, check_values, run_step,
                     step_params)
+from .study_store import STUDY_VERSION, StoreError, StudyStore, open_study_store
 
 __all__ = ["AttractorMap", "attractor_map", "attractor_point", "MAP_FIELDS"]
 
@@ -69,7 +72,8 @@ class AttractorMap:
     errors : dict
         ``{(i, j): "ExceptionType: message"}`` for points whose computation raised.
     stats : dict
-        ``wall_time`` and ``cpu_time`` (sum of the points' own times) [s], ``n_points``.
+        ``wall_time`` and ``cpu_time`` (sum of the computed points' own times) [s],
+        ``n_points``, ``n_computed`` (by this call) and ``n_reused`` (from the store).
     """
 
     base_params: DiskParams
@@ -139,6 +143,75 @@ def _workers(ex: object) -> int:
     return n if isinstance(n, int) and n > 0 else 2
 
 
+#: The layout of a stored point's floats (:class:`~rollslip_analytic.studies.study_store.StudyStore`).
+_LAYOUT = "lyapunov, slips_per_period, rms_displacement"
+
+
+def _key(idx: tuple) -> str:
+    return f"{idx[0]},{idx[1]}"
+
+
+def _stored_outcomes(store: StudyStore, indices: list) -> dict:
+    """``{index: outcome}`` (as :func:`_guarded_chunk` gives them) of the stored points."""
+    recs = store.records()
+    out = {}
+    for idx in indices:
+        rec = recs.get(_key(idx))
+        if rec is None:
+            continue
+        if not rec.ok:
+            text = (rec.error or "") + ("\n" + rec.traceback if rec.traceback else "")
+            out[idx] = (idx, False, text, rec.elapsed)
+            continue
+        if rec.floats.size != 3:
+            raise StoreError(f"stored point {rec.key} holds {rec.floats.size} floats, "
+                             f"expected 3: the store is damaged")
+        lyap, slips, rms = (float(x) for x in rec.floats)
+        out[idx] = (idx, True, {"period": rec.period, "lyapunov": lyap,
+                                "slips_per_period": slips, "rms_displacement": rms},
+                    rec.elapsed)
+    return out
+
+
+def _commit(store: StudyStore | None, outcome: tuple) -> None:
+    """Record one outcome of :func:`_guarded_chunk` in ``store`` (if any)."""
+    if store is None:
+        return
+    idx, ok, payload, elapsed = outcome
+    if ok:
+        store.put_result(_key(idx), payload["period"],
+                         [payload["lyapunov"], payload["slips_per_period"],
+                          payload["rms_displacement"]], elapsed)
+    else:
+        text, _, tb = payload.partition("\n")
+        store.put_error(_key(idx), text, tb or None, elapsed)
+
+
+def _compute(todo: list, base: dict, args: tuple, executor: Any, store: StudyStore | None,
+             outcomes: list) -> None:
+    """Compute the points of ``todo``, appending each outcome to ``outcomes`` and
+    committing it to ``store`` as soon as it is known (a chunk at a time on an
+    executor); on any exception the pending chunks are cancelled."""
+    if executor is None or is_serial(executor):
+        for item in todo:
+            for outcome in _guarded_chunk(base, [item], args):
+                _commit(store, outcome)
+                outcomes.append(outcome)
+        return
+    size = max(1, -(-len(todo) // (_workers(executor) * _CHUNKS_PER_WORKER)))
+    futs = [executor.submit(_guarded_chunk, base, todo[k:k + size], args)
+            for k in range(0, len(todo), size)]
+    try:
+        for fut in cf.as_completed(futs):
+            for outcome in fut.result():
+                _commit(store, outcome)
+                outcomes.append(outcome)
+    except BaseException:
+        for fut in futs:
+            fut.cancel()
+        raise
+
+
 def _check_axes(axes: Any) -> tuple[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
     if not isinstance(axes, dict) or len(axes) != 2:
         raise ValueError(f"axes must be a dict of two DiskParams fields to value lists, "
@@ -152,7 +225,8 @@ def _check_axes(axes: Any) -> tuple[tuple[str, str], tuple[np.ndarray, np.ndarra
 
 def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 3000,
                   periods: int = 10000, executor: Any = None, *, samples: int = 200,
-                  max_period: int = 50, tol: float = PERIOD_TOL) -> AttractorMap:
+                  max_period: int = 50, tol: float = PERIOD_TOL,
+                  store: StudyStore | str | os.PathLike | None = None) -> AttractorMap:
     """Period, largest Lyapunov exponent, slips per period and RMS response over two
     parameters.
 
@@ -178,12 +252,26 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
         Longest period looked for, ``>= 1``.
     tol : float
         Scaled distance for the period (:data:`~rollslip_analytic.studies.steps.PERIOD_TOL`).
+    store : StudyStore, str or os.PathLike, optional
+        A :class:`~rollslip_analytic.studies.study_store.StudyStore` (or the path of one,
+        opened and closed here) that makes the map resumable.  Every point is committed
+        as soon as its result arrives (a chunk at a time on an executor), its numbers bit
+        for bit, a failed point with its error and traceback; a call with the same
+        arguments and store computes only the missing points and returns a map
+        bit-identical to an uninterrupted run (failed points are not retried:
+        :meth:`~rollslip_analytic.studies.study_store.StudyStore.clear_errors`).  The
+        first call records the settings (``base_params``, both axes' fields and values
+        in order, ``transient_periods``, ``periods``, ``samples``, ``max_period``,
+        ``tol`` and the code's
+        :data:`~rollslip_analytic.studies.study_store.STUDY_VERSION`); a call with other
+        settings is refused.
 
     Returns
     -------
     AttractorMap
         A point whose computation raised holds NaN (``period`` 0) and its message in
-        ``errors``.
+        ``errors``.  ``stats`` holds ``n_computed`` (by this call) and ``n_reused``
+        (read from the store); ``cpu_time`` counts the computed points only.
 
     Raises
     ------
@@ -192,7 +280,14 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
         distinct fields, empty or non-finite values, a value the parameters reject, one
         leaving ``omega <= 0``), counts or ``tol``.
     TypeError
-        For an ``executor`` that is not one.
+        For an ``executor`` that is not one, or a ``store`` that is not a study store
+        or a path.
+    StoreError
+        (A ``ValueError``), before any work: ``store`` is not a study store, holds a
+        bifurcation diagram, or holds a map of other settings (the message names each
+        setting that differs).
+    KeyboardInterrupt
+        After cancelling the pending chunks; the points that finished are in the store.
 
     Examples
     --------
@@ -228,14 +323,24 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
             todo.append(((i, j), changes))
 
     args = (n_tr, n, ns, kmax, tolf)
+    settings = {"base_params": base,
+                "first_axis": {"name": names[0], "values": vals[0].tolist()},
+                "second_axis": {"name": names[1], "values": vals[1].tolist()},
+                "transient_periods": n_tr, "periods": n, "samples": ns, "max_period": kmax,
+                "tol": tolf, "study_version": STUDY_VERSION}
     t_wall = time.perf_counter()
-    if executor is None or is_serial(executor):
-        outcomes = _guarded_chunk(base, todo, args)
-    else:
-        size = max(1, -(-len(todo) // (_workers(executor) * _CHUNKS_PER_WORKER)))
-        futs = [executor.submit(_guarded_chunk, base, todo[k:k + size], args)
-                for k in range(0, len(todo), size)]
-        outcomes = [o for f in futs for o in f.result()]
+    st, owned = open_study_store(store)
+    try:
+        reused = {}
+        if st is not None:
+            st.bind("attractor", settings, _LAYOUT)
+            reused = _stored_outcomes(st, [idx for idx, _ in todo])
+        outcomes = list(reused.values())
+        _compute([item for item in todo if item[0] not in reused], base, args, executor, st,
+                 outcomes)
+    finally:
+        if owned and st is not None:
+            st.close()
     wall = time.perf_counter() - t_wall
 
     shape = (len(vals[1]), len(vals[0]))
@@ -243,8 +348,9 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
     arrays["period"] = np.zeros(shape, dtype=int)
     errors = {}
     cpu = 0.0
-    for idx, ok, payload, elapsed in outcomes:
-        cpu += elapsed
+    for idx, ok, payload, elapsed in sorted(outcomes, key=lambda o: o[0]):
+        if idx not in reused:
+            cpu += elapsed
         if ok:
             for name in MAP_FIELDS:
                 arrays[name][idx] = payload[name]
@@ -257,4 +363,6 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
     return AttractorMap(base_params=base_params, names=names, values=vals,
                         transient_periods=n_tr, periods=n, samples=ns, max_period=kmax,
                         errors=errors, stats={"wall_time": wall, "cpu_time": cpu,
-                                              "n_points": len(todo)}, **arrays)
+                                              "n_points": len(todo),
+                                              "n_computed": len(todo) - len(reused),
+                                              "n_reused": len(reused)}, **arrays)

@@ -28,8 +28,11 @@ See ``docs/model.md`` sections 3, 5 and 6 for the model.
 
 from __future__ import annotations
 
+import concurrent.futures as cf
 import math
-from dataclasses import dataclass
+import os
+import time
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -38,6 +41,7 @@ from ..model.params import DiskParams, finite_real
 from .pool import is_executor, is_serial
 from .steps import (PERIOD_TOL, check_count, check_param_name, check_values, run_step,
                     step_params)
+from .study_store import STUDY_VERSION, StoreError, StudyRecord, StudyStore, open_study_store
 
 __all__ = ["BifurcationDiagram", "bifurcation_diagram", "MODES"]
 
@@ -72,6 +76,9 @@ class BifurcationDiagram:
         Shape ``(n, 3)``: the state at the end of each step (``samples[:, -1]``).
     periods, window, max_period : int
         The run length, metrics window and longest period looked for.
+    stats : dict
+        ``n_steps``, ``n_computed`` (by this call) and ``n_reused`` (read from the
+        store).
     """
 
     base_params: DiskParams
@@ -86,6 +93,7 @@ class BifurcationDiagram:
     periods: int
     window: int
     max_period: int
+    stats: dict = field(default_factory=dict)
 
     def params_at(self, i: int) -> DiskParams:
         """The parameters of step ``i``.
@@ -137,6 +145,108 @@ def diagram_chain(base: dict, param: str, values: list, z0: list | None, periods
     return out
 
 
+#: The layout of a stored step's floats (:class:`~rollslip_analytic.studies.study_store.StudyStore`).
+_LAYOUT = "rms_displacement, slips_per_period, z_end[3], samples[samples, 3] (row major)"
+
+
+def _encode(res: dict) -> np.ndarray:
+    """A :func:`~rollslip_analytic.studies.steps.run_step` result's floats, for the store."""
+    return np.concatenate([[res["rms_displacement"], res["slips_per_period"]], res["z_end"],
+                           np.ravel(res["samples"])]).astype(np.float64)
+
+
+def _decode(rec: StudyRecord, samples: int) -> dict | None:
+    """The step result a stored record holds (the inverse of :func:`_encode`, bit for bit)."""
+    if not rec.ok:
+        return None
+    f = rec.floats
+    if f.size != 5 + 3 * samples:
+        raise StoreError(f"stored step {rec.key} holds {f.size} floats, expected "
+                         f"{5 + 3 * samples}: the store is damaged")
+    return {"samples": f[5:].reshape(samples, 3).tolist(), "z_end": f[2:5].tolist(),
+            "rms_displacement": float(f[0]), "slips_per_period": float(f[1]),
+            "period": rec.period}
+
+
+def _timed_step(base: dict, changes: dict, z0: list | None, args: tuple) -> tuple:
+    """:func:`~rollslip_analytic.studies.steps.run_step` ``(base, changes, z0, *args)``
+    and its wall time: ``(result, seconds)``.  A top-level function (an executor task).
+
+    Parameters
+    ----------
+    base, changes, z0
+        As :func:`~rollslip_analytic.studies.steps.run_step`.
+    args : tuple
+        ``(periods, samples, window, max_period, tol)``.
+
+    Returns
+    -------
+    (dict, float)
+    """
+    t0 = time.perf_counter()
+    res = run_step(base, changes, z0, *args)
+    return res, time.perf_counter() - t0
+
+
+def _run_steps(base: dict, param: str, vals: np.ndarray, mode: str, args: tuple,
+               executor: Any, store: StudyStore | None, found: dict) -> tuple[list, int]:
+    """Every step of a diagram, in increasing-value order, and how many came from the
+    store.  ``found`` maps stored keys to decoded results; each step computed here is
+    committed to ``store`` as soon as it is known.  A chain reuses only its stored
+    prefix (in run order) and continues from the last reused step's final state."""
+    n = len(vals)
+    out: list = [None] * n
+    order = list(range(n))[::-1] if mode == "down" else list(range(n))
+    serial = executor is None or is_serial(executor)
+
+    def key(i: int) -> str:
+        return f"{mode}:{i}"
+
+    def commit(i: int, res: dict, elapsed: float) -> None:
+        out[i] = res
+        if store is not None:
+            store.put_result(key(i), res["period"], _encode(res), elapsed)
+
+    def step(i: int, z0: list | None) -> tuple:
+        changes = {param: float(vals[i])}
+        if serial:
+            return _timed_step(base, changes, z0, args)
+        return executor.submit(_timed_step, base, changes, z0, args).result()
+
+    n_reused = 0
+    if mode == "rest":
+        for i in order:
+            out[i] = found.get(key(i))
+        n_reused = sum(r is not None for r in out)
+        todo = [i for i in order if out[i] is None]
+        if serial:
+            for i in todo:
+                commit(i, *step(i, None))
+            return out, n_reused
+        futs = {executor.submit(_timed_step, base, {param: float(vals[i])}, None, args): i
+                for i in todo}
+        try:
+            for fut in cf.as_completed(futs):
+                commit(futs[fut], *fut.result())
+        except BaseException:
+            for fut in futs:
+                fut.cancel()
+            raise
+        return out, n_reused
+    z = None
+    reusing = True
+    for i in order:
+        res = found.get(key(i)) if reusing else None
+        if res is not None:
+            out[i] = res
+            n_reused += 1
+        else:
+            reusing = False         # past the stored prefix every step is recomputed
+            commit(i, *step(i, z))
+        z = out[i]["z_end"]
+    return out, n_reused
+
+
 def _frozen(a: Any, dtype: Any = float) -> np.ndarray:
     arr = np.array(a, dtype=dtype)
     arr.setflags(write=False)
@@ -146,7 +256,8 @@ def _frozen(a: Any, dtype: Any = float) -> np.ndarray:
 def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: str = "rest",
                         periods: int = 1000, samples: int = 50, window: int = 100,
                         executor: Any = None, *, max_period: int | None = None,
-                        tol: float = PERIOD_TOL) -> BifurcationDiagram:
+                        tol: float = PERIOD_TOL,
+                        store: StudyStore | str | os.PathLike | None = None) -> BifurcationDiagram:
     """Stroboscopic samples, RMS displacement, slips and period against one parameter.
 
     Parameters
@@ -171,16 +282,31 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
     executor : concurrent.futures.Executor, None, False or "serial"
         ``None``, ``False`` or ``"serial"``: in this process.  Any ``Executor`` (a
         process pool, a Dask ``client.get_executor()``): the values of ``"rest"`` are
-        spread over it one task per value; an ``"up"``/``"down"`` chain is one task.
+        spread over it one task per value; the steps of an ``"up"``/``"down"`` chain
+        are submitted one after the other (each needs the previous one's end).
     max_period : int, optional
         Longest period looked for in the samples, ``1 <= max_period < samples``;
         default ``samples // 2`` (two repeats at least).
     tol : float
         Scaled distance for the period (:data:`~rollslip_analytic.studies.steps.PERIOD_TOL`).
+    store : StudyStore, str or os.PathLike, optional
+        A :class:`~rollslip_analytic.studies.study_store.StudyStore` (or the path of one,
+        opened and closed here) that makes the diagram resumable.  Every step is
+        committed as soon as it is computed, with its samples, final state and metrics
+        bit for bit; a call with the same arguments and store computes only the steps
+        that are missing and returns a diagram bit-identical to an uninterrupted run.
+        An ``"up"``/``"down"`` chain reuses its stored steps up to the first missing
+        one and continues from the last stored final state.  The first call records
+        the settings (``base_params``, ``param``, ``values``, ``periods``,
+        ``samples``, ``window``, ``max_period``, ``tol`` and the code's
+        :data:`~rollslip_analytic.studies.study_store.STUDY_VERSION`); a call with
+        other settings is refused.  The mode is part of each step's key, so one store
+        holds the ``"rest"``, ``"up"`` and ``"down"`` diagrams of the same settings.
 
     Returns
     -------
     BifurcationDiagram
+        ``stats`` says how many steps were computed and how many read from the store.
 
     Notes
     -----
@@ -198,7 +324,15 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
         ``param`` not a field, bad or duplicate ``values`` (or a value the parameters
         reject), unknown ``mode``, bad counts, a field whose change leaves ``omega <= 0``.
     TypeError
-        For an ``executor`` that is not one.
+        For an ``executor`` that is not one, or a ``store`` that is not a study store
+        or a path.
+    StoreError
+        (A ``ValueError``), before any work: ``store`` is not a study store, holds an
+        attractor map, or holds a diagram of other settings (the message names each
+        setting that differs).
+    Exception
+        Whatever a step raises (e.g. a ``SolverError``) propagates; the steps finished
+        before it are in the store.
 
     Examples
     --------
@@ -243,24 +377,20 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
         if not (p.omega > 0.0 and math.isfinite(p.period)):
             raise ValueError(f"values: {param}={v!r} leaves omega={p.omega!r}; need omega > 0")
 
-    run_order = vals[::-1] if mode == "down" else vals
-    args = (periods, ns, nw, kmax, tolf)
-    serial = executor is None or is_serial(executor)
-    if mode == "rest":
-        if serial:
-            res = diagram_chain(base, param, run_order.tolist(), None, *args, False)
-        else:
-            futs = [executor.submit(diagram_chain, base, param, [float(v)], None, *args, False)
-                    for v in run_order]
-            res = [f.result()[0] for f in futs]
-    else:
-        if serial:
-            res = diagram_chain(base, param, run_order.tolist(), None, *args, True)
-        else:
-            res = executor.submit(diagram_chain, base, param, run_order.tolist(), None, *args,
-                                  True).result()
-    if mode == "down":
-        res = res[::-1]
+    args = (n, ns, nw, kmax, tolf)
+    settings = {"base_params": base, "param": param, "values": vals.tolist(), "periods": n,
+                "samples": ns, "window": nw, "max_period": kmax, "tol": tolf,
+                "study_version": STUDY_VERSION}
+    st, owned = open_study_store(store)
+    try:
+        found = {}
+        if st is not None:
+            st.bind("bifurcation", settings, _LAYOUT)
+            found = {k: _decode(r, ns) for k, r in st.records().items()}
+        res, n_reused = _run_steps(base, param, vals, mode, args, executor, st, found)
+    finally:
+        if owned and st is not None:
+            st.close()
     S = np.array([r["samples"] for r in res], dtype=float)
     return BifurcationDiagram(
         base_params=base_params, param=param, mode=mode, values=_frozen(vals),
@@ -268,4 +398,5 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
         slips_per_period=_frozen([r["slips_per_period"] for r in res]),
         period=_frozen([r["period"] for r in res], int),
         final_states=_frozen([r["z_end"] for r in res]), periods=n, window=nw,
-        max_period=kmax)
+        max_period=kmax, stats={"n_steps": len(res), "n_computed": len(res) - n_reused,
+                                "n_reused": n_reused})
