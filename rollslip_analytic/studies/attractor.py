@@ -199,16 +199,26 @@ def _compute(todo: list, base: dict, args: tuple, executor: Any, store: StudySto
                 outcomes.append(outcome)
         return
     size = max(1, -(-len(todo) // (_workers(executor) * _CHUNKS_PER_WORKER)))
-    futs = [executor.submit(_guarded_chunk, base, todo[k:k + size], args)
-            for k in range(0, len(todo), size)]
+    futs: list = []
+    handled: set = set()
+
+    def take(fut: cf.Future) -> None:
+        handled.add(fut)
+        for outcome in fut.result():
+            _commit(store, outcome)
+            outcomes.append(outcome)
     try:
+        for k in range(0, len(todo), size):
+            futs.append(executor.submit(_guarded_chunk, base, todo[k:k + size], args))
         for fut in cf.as_completed(futs):
-            for outcome in fut.result():
-                _commit(store, outcome)
-                outcomes.append(outcome)
+            take(fut)
     except BaseException:
         for fut in futs:
             fut.cancel()
+        for fut in futs:            # keep whatever finished meanwhile
+            if fut not in handled and fut.done() and not fut.cancelled() \
+                    and fut.exception() is None:
+                take(fut)
         raise
 
 

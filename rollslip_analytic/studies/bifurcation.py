@@ -223,14 +223,20 @@ def _run_steps(base: dict, param: str, vals: np.ndarray, mode: str, args: tuple,
             for i in todo:
                 commit(i, *step(i, None))
             return out, n_reused
-        futs = {executor.submit(_timed_step, base, {param: float(vals[i])}, None, args): i
-                for i in todo}
+        futs: dict = {}
         try:
+            for i in todo:
+                futs[executor.submit(_timed_step, base, {param: float(vals[i])}, None,
+                                     args)] = i
             for fut in cf.as_completed(futs):
                 commit(futs[fut], *fut.result())
         except BaseException:
             for fut in futs:
                 fut.cancel()
+            for fut, i in futs.items():       # keep whatever finished meanwhile
+                if out[i] is None and fut.done() and not fut.cancelled() \
+                        and fut.exception() is None:
+                    commit(i, *fut.result())
             raise
         return out, n_reused
     z = None
