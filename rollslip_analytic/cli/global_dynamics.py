@@ -13,6 +13,13 @@ Examples
 
     rollslip bifurcation --param omega --values 0.80 0.84 81 --mode both --figure bif.png
     rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --workers 2 --figure map.png
+    rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --store map.sqlite  # resumable
+
+``bifurcation`` and ``map`` take ``--store PATH``: an SQLite file
+(:class:`~rollslip_analytic.studies.study_store.StudyStore`) that records every finished
+step or point; the same command run again with the same file computes only what is
+missing (after Ctrl-C or a killed process) and prints the same numbers.  A file made with
+other settings is refused (one line naming what differs, exit code 2).
     rollslip continue --omega 0.86 --mu-s 0.01 --param omega --stop 0.78 --figure br.png
 """
 
@@ -20,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import sys
 import time
 from typing import Any, Iterator
 
@@ -30,6 +38,7 @@ from ..dynamics.orbits import find_periodic_orbit
 from ..studies.attractor import AttractorMap, attractor_map
 from ..studies.bifurcation import BifurcationDiagram, bifurcation_diagram
 from ..studies.pool import process_pool
+from ..studies.study_store import StudyStore
 from .common import (CommandError, add_param_options, check_output_path, finite_float,
                      int_at_least, non_negative_int, param_fields, params_from_args,
                      positive_int)
@@ -93,10 +102,19 @@ def parse_axis(option: str, words: list[str], named: bool) -> tuple[str | None, 
     return name, np.linspace(lo, hi, n)
 
 
+def _store_option(ap: argparse.ArgumentParser, what: str) -> None:
+    ap.add_argument("--store", metavar="PATH", default=None,
+                    help=f"SQLite file recording every finished {what}; run the same command "
+                         f"again with it to resume (its directory must exist; a file made "
+                         f"with other settings is refused)")
+
+
 def _before_work(args: argparse.Namespace, fields: tuple[str, ...] = ()) -> Any:
-    """The base parameters and the figure path, checked (and matplotlib found) before any
-    work; every value of the varied ``fields`` is checked by the library itself."""
+    """The base parameters, the figure and store paths, checked (and matplotlib found)
+    before any work; every value of the varied ``fields`` is checked by the library itself
+    (the store's settings too, before it computes anything)."""
     check_output_path("--figure", args.figure)
+    check_output_path("--store", getattr(args, "store", None))
     if args.figure:
         from ..studies.figures import require_matplotlib
         require_matplotlib()
@@ -113,6 +131,18 @@ def _executor(workers: int) -> Iterator[Any]:
         yield pool
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _interrupted(command: str, path: str | None, what: str) -> int:
+    """Say what an interruption saved (on stderr); the exit code of an interruption."""
+    if path is None:
+        saved = "nothing was saved (no --store was given)"
+    else:
+        with StudyStore(path) as st:
+            saved = (f"{len(st)} {what} are saved in {path}; run the same command again to "
+                     f"resume")
+    print(f"\nrollslip {command}: interrupted; {saved}", file=sys.stderr)
+    return 130
 
 
 def _range(values: np.ndarray) -> str:
@@ -158,6 +188,7 @@ def add_bifurcation_parser(subparsers: argparse._SubParsersAction) -> argparse.A
     g.add_argument("--window", type=positive_int, default=100, metavar="N",
                    help="periods at the end averaged for RMS and slips (default 100)")
     _workers_option(g)
+    _store_option(g, "step (resumable; up and down share one file)")
     _figure_option(ap, "the stroboscopic samples of x - L and the RMS against the parameter")
     ap.set_defaults(func=cmd_bifurcation)
     return ap
@@ -206,9 +237,11 @@ def cmd_bifurcation(args: argparse.Namespace) -> int:
     Returns
     -------
     int
-        0.  Faults (a bad field or range, bad parameters, a ``--samples`` or
-        ``--window`` above ``--periods``, an unwritable ``--figure``, a missing
-        matplotlib) are raised for the common handler before any work.
+        0, or 130 after Ctrl-C (the finished steps are in ``--store``).  Faults (a bad
+        field or range, bad parameters, a ``--samples`` or ``--window`` above
+        ``--periods``, an unwritable ``--figure`` or ``--store``, a ``--store`` made
+        with other settings, a missing matplotlib) are raised for the common handler
+        before any work.
     """
     param = _field("--param", args.param)
     _, values = parse_axis("--values", args.values, named=False)
@@ -218,12 +251,21 @@ def cmd_bifurcation(args: argparse.Namespace) -> int:
             raise CommandError(f"{name} must be <= --periods={args.periods}, got {n}")
     modes = ("up", "down") if args.mode == "both" else (args.mode,)
     wall = time.perf_counter()
-    with _executor(args.workers) as ex:
-        diagrams = [bifurcation_diagram(base, param, values, m, args.periods, args.samples,
-                                        args.window, ex) for m in modes]
+    try:
+        with _executor(args.workers) as ex:
+            diagrams = [bifurcation_diagram(base, param, values, m, args.periods,
+                                            args.samples, args.window, ex, store=args.store)
+                        for m in modes]
+    except KeyboardInterrupt:
+        return _interrupted("bifurcation", args.store, "steps")
     wall = time.perf_counter() - wall
     print(diagram_report(diagrams))
     print(f"wall time {wall:.2f} s")
+    if args.store:
+        reused = sum(d.stats["n_reused"] for d in diagrams)
+        total = sum(d.stats["n_steps"] for d in diagrams)
+        print(f"store {args.store}: {reused} of {total} steps read from it, "
+              f"{total - reused} computed")
     if args.figure:
         from ..studies.global_figures import plot_bifurcation
         print(f"wrote {plot_bifurcation(diagrams, args.figure)}")
@@ -266,6 +308,7 @@ def add_map_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
     g.add_argument("--max-period", type=positive_int, default=50, metavar="K",
                    help="longest period looked for, < SAMPLES (default 50)")
     _workers_option(g)
+    _store_option(g, "point (resumable)")
     _figure_option(ap, "images of the period, the largest exponent and the slips per period")
     ap.set_defaults(func=cmd_map)
     return ap
@@ -315,8 +358,9 @@ def cmd_map(args: argparse.Namespace) -> int:
     Returns
     -------
     int
-        0, or 1 when some points failed (they are listed).  Argument faults are raised
-        for the common handler before any work.
+        0, 1 when some points failed (they are listed), 130 after Ctrl-C (the finished
+        points are in ``--store``).  Argument faults (a ``--store`` made with other
+        settings included) are raised for the common handler before any work.
     """
     n1, v1 = parse_axis("--x", args.x, named=True)
     n2, v2 = parse_axis("--y", args.y, named=True)
@@ -328,10 +372,17 @@ def cmd_map(args: argparse.Namespace) -> int:
     if args.max_period >= args.samples:
         raise CommandError(f"--max-period must be < --samples={args.samples}, got "
                            f"{args.max_period}")
-    with _executor(args.workers) as ex:
-        amap = attractor_map(base, {n1: v1, n2: v2}, args.transient, args.periods, ex,
-                             samples=args.samples, max_period=args.max_period)
+    try:
+        with _executor(args.workers) as ex:
+            amap = attractor_map(base, {n1: v1, n2: v2}, args.transient, args.periods, ex,
+                                 samples=args.samples, max_period=args.max_period,
+                                 store=args.store)
+    except KeyboardInterrupt:
+        return _interrupted("map", args.store, "points")
     print(map_report(amap))
+    if args.store:
+        print(f"store {args.store}: {amap.stats['n_reused']} of {amap.stats['n_points']} "
+              f"points read from it, {amap.stats['n_computed']} computed")
     if args.figure:
         from ..studies.global_figures import plot_attractor_map
         print(f"wrote {plot_attractor_map(amap, args.figure)}")
