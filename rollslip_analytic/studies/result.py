@@ -49,13 +49,15 @@ slips_per_period, theta_drift : ndarray
         times of the computed points) and ``executor`` (a description).
     method : {"long-run", "shooting"}
         How the sweep computed its steady states (``sweep(method=...)``).  The CSV
-        of :meth:`to_csv` does not record it: :meth:`from_csv` gives ``"long-run"``.
+        of :meth:`to_csv` records it (a shooting sweep's file has the
+        ``steady_method`` and ``orbit_periods`` columns) and :meth:`from_csv` reads
+        it back.
     steady_method : ndarray or None
         For ``method="shooting"``: per point (shape :attr:`shape`, read-only, of
         str) ``"shooting"`` where a stable orbit gave the metrics, ``"long-run"``
         where the point fell back to the long run, ``""`` for a failed point.
-        ``None`` for a long-run sweep (every point is a long run), and after
-        :meth:`from_csv` (the CSV does not hold it).
+        ``None`` for a long-run sweep (every point is a long run).  Written and
+        read back by :meth:`to_csv` and :meth:`from_csv`.
     orbit_periods : ndarray or None
         For ``method="shooting"``: the orbit's period in forcing periods per point
         (int, 0 where the long run was used or the point failed); else ``None``.
@@ -130,6 +132,10 @@ slips_per_period, theta_drift : ndarray
                        "discard": self.discard, "status": "error" if err else "ok", "error": err}
                 for name in METRIC_NAMES:
                     row[name] = float(getattr(self, name)[i, j])
+                if self.steady_method is not None:
+                    row["steady_method"] = str(self.steady_method[i, j])
+                if self.orbit_periods is not None:
+                    row["orbit_periods"] = int(self.orbit_periods[i, j])
                 yield row
 
     def to_csv(self, path: str | os.PathLike, comment: str | None = None) -> str:
@@ -151,9 +157,11 @@ slips_per_period, theta_drift : ndarray
         -----
         The format of :func:`rollslip_analytic.studies.points_csv.write_points_csv`:
         every parameter field, ``periods``, ``discard``, ``status``, the seven
-        metrics, ``error``; floats exact.
+        metrics, ``error``; floats exact.  A shooting sweep (``method="shooting"``)
+        adds the columns ``steady_method`` and ``orbit_periods`` per point.
         """
-        return write_points_csv(path, self._rows(), comment)
+        return write_points_csv(path, self._rows(), comment,
+                                shooting=self.method == "shooting")
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike) -> "SweepResult":
@@ -167,7 +175,9 @@ slips_per_period, theta_drift : ndarray
         -------
         SweepResult
             Exact round trip of the grid, the metrics and the errors; ``stats``
-            is empty.
+            is empty.  A file with the ``steady_method`` and ``orbit_periods``
+            columns gives ``method="shooting"`` and those arrays; any other
+            ``method="long-run"``.
 
         Raises
         ------
@@ -182,7 +192,11 @@ slips_per_period, theta_drift : ndarray
         if len(rows) != len(mus) * len(omegas):
             raise ValueError(f"{path}: the rows do not form a full (mu_s, omega) grid")
         first = rows[0]
-        arrays = {name: np.full((len(mus), len(omegas)), np.nan) for name in METRIC_NAMES}
+        shape = (len(mus), len(omegas))
+        arrays = {name: np.full(shape, np.nan) for name in METRIC_NAMES}
+        shot = "steady_method" in first
+        steady: Any = np.full(shape, "", dtype=object) if shot else None
+        orbit: Any = np.zeros(shape, dtype=np.int64) if shot else None
         errors = {}
         for n, r in enumerate(rows):
             i, j = divmod(n, len(omegas))
@@ -190,6 +204,9 @@ slips_per_period, theta_drift : ndarray
                 raise ValueError(f"{path}: row {n + 2} is out of grid order")
             for name in METRIC_NAMES:
                 arrays[name][i, j] = r[name]
+            if shot:
+                steady[i, j] = r["steady_method"]
+                orbit[i, j] = r["orbit_periods"]
             if r["status"] == "error":
                 errors[(i, j)] = r["error"] or ""
         base = _base_from_row(first)
@@ -197,6 +214,8 @@ slips_per_period, theta_drift : ndarray
                    mu_s_values=_readonly(np.array(mus)), periods=first["periods"],
                    discard=first["discard"], errors=MappingProxyType(errors),
                    stats=MappingProxyType({}),
+                   **({"method": "shooting", "steady_method": _readonly(steady),
+                       "orbit_periods": _readonly(orbit)} if shot else {}),
                    **cast("dict[str, Any]", {k: _readonly(v) for k, v in arrays.items()}))
 
     def summary_rows(self) -> list[dict]:

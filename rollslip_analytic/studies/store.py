@@ -439,13 +439,20 @@ class SweepStore:
         Returns
         -------
         str
-            The path (format of :func:`write_points_csv`).
+            The path (format of :func:`write_points_csv`; with its
+            ``steady_method`` and ``orbit_periods`` columns when the store holds
+            points of a shooting sweep; a default point is ``long-run``, 0).
         """
         rows = []
+        shooting = False
         for rec in self.records():
+            shooting = shooting or rec.method is not None
+            # a default point that finished is a long run
+            steady = rec.steady_method or ("long-run" if rec.ok and rec.method is None else "")
             rows.append({**rec.params, "periods": rec.periods, "discard": rec.discard,
-                         "status": rec.status, **rec.metrics, "error": rec.error})
-        return write_points_csv(path, rows)
+                         "status": rec.status, **rec.metrics, "error": rec.error,
+                         "steady_method": steady, "orbit_periods": rec.orbit_periods or 0})
+        return write_points_csv(path, rows, shooting=shooting)
 
     # ------------------------------------------------------------------ lifetime
     def close(self) -> None:
