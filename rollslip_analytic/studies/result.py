@@ -210,12 +210,14 @@ slips_per_period, theta_drift : ndarray
             if r["status"] == "error":
                 errors[(i, j)] = r["error"] or ""
         base = _base_from_row(first)
+        shooting: dict[str, Any] = {} if not shot else {
+            "method": "shooting", "steady_method": _readonly(steady),
+            "orbit_periods": _readonly(orbit)}
         return cls(base_params=base, omegas=_readonly(np.array(omegas)),
                    mu_s_values=_readonly(np.array(mus)), periods=first["periods"],
                    discard=first["discard"], errors=MappingProxyType(errors),
                    stats=MappingProxyType({}),
-                   **({"method": "shooting", "steady_method": _readonly(steady),
-                       "orbit_periods": _readonly(orbit)} if shot else {}),
+                   **shooting,
                    **cast("dict[str, Any]", {k: _readonly(v) for k, v in arrays.items()}))
 
     def summary_rows(self) -> list[dict]:

@@ -50,7 +50,8 @@ import numpy as np
 
 from .store import StoreError
 
-__all__ = ["StudyStore", "StudyRecord", "STUDY_VERSION", "STUDY_KINDS", "open_study_store"]
+__all__ = ["StudyStore", "StudyRecord", "STUDY_VERSION", "STUDY_KINDS", "open_study_store",
+           "settings_differences"]
 
 #: Part of every study's settings: bump it when the computation of a study's points
 #: changes, so that points computed by older code are refused rather than mixed in.
@@ -315,7 +316,7 @@ class StudyStore:
                              f"with, or use another store file")
 
     # ------------------------------------------------------------------ writing
-    def _put(self, key: str, status: str, period: int, floats: Sequence[float],
+    def _put(self, key: str, status: str, period: int, floats: Sequence[float] | np.ndarray,
              error: str | None, traceback: str | None, elapsed: float | None) -> None:
         blob = np.ascontiguousarray(floats, dtype="<f8").ravel().tobytes()
         created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
@@ -325,7 +326,7 @@ class StudyStore:
                         f"VALUES ({', '.join('?' * len(_COLUMNS))})",
                         (str(key), status, int(period), blob, error, traceback, el, created))
 
-    def put_result(self, key: str, period: int, floats: Sequence[float],
+    def put_result(self, key: str, period: int, floats: Sequence[float] | np.ndarray,
                    elapsed: float | None = None) -> None:
         """Record (and commit) a finished point.
 
