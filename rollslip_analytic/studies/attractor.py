@@ -270,9 +270,9 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
         arguments and store computes only the missing points and returns a map
         bit-identical to an uninterrupted run (failed points are not retried:
         :meth:`~rollslip_analytic.studies.study_store.StudyStore.clear_errors`).  The
-        first call records the settings (``base_params``, both axes' fields and values
-        in order, ``transient_periods``, ``periods``, ``samples``, ``max_period``,
-        ``tol`` and the code's
+        first call records the settings (``base_params`` but the axes' fields, both
+        axes' fields and values in order, ``transient_periods``, ``periods``,
+        ``samples``, ``max_period``, ``tol`` and the code's
         :data:`~rollslip_analytic.studies.study_store.STUDY_VERSION`); a call with other
         settings is refused.
 
@@ -333,7 +333,8 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
             todo.append(((i, j), changes))
 
     args = (n_tr, n, ns, kmax, tolf)
-    settings = {"base_params": base,
+    # the settings of a store: the base parameters but the two axes' fields
+    settings = {"base_params": {k: v for k, v in base.items() if k not in names},
                 "first_axis": {"name": names[0], "values": vals[0].tolist()},
                 "second_axis": {"name": names[1], "values": vals[1].tolist()},
                 "transient_periods": n_tr, "periods": n, "samples": ns, "max_period": kmax,

@@ -303,8 +303,9 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
         that are missing and returns a diagram bit-identical to an uninterrupted run.
         An ``"up"``/``"down"`` chain reuses its stored steps up to the first missing
         one and continues from the last stored final state.  The first call records
-        the settings (``base_params``, ``param``, ``values``, ``periods``,
-        ``samples``, ``window``, ``max_period``, ``tol`` and the code's
+        the settings (``base_params`` but its ``param`` field, ``param``, ``values``
+        in increasing order, ``periods``, ``samples``, ``window``, ``max_period``,
+        ``tol`` and the code's
         :data:`~rollslip_analytic.studies.study_store.STUDY_VERSION`); a call with
         other settings is refused.  The mode is part of each step's key, so one store
         holds the ``"rest"``, ``"up"`` and ``"down"`` diagrams of the same settings.
@@ -384,7 +385,9 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
             raise ValueError(f"values: {param}={v!r} leaves omega={p.omega!r}; need omega > 0")
 
     args = (n, ns, nw, kmax, tolf)
-    settings = {"base_params": base, "param": param, "values": vals.tolist(), "periods": n,
+    # the settings of a store: the base parameters without the stepped field (which the
+    # values replace), so a diagram made from another base value of it is the same
+    settings = {"base_params": {k: v for k, v in base.items() if k != param}, "param": param, "values": vals.tolist(), "periods": n,
                 "samples": ns, "window": nw, "max_period": kmax, "tol": tolf,
                 "study_version": STUDY_VERSION}
     st, owned = open_study_store(store)

@@ -168,6 +168,21 @@ def test_diagram_resume_with_other_settings_is_refused(tmp_path, change, named):
         assert len(st) == 4
 
 
+def test_the_base_value_of_a_varied_field_is_not_a_setting(tmp_path):
+    # the values replace it: a diagram in omega (a map in omega x mu_s) from another base
+    # omega is the same study
+    path = tmp_path / "bif.sqlite"
+    first = bifurcation_diagram(BASE, "omega", VALUES[:2], store=path, **BIF)
+    again = bifurcation_diagram(BASE.replace(omega=0.5), "omega", VALUES[:2], store=path,
+                                **BIF)
+    assert again.stats["n_reused"] == 2
+    _assert_same_diagram(again, first)
+    attractor_map(BASE, AXES, store=tmp_path / "map.sqlite", **MAP)
+    amap = attractor_map(BASE.replace(omega=0.5, mu_s=0.02), AXES,
+                         store=tmp_path / "map.sqlite", **MAP)
+    assert amap.stats["n_reused"] == 6
+
+
 def test_a_new_code_version_is_refused(tmp_path, monkeypatch):
     path = tmp_path / "bif.sqlite"
     bifurcation_diagram(BASE, "omega", VALUES[:1], store=path, **BIF)
