@@ -15,11 +15,8 @@ Examples
     rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --workers 2 --figure map.png
     rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --store map.sqlite  # resumable
 
-``bifurcation`` and ``map`` take ``--store PATH``: an SQLite file
-(:class:`~rollslip_analytic.studies.study_store.StudyStore`) that records every finished
-step or point; the same command run again with the same file computes only what is
-missing (after Ctrl-C or a killed process) and prints the same numbers.  A file made with
-other settings is refused (one line naming what differs, exit code 2).
+``--store PATH`` (bifurcation, map: a :class:`~rollslip_analytic.studies.study_store.StudyStore`)
+makes a run resumable: run the same command again to compute only what is missing.
     rollslip continue --omega 0.86 --mu-s 0.01 --param omega --stop 0.78 --figure br.png
 """
 

@@ -143,7 +143,8 @@ def _workers(ex: object) -> int:
     return n if isinstance(n, int) and n > 0 else 2
 
 
-#: The layout of a stored point's floats (:class:`~rollslip_analytic.studies.study_store.StudyStore`).
+#: The layout of a stored point's floats (in a
+#: :class:`~rollslip_analytic.studies.study_store.StudyStore`).
 _LAYOUT = "lyapunov, slips_per_period, rms_displacement"
 
 

@@ -145,7 +145,8 @@ def diagram_chain(base: dict, param: str, values: list, z0: list | None, periods
     return out
 
 
-#: The layout of a stored step's floats (:class:`~rollslip_analytic.studies.study_store.StudyStore`).
+#: The layout of a stored step's floats (in a
+#: :class:`~rollslip_analytic.studies.study_store.StudyStore`).
 _LAYOUT = "rms_displacement, slips_per_period, z_end[3], samples[samples, 3] (row major)"
 
 
@@ -387,7 +388,8 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
     args = (n, ns, nw, kmax, tolf)
     # the settings of a store: the base parameters without the stepped field (which the
     # values replace), so a diagram made from another base value of it is the same
-    settings = {"base_params": {k: v for k, v in base.items() if k != param}, "param": param, "values": vals.tolist(), "periods": n,
+    settings = {"base_params": {k: v for k, v in base.items() if k != param}, "param": param,
+                "values": vals.tolist(), "periods": n,
                 "samples": ns, "window": nw, "max_period": kmax, "tol": tolf,
                 "study_version": STUDY_VERSION}
     st, owned = open_study_store(store)

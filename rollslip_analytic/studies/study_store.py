@@ -183,7 +183,8 @@ class StudyStore:
         try:
             conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
         except sqlite3.Error as exc:
-            raise StoreError(f"{self.path}: cannot be opened as an SQLite database ({exc})") from None
+            raise StoreError(f"{self.path}: cannot be opened as an SQLite database "
+                             f"({exc})") from None
         self._conn = conn
         try:
             self._open()
