@@ -14,7 +14,8 @@ from .studies.steady import SteadyState, steady_state
 from .studies.bifurcation import BifurcationDiagram, bifurcation_diagram
 from .studies.attractor import AttractorMap, attractor_map
 from .studies.field_sweep import FieldSweepResult, sweep_fields
-from .studies.store import SweepStore
+from .studies.store import StoreError, SweepStore
+from .studies.study_store import StudyStore
 from .dynamics import (Branch, FourierCoefficients, LyapunovResult, MapJacobian, PeriodicOrbit,
                        PoincareMap, ShootingError, Spectrum, continue_orbit, find_periodic_orbit,
                        fourier_coefficients, lyapunov_exponents, poincare_map,
@@ -23,6 +24,7 @@ from .dynamics import (Branch, FourierCoefficients, LyapunovResult, MapJacobian,
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
            "solve_ode", "EventSearchError", "SegmentLimitError",
            "steady_state_metrics", "SteadyStateMetrics", "sweep", "SweepResult", "SweepStore",
+           "StudyStore", "StoreError",
            "poincare_map", "PoincareMap", "MapJacobian", "find_periodic_orbit", "PeriodicOrbit",
            "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState",
            "bifurcation_diagram", "BifurcationDiagram", "attractor_map", "AttractorMap",
