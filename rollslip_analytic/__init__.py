@@ -18,7 +18,7 @@ from .studies.store import SweepStore
 from .dynamics import (Branch, FourierCoefficients, LyapunovResult, MapJacobian, PeriodicOrbit,
                        PoincareMap, ShootingError, Spectrum, continue_orbit, find_periodic_orbit,
                        fourier_coefficients, lyapunov_exponents, poincare_map,
-                       response_spectrum)
+                       response_spectrum, switch_branch)
 
 __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedForm", "solve",
            "solve_ode", "EventSearchError", "SegmentLimitError",
@@ -27,7 +27,7 @@ __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedFo
            "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState",
            "bifurcation_diagram", "BifurcationDiagram", "attractor_map", "AttractorMap",
            "sweep_fields", "FieldSweepResult", "fourier_coefficients", "FourierCoefficients",
-           "response_spectrum", "Spectrum", "continue_orbit", "Branch"]
+           "response_spectrum", "Spectrum", "continue_orbit", "Branch", "switch_branch"]
 
 
 def __getattr__(name: str) -> object:

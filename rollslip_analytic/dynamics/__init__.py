@@ -6,6 +6,7 @@ A layer on top of :mod:`rollslip_analytic.exact` (``docs/model.md`` sections 3, 
 """
 
 from .continuation import Branch, continue_orbit
+from .branching import switch_branch
 from .lyapunov import LyapunovResult, lyapunov_exponents
 from .poincare import MapJacobian, PoincareMap, full_state, poincare_map, reduce_state
 from .orbits import PeriodicOrbit, ShootingError, find_periodic_orbit
@@ -15,4 +16,4 @@ from .spectrum import FourierCoefficients, Spectrum, fourier_coefficients, respo
 __all__ = ["poincare_map", "PoincareMap", "MapJacobian", "reduce_state", "full_state",
            "lyapunov_exponents", "LyapunovResult", "find_periodic_orbit", "PeriodicOrbit",
            "ShootingError", "detect_period", "mirror_state", "fourier_coefficients",
-           "FourierCoefficients", "response_spectrum", "Spectrum", "continue_orbit", "Branch"]
+           "FourierCoefficients", "response_spectrum", "Spectrum", "continue_orbit", "Branch", "switch_branch"]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -18,7 +19,7 @@ from ..model.errors import SolverError
 from ..model.forces import rolling_force_and_rate
 from ..model.params import DiskParams
 from ..model.switching import END_REASON_CODE, EndReason
-from .orbits import PeriodicOrbit
+from .orbits import PeriodicOrbit, _multipliers
 from .periodicity import mirror_state
 from .poincare import MapJacobian, poincare_map, reduce_state
 
@@ -221,3 +222,71 @@ def _mirror_point(prob: "_Problem", pt: _Point) -> np.ndarray:
     t_half = (prob.phase + 0.5) * p.period
     return mirror_state(p, reduce_state(pt.mj.solution(t_half)))
 
+
+
+# ---------------------------------------------------------------------- test functions
+_REFINE_ITER = 40       # regula falsi iterations placing a fold, PD, torus or branch point...
+_REFINE_TOL = 1e-11     # ...until the arclength bracket is this narrow (scaled units)
+
+
+def _pd_test(pt: _Point) -> float:
+    """``det(J + I)``: changes sign where a real multiplier crosses ``-1``."""
+    n = pt.mj.J.shape[0]
+    return float(np.linalg.det(pt.mj.J + np.eye(n)))
+
+
+def _bp_test(pt: _Point) -> float:
+    """``det(J - I)``: changes sign where a real multiplier crosses ``+1`` (at a fold
+    and at a branch point alike; the tangent tells them apart)."""
+    n = pt.mj.J.shape[0]
+    return float(np.linalg.det(pt.mj.J - np.eye(n)))
+
+
+def _torus_test(pt: _Point) -> float:
+    m, _ = _multipliers(pt.mj)
+    c = [abs(v) for v in m if abs(v.imag) > 1e-12 * max(1.0, abs(v))]
+    return max(c) - 1.0 if c else math.nan
+
+
+def _refine(prob: _Problem, a: _Point, b: _Point, test: Callable[[_Point], float]
+            ) -> tuple[float, bool, _Point | None, float]:
+    """The parameter where ``test`` changes sign between ``a`` and ``b``, by regula falsi
+    (Illinois) in the arclength ``sigma`` along ``a``'s tangent, each trial a corrected
+    branch point (so it works through a fold).
+
+    Returns ``(value, refined, point, width)``: ``point`` the last corrected trial (with
+    its tangent; None if none converged), ``value`` its parameter (the linear
+    interpolation in ``lam`` between ``a`` and ``b`` without one), ``width`` the
+    parameter width of the last bracket of trials around the sign change, and
+    ``refined`` False when a trial failed before the arclength bracket reached
+    ``_REFINE_TOL`` (next to a branch point the corrector's matrix is singular: there
+    it stops a little short, ``width`` says how far).
+    """
+    Xa = prob.scaled(a)
+    s0, s1 = 0.0, float(a.tau @ (prob.scaled(b) - Xa))
+    f0, f1 = test(a), test(b)
+    l0, l1 = a.lam, b.lam
+    lam = a.lam + (b.lam - a.lam) * f0 / (f0 - f1)
+    side = 0
+    last: _Point | None = None
+    for _ in range(_REFINE_ITER):
+        s = s1 - f1 * (s1 - s0) / (f1 - f0)
+        pt = prob.correct(Xa + s * a.tau, a.tau)
+        if pt is None or pt.seq != a.seq:
+            return lam, False, last, abs(l1 - l0)
+        pt.tau = prob.tangent(pt, a.tau, 1.0)
+        fs = test(pt)
+        if not math.isfinite(fs):
+            return lam, False, last, abs(l1 - l0)
+        lam, last = pt.lam, pt
+        if abs(s1 - s0) <= _REFINE_TOL or fs == 0.0:
+            return lam, True, last, abs(l1 - l0)
+        if (fs < 0.0) == (f1 < 0.0):
+            s1, f1, l1 = s, fs, pt.lam
+            f0 = f0 * 0.5 if side == 1 else f0
+            side = 1
+        else:
+            s0, f0, l0 = s, fs, pt.lam
+            f1 = f1 * 0.5 if side == -1 else f1
+            side = -1
+    return lam, True, last, abs(l1 - l0)

@@ -25,11 +25,19 @@ converged step (up to ``max_step``) and halve after a failed one.
 **Events** (``Branch.events``, a list of ``(value, kind)``, in the order met):
 
 * ``fold``: the tangent's parameter component changes sign (a real multiplier through
-  ``+1``); the value is the vertex of the quadratic ``lam(s)`` with the end slopes;
+  ``+1`` and the branch turns back);
+* ``branch_point``: ``det(J - I)`` changes sign (a real multiplier through ``+1``) while
+  the tangent's parameter component keeps its sign: the branch goes on through the
+  point and another branch crosses it (a symmetry-breaking pitchfork of a symmetric
+  orbit, or a transcritical point); :func:`~rollslip_analytic.dynamics.branching.switch_branch`
+  starts the other branch;
 * ``period_doubling``: ``det(J + I)`` changes sign (a real multiplier through ``-1``);
-* ``torus``: the number of non-real multipliers outside the unit circle changes;
-  these two are placed by linear interpolation between the two branch points, so they
-  are located to a step (the multipliers on both sides are in the branch);
+  :func:`~rollslip_analytic.dynamics.branching.switch_branch` starts the period-``2k``
+  branch;
+* ``torus``: the number of non-real multipliers outside the unit circle changes.
+  These four are placed by regula falsi on their test function along the branch, each
+  trial a corrected branch point, to an arclength bracket of ``1e-11`` scaled units
+  (the multipliers on both sides are in the branch);
 * ``grazing``: the segment sequence of the orbit changes (a maximum of ``|P_r|`` in a
   roll reaches ``mu_s m g`` tangentially, a slip onset becomes tangential, or a segment
   shrinks to zero length).  It is located by bisection in ``lam`` between the last point
@@ -63,8 +71,8 @@ import numpy as np
 from ..exact.solver import solve
 from ..model.errors import SolverError
 from ..model.params import PARAM_FIELDS, DiskParams, finite_real
-from ._arclength import (TOL, _Fail, _mirror_point, _Point, _Problem, _restartable,
-                         _same_cycle, _tangent_onset)
+from ._arclength import (TOL, _bp_test, _Fail, _mirror_point, _pd_test, _Point, _Problem,
+                         _refine, _restartable, _same_cycle, _tangent_onset, _torus_test)
 from .orbits import PeriodicOrbit, ShootingError, _multipliers, _slips_per_period, \
     find_periodic_orbit
 from .periodicity import state_scales
@@ -73,13 +81,11 @@ from .poincare import full_state, reduce_state
 __all__ = ["Branch", "continue_orbit", "EVENT_KINDS", "LOCATE_TOL", "TOL"]
 
 #: The event kinds of :attr:`Branch.events`.
-EVENT_KINDS = ("fold", "period_doubling", "torus", "grazing", "end")
+EVENT_KINDS = ("fold", "branch_point", "period_doubling", "torus", "grazing", "end")
 #: Width of the parameter bracket a grazing point is located in (absolute, in the
 #: parameter's unit): the event value is within half of it of the sequence change.
 LOCATE_TOL = 1e-10
 _GROW, _SHRINK = 1.5, 0.5
-_REFINE_ITER = 40       # regula falsi iterations placing a fold, PD or torus...
-_REFINE_TOL = 1e-11     # ...until the arclength bracket is this narrow (scaled units)
 _MIN_STEP = 1e-9        # smallest arclength step before a failure is a boundary
 _NEAR = 1e-6            # scaled distance: "the same orbit" across a continuous change
 #: Past a change the orbit is shot at ``b + offset |stop - start|`` for these offsets in
@@ -124,7 +130,9 @@ class Branch:
         Int, shape ``(n,)``: the continuous piece each point belongs to (a new piece
         starts after a jump at a grazing point).
     events : list of (float, str)
-        ``(value, kind)``, kinds in :data:`EVENT_KINDS`, in the order met.
+        ``(value, kind)``, kinds in :data:`EVENT_KINDS` (``fold``, ``branch_point``,
+        ``period_doubling``, ``torus``, ``grazing``, ``end``: the module docstring), in
+        the order met.
     notes : tuple of str
         What happened at every event (aligned with ``events``): the sequences on
         either side of a graze, the reason of the ``end``.
@@ -177,65 +185,27 @@ class _Recorder:
         self.notes.append(note)
 
 
-def _pd_test(pt: _Point) -> float:
-    n = pt.mj.J.shape[0]
-    return float(np.linalg.det(pt.mj.J + np.eye(n)))
-
-
-def _torus_test(pt: _Point) -> float:
-    m, _ = _multipliers(pt.mj)
-    c = [abs(v) for v in m if abs(v.imag) > 1e-12 * max(1.0, abs(v))]
-    return max(c) - 1.0 if c else math.nan
-
-
-def _refine(prob: _Problem, a: _Point, b: _Point, test: Any) -> tuple[float, bool]:
-    """The parameter where ``test`` changes sign between ``a`` and ``b``, by regula falsi
-    (Illinois) in the arclength ``sigma`` along ``a``'s tangent, each trial a corrected
-    branch point (so it works through a fold); ``(value, refined)``, the linear
-    interpolation in ``lam`` when a trial fails."""
-    Xa = prob.scaled(a)
-    s0, s1 = 0.0, float(a.tau @ (prob.scaled(b) - Xa))
-    f0, f1 = test(a), test(b)
-    lam = a.lam + (b.lam - a.lam) * f0 / (f0 - f1)
-    side = 0
-    for _ in range(_REFINE_ITER):
-        s = s1 - f1 * (s1 - s0) / (f1 - f0)
-        pt = prob.correct(Xa + s * a.tau, a.tau)
-        if pt is None or pt.seq != a.seq:
-            return lam, False
-        pt.tau = prob.tangent(pt, a.tau, 1.0)
-        fs = test(pt)
-        if not math.isfinite(fs):
-            return lam, False
-        lam = pt.lam
-        if abs(s1 - s0) <= _REFINE_TOL or fs == 0.0:
-            return lam, True
-        if (fs < 0.0) == (f1 < 0.0):
-            s1, f1 = s, fs
-            f0 = f0 * 0.5 if side == 1 else f0
-            side = 1
-        else:
-            s0, f0 = s, fs
-            f1 = f1 * 0.5 if side == -1 else f1
-            side = -1
-    return lam, True
-
-
 def _stability_events(rec: _Recorder, prob: _Problem, a: _Point, b: _Point) -> None:
-    """Folds, period doublings and tori between two points of one piece, each placed by
-    :func:`_refine` (the multipliers on both sides are those of ``a`` and ``b``)."""
+    """Folds, branch points, period doublings and tori between two points of one piece,
+    each placed by :func:`_refine` (the multipliers on both sides are those of ``a``
+    and ``b``)."""
     where = f"between the branch points at {float(a.lam)!r} and {float(b.lam)!r}"
-    if a.tau.size and b.tau.size and a.tau[-1] * b.tau[-1] < 0:
-        lam, _ = _refine(prob, a, b, lambda p: float(p.tau[-1]))
+    fold = bool(a.tau.size and b.tau.size and a.tau[-1] * b.tau[-1] < 0)
+    if fold:
+        lam, *_ = _refine(prob, a, b, lambda p: float(p.tau[-1]))
         rec.event(lam, "fold", f"fold: the branch turns back {where}")
     if a.mj.J.shape != b.mj.J.shape:
         return
+    if not fold and _bp_test(a) * _bp_test(b) < 0:
+        lam, _, _, width = _refine(prob, a, b, _bp_test)
+        rec.event(lam, "branch_point", f"a real multiplier crosses +1 without a fold {where} "
+                  f"(placed within {width:.1e} of it)")
     if _pd_test(a) * _pd_test(b) < 0:
-        lam, _ = _refine(prob, a, b, _pd_test)
+        lam, *_ = _refine(prob, a, b, _pd_test)
         rec.event(lam, "period_doubling", f"a real multiplier crosses -1 {where}")
     ta, tb = _torus_test(a), _torus_test(b)
     if ta * tb < 0:
-        lam, _ = _refine(prob, a, b, _torus_test)
+        lam, *_ = _refine(prob, a, b, _torus_test)
         rec.event(lam, "torus", f"a complex pair of multipliers crosses the unit circle "
                   f"{where}")
 
