@@ -355,7 +355,8 @@ def add_continue_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
         "continue", help="continue a periodic orbit in one parameter (folds, grazing, ...)",
         description="Shoot a periodic orbit at the given parameters, then follow it by "
                     "pseudo-arclength continuation in one DiskParams field to STOP; print "
-                    "the branch's events (fold, period_doubling, torus, grazing, end) with "
+                    "the branch's events (fold, branch_point, period_doubling, torus, grazing, "
+                    "end) with "
                     "their parameter values.")
     add_param_options(ap)
     g = ap.add_argument_group("continuation")

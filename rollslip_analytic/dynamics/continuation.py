@@ -196,7 +196,8 @@ def _stability_events(rec: _Recorder, prob: _Problem, a: _Point, b: _Point) -> N
         rec.event(lam, "fold", f"fold: the branch turns back {where}")
     if a.mj.J.shape != b.mj.J.shape:
         return
-    if not fold and _bp_test(a) * _bp_test(b) < 0:
+    fa, fb = _bp_test(a), _bp_test(b)
+    if not fold and fa != 0.0 and fb != 0.0 and (fa < 0.0) != (fb < 0.0):
         lam, _, _, width = _refine(prob, a, b, _bp_test)
         rec.event(lam, "branch_point", f"a real multiplier crosses +1 without a fold {where} "
                   f"(placed within {width:.1e} of it)")

@@ -88,11 +88,17 @@ class ShootingError(SolverError):
     ----------
     residuals : tuple of float
         The scaled residual ``|P^k(z) - z|`` at every iterate, the start first.
+    at_discontinuity : bool
+        True when Newton converged onto the map's discontinuity at the rolling
+        manifold (:func:`find_periodic_orbit`, Notes): a point that is not a periodic
+        motion.
     """
 
-    def __init__(self, message: str, residuals: Sequence[float]) -> None:
+    def __init__(self, message: str, residuals: Sequence[float],
+                 at_discontinuity: bool = False) -> None:
         super().__init__(message)
         self.residuals: tuple[float, ...] = tuple(float(r) for r in residuals)
+        self.at_discontinuity = bool(at_discontinuity)
 
 
 @dataclass(frozen=True, eq=False)
@@ -431,9 +437,23 @@ def find_periodic_orbit(params: DiskParams, periods: int = 1, z0: Any = None,
         Newton did not converge (no decrease along a damped step, a singular
         ``J - I``, or ``max_iter`` reached); the message and ``residuals`` attribute
         hold the residual history.
+        Also when Newton converged onto the map's discontinuity at the rolling manifold
+        (Notes), with ``at_discontinuity = True``.
     FloatingPointError
         From the map's Jacobian, if an iterate's run crosses a switch exactly
         tangentially (the map has no derivative there).
+
+    Notes
+    -----
+    The 3-D map is discontinuous across the rolling manifold where kinetic friction
+    cannot hold a slip that static friction would not start (``mu_k m g < |P_r| <=
+    mu_s m g``; ``docs/model.md`` section 7): a point a rounding error off the manifold
+    starts a finite slip, a point on it rolls on.  Newton can converge there, onto a
+    slipping section point whose orbit returns to the section rolling, a rounding
+    error away: the residual is tiny, but the motion from the returned (rolling) state
+    is not the orbit's.  Such a point is recognised exactly (the section point slips,
+    its image rolls) and rejected with a :class:`ShootingError`.  A genuine orbit
+    whose roll ends at the section with a slip onset passes (its image slips too).
     """
     check_params(params)
     if not params.omega > 0.0:
@@ -459,6 +479,14 @@ def _shoot(params: DiskParams, k: int, z: np.ndarray, phase: float, tol: float,
     pm = poincare_map(params, periods=k, phase=phase)
     shooter = _Shooter(pm, params, tol, max_iter)
     z, mj, it = shooter.run(np.array(z, dtype=float))
+    if mj.manifold == "slip" and mj.regimes[-1] == "roll" \
+            and pm.jacobian(mj.z_next).manifold == "roll":
+        raise ShootingError(
+            f"Newton shooting for a period-{k} orbit (omega={params.omega!r}, mu_s="
+            f"{params.mu_s!r}, phase={phase!r}) converged onto the map's discontinuity at "
+            f"the rolling manifold: z={z.tolist()!r} slips (contact velocity "
+            f"{float(z[1] - params.R * z[2])!r}), its image rolls on; not a periodic motion",
+            shooter.history, at_discontinuity=True)
     orbit = _build(params, pm, z, mj, it, shooter.history, k)
     j = minimal_period(params, orbit.points)
     if j == k:
