@@ -27,7 +27,10 @@ subcritical bifurcation are treated alike).  The old branch meets that hyperplan
 at a distance ``~ sqrt(step)``, so Newton from ``X_b + step w`` does not fall back on
 it.  The point is then shot again with
 :func:`~rollslip_analytic.dynamics.orbits.find_periodic_orbit`, which confirms the
-minimal period.
+minimal period.  The point found at half the step checks that it lies on a branch through
+the bifurcation: its parameter offset must shrink as a pitchfork's (by 4) or a transcritical
+branch's (by 2); a step that reaches beyond the local branch (a fold or a graze close to
+the bifurcation) is retried shorter.
 """
 
 from __future__ import annotations
@@ -57,6 +60,11 @@ _RETRY = (1.0, 0.25, 0.0625)
 #: The new orbit differs from the old one by at least this fraction of the step (the
 #: old branch is ``O(step^2)`` away from the hyperplane only near ``X_b``).
 _APART = 0.1
+#: A point is on the branch through the bifurcation when its parameter offset from it
+#: shrinks as a power of the step: halving the step divides the offset by 4 on a
+#: pitchfork-like branch (the period-2k branch, a symmetry-breaking pair), by 2 on a
+#: transcritical one; this range holds both, with room for the next order.
+_LOCAL = (0.15, 0.65)
 
 
 def _sign_changes(branch: Branch, kind: str) -> list[int]:
@@ -220,8 +228,12 @@ def switch_branch(branch: Branch, event: int | tuple[float, str], step: float = 
     why = "no step converged"
     for frac in _RETRY:
         ds = st * frac
-        q = new.correct(Xb + ds * w, w)
-        if q is None:
+        q, half = new.correct(Xb + ds * w, w), new.correct(Xb + 0.5 * ds * w, w)
+        if q is None or half is None:
+            continue
+        if q.lam == pt.lam or not _LOCAL[0] <= (half.lam - pt.lam) / (q.lam - pt.lam) \
+                <= _LOCAL[1]:
+            why = "the point found is not on a branch through the bifurcation"
             continue
         try:
             orbit = find_periodic_orbit(new.params(q.lam), m, z0=q.z, phase=prob.phase)

@@ -242,3 +242,29 @@ def test_bad_arguments_are_named(bp_case, kwargs, name):
 def test_branch_must_be_a_branch():
     with pytest.raises(ValueError, match="branch"):
         switch_branch([(0.8, "period_doubling")], 0)
+
+
+def test_switch_at_the_pd_next_to_the_fold():
+    """The other period doubling of the mu_s = 0.004 stick-slip orbit, 3e-6 below its
+    fold (0.8293117): the branch turns within the default step, which therefore reaches
+    beyond the local period-2 branch and is retried shorter; the period-2 orbits found
+    with two shorter steps lie on one square-root branch below the PD."""
+    o = find_periodic_orbit(DiskParams.thesis(omega=0.815, mu_s=0.004))
+    br = continue_orbit(o, "omega", 0.83)
+    pd = _event(br, "period_doubling")
+    # 1e-9: refined on the branch to an arclength bracket of 1e-11 (the page's value)
+    assert abs(pd[0] - 0.8293086454) < 1e-9
+    o2 = switch_branch(br, pd)
+    assert o2.periods == 2 and not o2.stable
+    # 1e-5: local (the period-1 branch turns 3e-6 away; measured 4e-7)
+    assert -1e-5 < o2.params.omega - pd[0] < 0.0
+    ratios = []
+    for step in (1e-4, 2.5e-5):
+        q = switch_branch(br, pd, step=step)
+        dw = q.params.omega - pd[0]
+        d = scaled_distance(q.params, q.points[0], q.points[1])
+        assert q.periods == 2 and dw < 0.0
+        ratios.append(d * d / -dw)
+    # 5 %: the next normal-form order over a factor 16 in omega - omega_PD (measured
+    # 0.2 %: 0.0675 and 0.0676)
+    assert abs(ratios[0] / ratios[1] - 1.0) < 0.05

@@ -6,7 +6,7 @@ Run from the repository root, with the package importable::
 
 The branch point of the symmetric period-11 orbit at mu_s = 0.01 (section 2 of the page)
 and the asymmetric pair switched onto there; the period doubling of the stick-slip orbit at
-mu_s = 0.004, the period-2 orbit switched onto there, its branch both ways.
+mu_s = 0.004 (both), the period-2 orbits switched onto there, their branches.
 """
 
 from __future__ import annotations
@@ -86,8 +86,22 @@ def period_two() -> None:
           f"orbit), multipliers {_mults(dn.multipliers[-1])}")
 
 
+def period_two_at_the_fold() -> None:
+    o = find_periodic_orbit(DiskParams.thesis(omega=0.815, mu_s=0.004))
+    br = continue_orbit(o, "omega", 0.83)
+    pd = [e for e in br.events if e[1] == "period_doubling"][0]
+    print(f"stick-slip orbit at mu_s=0.004 from 0.815 up: {_events(br)}")
+    o2 = switch_branch(br, pd)
+    print(f"  switch: period {o2.periods}, omega {o2.params.omega:.10f} "
+          f"({o2.params.omega - pd[0]:+.3e}), multipliers {_mults(o2.multipliers)}")
+    b2 = continue_orbit(o2, "omega", 0.8290, max_step=1e-5)
+    print(f"  period-2 branch down: {_events(b2)}; largest multiplier at its last point "
+          f"{abs(b2.multipliers[-1][0]):.3g}")
+
+
 if __name__ == "__main__":
     t0 = time.perf_counter()
     branch_point()
     period_two()
+    period_two_at_the_fold()
     print(f"[{time.perf_counter() - t0:.1f} s]")
