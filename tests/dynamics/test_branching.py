@@ -266,5 +266,5 @@ def test_switch_at_the_pd_next_to_the_fold():
         assert q.periods == 2 and dw < 0.0
         ratios.append(d * d / -dw)
     # 5 %: the next normal-form order over a factor 16 in omega - omega_PD (measured
-    # 0.2 %: 0.0675 and 0.0676)
+    # 0.15 %: 0.06745 and 0.06755)
     assert abs(ratios[0] / ratios[1] - 1.0) < 0.05

@@ -91,9 +91,18 @@ def period_two_at_the_fold() -> None:
     br = continue_orbit(o, "omega", 0.83)
     pd = [e for e in br.events if e[1] == "period_doubling"][0]
     print(f"stick-slip orbit at mu_s=0.004 from 0.815 up: {_events(br)}")
+    i = int(np.flatnonzero(br.values > 0.8292)[0]) - 1     # the last point below the turn
+    for w in (0.829305, 0.8293095):      # the stable side's orbit on either side of the PD
+        q = find_periodic_orbit(br.base.replace(omega=w), z0=br.z[i])
+        print(f"    stable side at omega {w}: multipliers {_mults(q.multipliers)}")
     o2 = switch_branch(br, pd)
     print(f"  switch: period {o2.periods}, omega {o2.params.omega:.10f} "
           f"({o2.params.omega - pd[0]:+.3e}), multipliers {_mults(o2.multipliers)}")
+    for step in (1e-4, 2.5e-5):
+        q = switch_branch(br, pd, step=step)
+        d = scaled_distance(q.params, q.points[0], q.points[1])
+        print(f"    step {step}: d^2 / (omega_PD - omega) = "
+              f"{d * d / (pd[0] - q.params.omega):.5f}")
     b2 = continue_orbit(o2, "omega", 0.8290, max_step=1e-5)
     print(f"  period-2 branch down: {_events(b2)}; largest multiplier at its last point "
           f"{abs(b2.multipliers[-1][0]):.3g}")
