@@ -26,7 +26,8 @@ __all__ = ["MODE_STYLES", "EVENT_MARKERS", "branch_rms", "plot_bifurcation",
 #: Colour and marker of each mode of a bifurcation diagram.
 MODE_STYLES = {"rest": ("k", "o"), "up": ("C0", "^"), "down": ("C3", "v")}
 #: Marker of each kind of branch event (``end`` is not marked: it is the branch's end).
-EVENT_MARKERS = {"fold": "s", "period_doubling": "D", "torus": "P", "grazing": "*"}
+EVENT_MARKERS = {"fold": "s", "period_doubling": "D", "branch_point": "X", "torus": "P",
+                 "grazing": "*"}
 _UNITS = {"m": "kg", "R": "m", "k": "N/m", "c": "N s/m", "L": "m", "F": "N",
           "omega": "rad/s", "I": "kg m^2", "g": "m/s^2"}
 
