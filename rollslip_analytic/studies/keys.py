@@ -12,13 +12,16 @@ import json
 import math
 from typing import Mapping
 
+from ..model.params import LOAD_FIELDS
 from .points_csv import PARAM_NAMES
 
 __all__ = ["METRICS_VERSION", "point_key"]
 
 #: Part of every point key: bump it when the definition or the numerical method of
-#: the metrics changes, so that old rows are not silently reused.
-METRICS_VERSION = 1
+#: the metrics changes, so that old rows are not silently reused.  Version 2 added
+#: the knee metrics (sliding-rolling ratio, frictional work, wear index, peak contact
+#: force): a point stored by version 1 lacks them and is computed again.
+METRICS_VERSION = 2
 
 
 def _canonical_params(params: Mapping) -> dict:
@@ -31,6 +34,15 @@ def _canonical_params(params: Mapping) -> dict:
         if not math.isfinite(value):
             raise ValueError(f"params[{name!r}] must be finite, got {params[name]!r}")
         out[name] = value
+    # the loading beyond the single sinusoid, only where it is set (DiskParams.to_dict
+    # leaves it out otherwise), so a single-harmonic point keeps its key
+    for name in LOAD_FIELDS:
+        if name in params:
+            value = params[name]
+            if name in ("harmonics", "normal_harmonics"):
+                out[name] = [[int(j), float(a), float(ph)] for j, a, ph in value]
+            else:
+                out[name] = float(value)
     return out
 
 

@@ -20,6 +20,23 @@ to the numbers of the thesis's Figs. 3-3 to 3-6 over a window ``[t0, t1]``
 ``theta_drift``
     ``(theta(t1) - theta(t0)) / (t1 - t0)``, the mean angular velocity
 
+and the knee's wear and friction quantities (``docs/model.md`` section 1 for the
+loading ``F(t)``, ``N(t)``):
+
+``sliding_rolling_ratio``
+    ``int |vc| dt / int |R theta'| dt``: the distance slid over the distance rolled
+    (the femoral surface passing the contact, ``R`` times the total variation of
+    ``theta``); 0 when nothing slides, ``inf`` when something slides and nothing rolls
+``frictional_work``
+    ``int mu_k N(t) |vc| dt`` per forcing period [J]: the heat of friction per cycle
+    (``mean_power`` times the period)
+``wear_index``
+    ``int N(t) |vc| dt`` per forcing period [N m]: Archard's sliding-wear integral
+    (the wear volume per cycle is a wear coefficient times it)
+``peak_contact_force``
+    ``max |P(t)|`` over the window [N]: ``|P_r|`` while rolling, ``mu_k N(t)`` while
+    slipping
+
 where ``<f> = (1/(t1 - t0)) int_{t0}^{t1} f dt``.
 
 Numerical method
@@ -43,7 +60,19 @@ per-segment sums are added with :func:`math.fsum`.
 Sums avoid BLAS (whose rounding depends on its thread count), so a point gives
 bit-identical metrics in any process: serial, a process pool or a Dask worker.
 ``slip_fraction`` and ``slips_per_period`` are exact (sums of segment
-durations and a count).
+durations and a count).  The distance rolled is not a quadrature (``|theta'|`` has a
+corner wherever ``theta'`` changes sign, which Gauss-Legendre integrates poorly) but
+``R`` times the total variation of ``theta``: ``sum |theta(z_{k+1}) - theta(z_k)|``
+over the window's segment ends and the zeros ``z_k`` of ``theta'`` inside them, each
+zero bracketed by a sign change on the quadrature nodes and located by regula falsi
+(``theta(z)`` is stationary there, so an error ``d`` in ``z`` moves it by
+``theta'' d^2 / 2``; two zeros closer than the node spacing, a near-tangency, add a
+variation of the order of their distance cubed and are not resolved).
+``peak_contact_force`` is the largest ``|P|`` over the
+quadrature nodes and the segment ends inside the window, refined by Brent's method
+on the node's piece (``|P|`` is smooth inside a segment) to ``xtol = 1e-12`` of the
+period: a lower bound of the true maximum, equal to it to rounding where the
+maximum is interior to a piece.
 """
 
 from __future__ import annotations
@@ -58,6 +87,7 @@ from ..model.jit import kernel
 from ..model.regimes import REGIME_BY_CODE
 from ..model.switching import EPS
 from ..solution import Solution
+from . import knee
 from .thesis import THESIS_DISCARD, THESIS_PERIODS
 
 __all__ = ["SteadyStateMetrics", "steady_state_metrics", "METRIC_NAMES"]
@@ -65,7 +95,8 @@ __all__ = ["SteadyStateMetrics", "steady_state_metrics", "METRIC_NAMES"]
 #: The steady-state metrics of :class:`SteadyStateMetrics` (every field but the
 #: window), in the column order of the store and the CSV files.
 METRIC_NAMES = ("rms_displacement", "rms_slip_velocity", "rms_power", "mean_power",
-                "slip_fraction", "slips_per_period", "theta_drift")
+                "slip_fraction", "slips_per_period", "theta_drift", "sliding_rolling_ratio",
+                "frictional_work", "wear_index", "peak_contact_force")
 
 _GL_CACHE: dict = {}
 
@@ -99,6 +130,17 @@ class SteadyStateMetrics:
         period (NaN when ``omega = 0``).
     theta_drift : float
         ``(theta(t_end) - theta(t_start)) / (t_end - t_start)`` [rad/s].
+    sliding_rolling_ratio : float
+        Distance slid ``int |vc| dt`` over distance rolled ``int |R theta'| dt``
+        (0 when nothing slides, ``inf`` when nothing rolls).
+    frictional_work : float
+        ``int mu_k N(t) |vc| dt`` per forcing period [J] (per window for
+        ``omega = 0``).
+    wear_index : float
+        ``int N(t) |vc| dt`` per forcing period [N m] (Archard; per window for
+        ``omega = 0``).
+    peak_contact_force : float
+        ``max |P(t)|`` over the window [N].
     t_start, t_end : float
         The window [s].
     """
@@ -110,11 +152,15 @@ class SteadyStateMetrics:
     slip_fraction: float
     slips_per_period: float
     theta_drift: float
+    sliding_rolling_ratio: float
+    frictional_work: float
+    wear_index: float
+    peak_contact_force: float
     t_start: float
     t_end: float
 
     def to_dict(self) -> dict:
-        """The seven metrics (not the window).
+        """The metrics (not the window).
 
         Returns
         -------
@@ -220,7 +266,7 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     T = p.period
     h_max = max_piece * (T if math.isfinite(T) else (b - a))
     xi, wi = _gauss_legendre(nodes)
-    L, R, fk = p.L, p.R, p.kinetic_force
+    L, R = p.L, p.R
 
     tab = solution.table
     ts, te, code = tab.t_start, tab.t_end, tab.regime
@@ -247,8 +293,13 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     node_seg = np.repeat(piece_seg, xi.size)
     y = solution.states_in(seg[node_seg], tt)
     disp = y[0] - L
-    vc = np.where(sign[node_seg] != 0, y[1] - R * y[3], 0.0)
+    slipping = sign[node_seg] != 0
+    vc = np.where(slipping, y[1] - R * y[3], 0.0)
+    normal = knee.normal_at(p, tt)
+    fk = p.kinetic_force if normal is None else p.mu_k * normal
     pw = (sign[node_seg] * fk) * vc
+    avc = np.abs(vc)
+    wear = avc * (p.normal_load if normal is None else normal)
     cuts: Any = np.concatenate(([0], np.cumsum(n_pieces * xi.size)[:-1])) if seg.size else []
     # one sum per segment in index order (never a BLAS dot, nor a vectorised reduction:
     # their rounding depends on thread counts and alignment), then an exact sum over them
@@ -256,9 +307,16 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
     int_vc2 = _per_segment(weights * (vc * vc), cuts)
     int_pw = _per_segment(weights * pw, cuts)
     int_pw2 = _per_segment(weights * (pw * pw), cuts)
+    slid = math.fsum(_per_segment(weights * avc, cuts))
+    ends = knee.segment_ends(solution, seg, lo, hi)
+    rolled_d = R * knee.theta_variation(solution, seg, sign, ends, n_pieces * xi.size, tt, y[3])
+    int_wear = math.fsum(_per_segment(weights * wear, cuts))
 
     span = b - a
+    cycles = span / T if math.isfinite(T) else 1.0
     th = solution(np.array([a, b]))[2]
+    peak = knee.peak_contact_force(solution, seg, sign, ends, piece_seg, starts, hp, xi.size,
+                                   tt, y, slipping, fk)
     return SteadyStateMetrics(
         rms_displacement=math.sqrt(math.fsum(int_y2) / span),
         rms_slip_velocity=math.sqrt(math.fsum(int_vc2) / span),
@@ -267,8 +325,11 @@ def steady_state_metrics(solution: Solution, t_start: float | None = None,
         slip_fraction=math.fsum(slip_time) / span,
         slips_per_period=(n_slips * T / span) if math.isfinite(T) else math.nan,
         theta_drift=float(th[1] - th[0]) / span,
+        sliding_rolling_ratio=(0.0 if slid == 0.0 else
+                               (slid / rolled_d if rolled_d > 0.0 else math.inf)),
+        frictional_work=math.fsum(int_pw) / cycles,
+        wear_index=int_wear / cycles,
+        peak_contact_force=peak,
         t_start=a,
         t_end=b,
     )
-
-

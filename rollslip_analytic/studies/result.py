@@ -37,7 +37,8 @@ class SweepResult:
         Each point is a run of ``periods`` forcing periods from rest, averaged
         over the last ``periods - discard``.
     rms_displacement, rms_slip_velocity, rms_power, mean_power, slip_fraction, \
-slips_per_period, theta_drift : ndarray
+slips_per_period, theta_drift, sliding_rolling_ratio, frictional_work, wear_index, \
+peak_contact_force : ndarray
         Read-only arrays of shape ``(len(mu_s_values), len(omegas))``; see
         :class:`SteadyStateMetrics`.  **A failed point holds NaN** in every
         array; its error is in ``errors``.
@@ -75,6 +76,10 @@ slips_per_period, theta_drift : ndarray
     slip_fraction: np.ndarray
     slips_per_period: np.ndarray
     theta_drift: np.ndarray
+    sliding_rolling_ratio: np.ndarray
+    frictional_work: np.ndarray
+    wear_index: np.ndarray
+    peak_contact_force: np.ndarray
     errors: Mapping = field(default_factory=dict)
     stats: Mapping = field(default_factory=dict)
     method: str = "long-run"

@@ -34,6 +34,11 @@ Design
   ``"long-run"``, which computation gave a shot point's metrics) and
   ``orbit_periods`` (the orbit's period, 0 for the long run).  A version-1 store is
   upgraded in place when opened (its rows are default points: NULL in the three).
+* **Schema version 3** adds the knee metrics' columns (``sliding_rolling_ratio``,
+  ``frictional_work``, ``wear_index``, ``peak_contact_force``); a version-1 or -2
+  store is upgraded in place.  Its old rows stay (empty in the new columns) but are
+  not reused: their keys carry :data:`METRICS_VERSION` 1, so those points are
+  computed again.
 * A point whose computation raised is stored with ``status = 'error'`` and the
   error text (and traceback); it counts as finished on resume.  Call
   :meth:`SweepStore.clear_errors` to have such points retried.
@@ -58,7 +63,7 @@ __all__ = ["METRICS_VERSION", "SweepStore", "StoreError", "PointRecord",
            "point_key"]
 
 
-_SCHEMA_VERSION = 2
+_SCHEMA_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -126,12 +131,16 @@ class StoreError(ValueError):
     unsupported schema version.  The message names the file and the fault."""
 
 
+#: The metrics of schema version 1 (the seven sweep metrics).
+_V1_METRICS = METRIC_NAMES[:7]
 #: The columns of the ``points`` table, in order.
 _V1_COLUMNS = ("key", "params", "omega", "mu_s", "periods", "discard", "status",
-               *METRIC_NAMES, "error", "traceback", "elapsed", "created")
+               *_V1_METRICS, "error", "traceback", "elapsed", "created")
 #: The columns schema version 2 adds (see the module docstring), with their types.
 _V2_ADDED = (("method", "TEXT"), ("steady_method", "TEXT"), ("orbit_periods", "INTEGER"))
-_POINT_COLUMNS = _V1_COLUMNS + tuple(name for name, _ in _V2_ADDED)
+#: The columns schema version 3 adds: the knee metrics.
+_V3_ADDED = tuple((name, "REAL") for name in METRIC_NAMES[7:])
+_POINT_COLUMNS = _V1_COLUMNS + tuple(name for name, _ in _V2_ADDED + _V3_ADDED)
 
 
 class SweepStore:
@@ -215,12 +224,14 @@ class SweepStore:
                              f"(its tables are {', '.join(sorted(tables))}; a store has meta "
                              f"and points)")
         columns = tuple(row[1] for row in self._check_open().execute("PRAGMA table_info(points)"))
-        if columns not in (_POINT_COLUMNS, _V1_COLUMNS):
+        v2 = _V1_COLUMNS + tuple(name for name, _ in _V2_ADDED)
+        if columns not in (_POINT_COLUMNS, v2, _V1_COLUMNS):
             raise StoreError(f"{self.path}: its points table is not a sweep store's (columns "
                              f"{', '.join(columns)})")
 
     def _create(self) -> None:
-        metric_cols = ",\n".join(f"    {name} REAL" for name in METRIC_NAMES)
+        metric_cols = ",\n".join(f"    {name} REAL" for name in _V1_METRICS)
+        knee_cols = ",\n".join(f"    {name} {kind}" for name, kind in _V3_ADDED)
         with self._transaction() as cur:
             cur.execute("CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
             cur.execute(
@@ -239,14 +250,15 @@ class SweepStore:
     created TEXT NOT NULL,
     method TEXT,
     steady_method TEXT,
-    orbit_periods INTEGER
+    orbit_periods INTEGER,
+{knee_cols}
 )""")
             cur.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
                         (str(_SCHEMA_VERSION),))
             row = cur.execute("SELECT value FROM meta WHERE name = 'schema_version'").fetchone()
-            if row[0] == "1":           # upgrade in place: the columns version 2 adds
+            if row[0] in ("1", "2"):    # upgrade in place: the columns versions 2, 3 add
                 columns = [r[1] for r in cur.execute("PRAGMA table_info(points)")]
-                for name, kind in _V2_ADDED:
+                for name, kind in _V2_ADDED + _V3_ADDED:
                     if name not in columns:
                         cur.execute(f"ALTER TABLE points ADD COLUMN {name} {kind}")
                 cur.execute("UPDATE meta SET value = ? WHERE name = 'schema_version'",
@@ -284,7 +296,8 @@ class SweepStore:
         params = _canonical_params(params)
         if key != point_key(params, periods, discard, method):
             raise ValueError("key does not match point_key(params, periods, discard, method)")
-        values = [None if metrics is None else _nan_to_none(metrics[name]) for name in METRIC_NAMES]
+        both = [None if metrics is None else _nan_to_none(metrics[name]) for name in METRIC_NAMES]
+        values, knee = both[:len(_V1_METRICS)], both[len(_V1_METRICS):]
         steady = None if metrics is None else metrics.get("steady_method")
         orbit = None if metrics is None else metrics.get("orbit_periods")
         created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
@@ -297,7 +310,7 @@ class SweepStore:
                  int(discard), status, *values, error, traceback,
                  None if elapsed is None else _nan_to_none(elapsed), created,
                  _method_text(method), None if steady is None else str(steady),
-                 None if orbit is None else int(orbit)])
+                 None if orbit is None else int(orbit), *knee])
 
     def put_result(self, key: str, params: Mapping, periods: int, discard: int,
                    metrics: Mapping, elapsed: float | None = None, *,

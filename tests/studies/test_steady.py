@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import json
+import math
 import sqlite3
 
 import numpy as np
@@ -137,26 +138,33 @@ mu_s REAL NOT NULL, periods INTEGER NOT NULL, discard INTEGER NOT NULL, status T
 {metrics}, error TEXT, traceback TEXT, elapsed REAL, created TEXT NOT NULL)"""
 
 
-def test_a_version_1_store_is_upgraded_in_place(tmp_path):
+def test_a_version_1_store_is_upgraded_in_place(tmp_path, monkeypatch):
     path = tmp_path / "v1.sqlite"
     d = BASE.replace(omega=0.815, mu_s=10.0).to_dict()
-    key = point_key(d, 60, 20)                       # a default point keeps its key
+    v1_metrics = METRIC_NAMES[:7]                    # schema 1 had the seven sweep metrics
+    from rollslip_analytic.studies import keys
+    with monkeypatch.context() as mp:
+        mp.setattr(keys, "METRICS_VERSION", 1)
+        key = point_key(d, 60, 20)                   # the key version 1 wrote
+    assert key != point_key(d, 60, 20)
     with sqlite3.connect(path) as conn:
         conn.execute("CREATE TABLE meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
         conn.execute("INSERT INTO meta VALUES ('schema_version', '1')")
-        conn.execute(_V1_TABLE.format(metrics=", ".join(f"{n} REAL" for n in METRIC_NAMES)))
-        conn.execute(f"INSERT INTO points VALUES ({', '.join('?' * (11 + len(METRIC_NAMES)))})",
+        conn.execute(_V1_TABLE.format(metrics=", ".join(f"{n} REAL" for n in v1_metrics)))
+        conn.execute(f"INSERT INTO points VALUES ({', '.join('?' * (11 + len(v1_metrics)))})",
                      [key, json.dumps(d), 0.815, 10.0, 60, 20, "ok",
-                      *[0.5] * len(METRIC_NAMES), None, None, 0.1, "2026-01-01"])
+                      *[0.5] * len(v1_metrics), None, None, 0.1, "2026-01-01"])
     with SweepStore(path) as st:
         rec = st.get([key])[key]
         assert rec.ok and rec.metrics["rms_displacement"] == 0.5 and rec.method is None
         assert rec.steady_method is None and rec.orbit_periods is None
+        assert math.isnan(rec.metrics["wear_index"])      # not computed by version 1
     with sqlite3.connect(path) as conn:
-        assert conn.execute("SELECT value FROM meta").fetchone()[0] == "2"
-    r = sweep(BASE, [0.815], [10.0], periods=60, discard=20, executor="serial", store=path,
-              worker=_must_not_run)
-    assert r.rms_displacement[0, 0] == 0.5
+        assert conn.execute("SELECT value FROM meta").fetchone()[0] == "3"
+    # the old row lacks the knee metrics: its point is computed again, not reused
+    r = sweep(BASE, [0.815], [10.0], periods=60, discard=20, executor="serial", store=path)
+    assert r.stats["n_computed"] == 1 and r.rms_displacement[0, 0] != 0.5
+    assert r.wear_index[0, 0] == 0.0                     # mu_s = 10: it only rolls
 
 
 def test_shooting_sweep_on_a_process_pool_equals_serial():

@@ -114,8 +114,9 @@ def test_store_rows_round_trip_exactly(tmp_path):
         assert set(got) == {key, kbad}
         rec = got[key]
         assert rec.ok and rec.params == d and (rec.periods, rec.discard) == (1400, 1000)
-        for name in METRIC_NAMES[:-1]:
-            assert rec.metrics[name] == metrics[name]  # bit-exact
+        for name in METRIC_NAMES:
+            if name != "theta_drift":
+                assert rec.metrics[name] == metrics[name]  # bit-exact
         assert math.isnan(rec.metrics["theta_drift"]) and rec.elapsed == 0.25
         err = got[kbad]
         assert not err.ok and err.error == "ValueError: nope" and err.traceback == "Traceback ..."
