@@ -96,7 +96,7 @@ def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 def fourier_coefficients(orbit: PeriodicOrbit, harmonics: int = 10, *, nodes: int = 16,
                          max_piece: float = 0.125) -> FourierCoefficients:
-    """The Fourier coefficients ``c_0 .. c_J`` of ``x - L`` over one orbit period.
+    """The Fourier coefficients ``c_0`` to ``c_J`` of ``x - L`` over one orbit period.
 
     Parameters
     ----------
