@@ -4,7 +4,8 @@ The pages link to files by their path in the repository (``../benchmarks/results
 ``../README.md``, ``docs/model.md`` from the README).  In the site, a link to a page
 stays a link to that page; a link to a Markdown report under ``benchmarks/results/``
 goes to its copy rendered on the site (``generated/results/...``); a link to any other
-existing file of the repository becomes a download (MyST's ``path:`` scheme); a link to
+existing file of the repository becomes a download (MyST's ``path:`` scheme), an image
+stays an image (Sphinx copies it from wherever it is); a link to
 the README goes to the site's README page.  A link to nothing is left alone, so the
 build warns about it (and ``-W`` fails).
 """
@@ -15,7 +16,7 @@ import os
 import re
 from pathlib import Path
 
-_LINK = re.compile(r"(\]\()([^)\s]+)(\))")
+_LINK = re.compile(r"(!?\[[^\]]*\]\()([^)\s]+)(\))")
 
 
 def copy_target(root: Path, docs: Path, path: Path) -> Path | None:
@@ -42,7 +43,8 @@ def rewrite(text: str, source_dir: Path, out_dir: Path, root: Path, docs: Path) 
         copy = copy_target(root, docs, path)
         if copy is not None:
             new = os.path.relpath(copy, out_dir) + sep + anchor
-        elif docs in path.parents and (docs / "generated") not in path.parents:
+        elif m[1].startswith("!") or (docs in path.parents
+                                       and (docs / "generated") not in path.parents):
             new = os.path.relpath(path, out_dir) + sep + anchor
         else:
             new = "path:" + os.path.relpath(path, out_dir)
