@@ -57,8 +57,9 @@ class Snippet:
         return f"{self.path.relative_to(ROOT).as_posix()}:{self.line}"
 
 
-def extract(path: Path) -> list[Snippet]:
-    """The fenced ``python``/``py`` blocks of a Markdown file, in order.
+def extract(path: Path, languages: tuple[str, ...] = ("python", "py")) -> list[Snippet]:
+    """The fenced blocks of ``languages`` (default ``python``/``py``) of a Markdown
+    file, in order.
 
     A fence closes on a line of the same character, at least as long, and nothing
     else (CommonMark); blocks of other languages are passed over whole, so a
@@ -77,7 +78,7 @@ def extract(path: Path) -> list[Snippet]:
         j = i + 1
         while j < len(lines) and not close.match(lines[j]):
             j += 1
-        if info in ("python", "py"):
+        if info in languages:
             pad = " " * indent                 # a fence indented under a list item
             body = [ln[indent:] if ln.startswith(pad) else ln.lstrip() for ln in lines[i + 1:j]]
             k = i - 1
