@@ -68,6 +68,7 @@ exclude_patterns = ["_build", "figures/PROVENANCE.md", "**/README.md",
                     "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip",
                     "auto_examples/*.md5", "auto_examples/*.json"]
 nitpicky = False
+highlight_language = "none"         # a fence without a language is plain text, not Python
 
 # -- generated pages ---------------------------------------------------------------
 apigen.write_reference(DOCS / "generated", rollslip_analytic)
@@ -75,8 +76,7 @@ provenance.write_page(DOCS / "generated" / "files.md", ROOT)
 
 # -- autodoc / numpydoc --------------------------------------------------------------
 autosummary_generate = True
-autodoc_default_options = {"members": True, "inherited-members": False,
-                           "show-inheritance": True}
+autodoc_default_options = {"members": True, "inherited-members": False}
 autodoc_typehints = "none"          # the numpydoc Parameters sections carry the types
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False  # autodoc's :members: lists them, once
@@ -104,12 +104,16 @@ sphinx_gallery_conf = {
 
 # -- HTML ------------------------------------------------------------------------------
 html_theme = "pydata_sphinx_theme"
-html_title = f"rollslip_analytic {version}"
+html_title = "rollslip_analytic"
 html_static_path = ["_static"]
+html_css_files = ["rollslip.css"]
 html_show_sourcelink = False
 html_context = {"rollslip_commit": commit, "default_mode": "light"}
 html_theme_options = {
-    "navbar_end": ["version-commit", "theme-switcher"],
+    "navbar_start": ["navbar-logo", "version-commit"],
+    "navbar_end": ["search-button", "theme-switcher"],
+    "navbar_persistent": [],
+    "header_links_before_dropdown": 4,
     "footer_start": ["copyright"],
     "footer_end": ["version-commit"],
     "secondary_sidebar_items": ["page-toc"],

@@ -87,12 +87,17 @@ def _group_of(obj: object, package: str) -> tuple[str, str]:
 def reference_names(package: ModuleType) -> list[str]:
     """Every dotted name the reference documents: ``package.<name>`` for each name of
     ``package.__all__``, then ``package.<sub>.<name>`` for the names of each
-    :data:`SUBPACKAGES` ``__all__`` that are not on the top level."""
-    top = set(package.__all__)
+    :data:`SUBPACKAGES` ``__all__`` that is not documented already (the same object
+    exported twice is documented once, at its first path)."""
     names = [f"{package.__name__}.{n}" for n in package.__all__]
+    seen = {id(getattr(package, n)) for n in package.__all__}
     for sub in SUBPACKAGES:
         mod = importlib.import_module(f"{package.__name__}.{sub}")
-        names += [f"{mod.__name__}.{n}" for n in getattr(mod, "__all__", ()) if n not in top]
+        for n in getattr(mod, "__all__", ()):
+            obj = getattr(mod, n)
+            if id(obj) not in seen:          # one entry per object, at its first path
+                seen.add(id(obj))
+                names.append(f"{mod.__name__}.{n}")
     return names
 
 

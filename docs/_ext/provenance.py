@@ -172,24 +172,24 @@ def write_page(target: Path, root: Path) -> list[dict]:
     table = rows(root)
     lines = ["# Committed results and figures", "",
              "Every file committed under " + " and ".join(f"`{f}/`" for f in FOLDERS)
-             + ", with the command that made it. *Recorded at* is the commit the file "
-             "records it was made at (empty where the file does not record one); *last "
-             "changed* is the last commit that changed the file; *from* says where the "
+             + ", with the command that made it. *Made at* is the commit the file "
+             "records it was made at; *last changed* is the last commit that changed the "
+             "file; *from* says where the "
              "command was read: the file's own provenance, a companion file, a command "
              "line of the docs, or the script that writes it. This page is generated at "
              "every build from the files themselves (`docs/_ext/provenance.py`).", ""]
-    folder = None
+    by_folder: dict[str, list[dict]] = {}
     for row in table:
-        here = row["path"].rsplit("/", 1)[0]
-        if here != folder:
-            folder = here
-            lines += ["", f"## `{folder}/`", "",
-                      "| file | size | command | recorded at | last changed | from |",
-                      "|---|---:|---|---|---|---|"]
-        name = row["path"].rsplit("/", 1)[1]
-        cmd = row["command"].replace("|", "\\|")
-        lines.append(f"| `{name}` | {_size(row['size'])} | `{cmd}` | {row['commit']} | "
-                     f"{row['last']} | {row['source']} |")
+        by_folder.setdefault(row["path"].rsplit("/", 1)[0], []).append(row)
+    for folder in sorted(by_folder):
+        lines += ["", f"## `{folder}/`", "",
+                  "| file | command | made at / last changed / from |", "|---|---|---|"]
+        for row in by_folder[folder]:
+            name = row["path"].rsplit("/", 1)[1]
+            cmd = row["command"].replace("|", "\\|")
+            made = row["commit"] or "(not recorded)"
+            lines.append(f"| `{name}` ({_size(row['size'])}) | `{cmd}` | {made} / "
+                         f"{row['last'] or '?'} / {row['source']} |")
     target.parent.mkdir(parents=True, exist_ok=True)
     target.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return table

@@ -7,7 +7,8 @@ map by Newton shooting on the exact map and its exact Jacobian (segment transiti
 and saltation matrices).  For the thesis's roll-slip case ``omega = 0.815 rad/s``,
 ``mu_s = 0.004`` it is a period-1 orbit with one slip per period; its multipliers,
 the eigenvalues of the map's Jacobian at the orbit, lie inside the unit circle
-(stable), and a stick makes one of them exactly zero.
+(stable).  The stick that ends each slip makes a third multiplier exactly zero; the
+orbit reports the other two (``docs/dynamics.md`` section 1).
 """
 
 import matplotlib.pyplot as plt

@@ -5,10 +5,12 @@ Hysteresis: the response swept up and down
 :func:`rollslip_analytic.bifurcation_diagram` with ``mode="up"`` carries the final
 state of each frequency step into the next, going up; ``"down"`` does the same going
 down.  Where the two disagree, two attractors coexist and which one the disk is on
-depends on its history.  At ``mu_s = 0.004`` the thesis's roll-slip band shows it:
-the stroboscopic samples of ``x - L`` (top) and the RMS displacement of each step
-(bottom), up in blue, down in orange.  The steps are short (300 periods, a coarse
-grid of 25 frequencies); ``docs/global_dynamics.md`` has the full study.
+depends on its history.  At ``mu_s = 0.01``, from about 0.821 to 0.826 rad/s, the
+up sweep stays on a slipping attractor while the down sweep stays on the rolling
+orbit: the stroboscopic samples of ``x - L`` (top) and the RMS displacement of each
+step (bottom), up in blue, down in orange.  The steps here are shorter (800 periods)
+and the grid coarser (0.001 rad/s) than in ``docs/global_dynamics.md`` section 2,
+which has the full study with the continued branches.
 """
 
 import matplotlib.pyplot as plt
@@ -16,10 +18,10 @@ import numpy as np
 
 from rollslip_analytic import DiskParams, bifurcation_diagram
 
-base = DiskParams.thesis(mu_s=0.004)
-values = np.linspace(0.79, 0.85, 25)
-diagrams = {mode: bifurcation_diagram(base, "omega", values, mode=mode, periods=300,
-                                      samples=30, window=50, executor="serial")
+base = DiskParams.thesis(mu_s=0.01)
+values = np.round(np.linspace(0.805, 0.835, 31), 4)
+diagrams = {mode: bifurcation_diagram(base, "omega", values, mode=mode, periods=800,
+                                      samples=30, window=100, executor="serial")
             for mode in ("up", "down")}
 
 fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 7), sharex=True, layout="constrained")
@@ -32,8 +34,8 @@ for (mode, d), colour in zip(diagrams.items(), ("tab:blue", "tab:orange")):
                  color=colour, ms=2)
     bottom.plot(v[order], np.asarray(d.rms_displacement)[order], "o-", color=colour,
                 ms=3, label=mode)
-    print(f"{mode:>4}: period per step (0 = none found) ",
-          " ".join(str(int(k)) for k in np.asarray(d.period)[order]))
+    print(f"{mode:>4}: RMS at", {float(v[i]): round(float(d.rms_displacement[i]), 4)
+                                 for i in order if 0.818 <= v[i] <= 0.828})
 top.set_ylabel("x - L at t = n T [m]")
 bottom.set_ylabel("RMS of x - L [m]")
 bottom.set_xlabel("omega [rad/s]")
