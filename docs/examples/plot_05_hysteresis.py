@@ -34,8 +34,12 @@ for (mode, d), colour in zip(diagrams.items(), ("tab:blue", "tab:orange")):
                  color=colour, ms=2)
     bottom.plot(v[order], np.asarray(d.rms_displacement)[order], "o-", color=colour,
                 ms=3, label=mode)
-    print(f"{mode:>4}: RMS at", {float(v[i]): round(float(d.rms_displacement[i]), 4)
-                                 for i in order if 0.818 <= v[i] <= 0.828})
+print("omega    RMS up   RMS down")
+up, down = diagrams["up"], diagrams["down"]
+for i, v in enumerate(up.values):
+    j = int(np.flatnonzero(np.asarray(down.values) == v)[0])
+    if 0.818 <= v <= 0.828:
+        print(f"{v:.3f}   {up.rms_displacement[i]:.4f}   {down.rms_displacement[j]:.4f}")
 top.set_ylabel("x - L at t = n T [m]")
 bottom.set_ylabel("RMS of x - L [m]")
 bottom.set_xlabel("omega [rad/s]")
