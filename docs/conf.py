@@ -8,13 +8,16 @@ The Markdown pages ``docs/*.md`` are read by MyST; the API reference is generate
 from ``rollslip_analytic.__all__`` (``docs/_ext/apigen.py``) and the list of committed
 result files from their own provenance (``docs/_ext/provenance.py``), both into
 ``docs/generated/`` at every build; the example gallery ``docs/examples/*.py`` is run
-by sphinx-gallery into ``docs/auto_examples/``.  Generated folders are gitignored.
+by sphinx-gallery into ``docs/auto_examples/`` (every example, at every build).
+Generated folders are gitignored.  Every page shows the package version and the
+commit (``git rev-parse --short HEAD``, ``+dirty`` for uncommitted changes; the
+environment variable ``ROLLSLIP_DOCS_COMMIT`` overrides it, and without git it says
+"unknown commit").
 """
 
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 from pathlib import Path
 
@@ -32,26 +35,11 @@ import links  # noqa: E402
 import provenance  # noqa: E402
 
 
-def git_commit(root: Path = ROOT) -> str:
-    """The short commit of the checkout, ``+dirty`` if it has uncommitted changes to
-    tracked files, or ``"unknown commit"`` when git or the repository is unavailable
-    (a source archive)."""
-    try:
-        short = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=root,
-                               capture_output=True, text=True, timeout=20, check=True)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                               cwd=root, capture_output=True, text=True, timeout=20,
-                               check=True)
-    except (OSError, subprocess.SubprocessError):
-        return "unknown commit"
-    return short.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
-
-
 project = "rollslip_analytic"
 author = "the rollslip_analytic authors"
 copyright = "the rollslip_analytic authors, MIT licence"
 version = release = rollslip_analytic.__version__
-commit = os.environ.get("ROLLSLIP_DOCS_COMMIT") or git_commit()
+commit = os.environ.get("ROLLSLIP_DOCS_COMMIT") or provenance.git_commit(ROOT)
 
 extensions = [
     "sphinx.ext.autodoc",
@@ -64,7 +52,7 @@ extensions = [
 root_doc = "index"
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 templates_path = ["_templates"]
-exclude_patterns = ["_build", "figures/PROVENANCE.md", "**/README.md",
+exclude_patterns = ["_build", "figures/PROVENANCE.md",
                     "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip",
                     "auto_examples/*.md5", "auto_examples/*.json"]
 nitpicky = False
@@ -93,6 +81,7 @@ sphinx_gallery_conf = {
     "gallery_dirs": str(DOCS / "auto_examples"),
     "filename_pattern": r"/plot_",
     "abort_on_example_error": True,
+    "run_stale_examples": True,      # every build runs every example (no MD5 cache)
     "only_warn_on_example_error": False,
     "download_all_examples": False,
     "within_subsection_order": "FileNameSortKey",

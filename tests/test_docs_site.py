@@ -59,6 +59,12 @@ def test_readme_gives_the_build_command():
     assert BUILD in (ROOT / "README.md").read_text(encoding="utf-8")
 
 
+def test_commit_without_git(tmp_path):
+    """Outside a repository (a source archive) the pages say so instead of failing."""
+    assert provenance.git_commit(tmp_path) == "unknown commit"
+    assert re.fullmatch(r"[0-9a-f]{7,}(\+dirty)?|unknown commit", provenance.git_commit(ROOT))
+
+
 def _inventory(site: Path) -> set[str]:
     raw = (site / "objects.inv").read_bytes()
     body = raw.split(b"\n", 4)[4]          # four header lines, then zlib

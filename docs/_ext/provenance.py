@@ -42,6 +42,17 @@ def _git(root: Path, *args: str) -> str | None:
     return out.stdout
 
 
+def git_commit(root: Path) -> str:
+    """The short commit of the checkout at ``root``, with ``+dirty`` if tracked files
+    have uncommitted changes, or ``"unknown commit"`` when git or the repository is not
+    available (a source archive); shown on every page of the site."""
+    short = _git(root, "rev-parse", "--short", "HEAD")
+    dirty = _git(root, "status", "--porcelain", "--untracked-files=no")
+    if not short or not short.strip() or dirty is None:
+        return "unknown commit"
+    return short.strip() + ("+dirty" if dirty.strip() else "")
+
+
 def tracked_files(root: Path) -> list[str]:
     """The files git tracks under :data:`FOLDERS` (a source archive without git: the
     files on disk)."""
