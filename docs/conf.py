@@ -60,6 +60,7 @@ highlight_language = "none"         # a fence without a language is plain text, 
 
 # -- generated pages ---------------------------------------------------------------
 apigen.write_reference(DOCS / "generated", rollslip_analytic)
+apigen.write_cli(DOCS / "generated" / "cli.md")
 provenance.write_page(DOCS / "generated" / "files.md", ROOT)
 
 # -- autodoc / numpydoc --------------------------------------------------------------

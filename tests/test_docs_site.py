@@ -127,6 +127,19 @@ def test_files_page_lists_every_committed_result(site):
         assert row["command"]
 
 
+@pytest.mark.slow
+def test_cli_page_has_every_subcommand(site):
+    """The command-line page shows the help of every subcommand of the parser."""
+    import argparse
+
+    from rollslip_analytic.cli.main import build_parser
+    html = (site / "generated" / "cli.html").read_text(encoding="utf-8")
+    subs = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert len(subs.choices) >= 10
+    for name in subs.choices:
+        assert f"usage: rollslip {name}" in html, name
+
+
 def _doctest_modules() -> list[str]:
     pkg = ROOT / "rollslip_analytic"
     return sorted(".".join(p.relative_to(ROOT).with_suffix("").parts)

@@ -146,3 +146,35 @@ def write_reference(out: Path, package: ModuleType) -> list[str]:
     text += [f"   api/{q}" for q in names]
     (out / "api.rst").write_text("\n".join(text) + "\n", encoding="utf-8")
     return names
+
+
+def write_cli(target: Path) -> list[str]:
+    """Write the command-line reference (``rollslip --help`` and every subcommand's
+    ``--help``, from the real parser) as the MyST page ``target``; return the
+    subcommand names."""
+    import argparse
+    import os
+
+    from rollslip_analytic.cli.main import build_parser
+
+    old = os.environ.get("COLUMNS")
+    os.environ["COLUMNS"] = "90"                 # argparse wraps to the terminal width
+    try:
+        parser = build_parser()
+        subs = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        lines = ["# Command line", "",
+                 "The `rollslip` command (also `python -m rollslip_analytic`): its help and "
+                 "each subcommand's, as this version's parser prints them (generated at every "
+                 "build). Faults are one line on stderr with exit code 2; `--debug` shows the "
+                 "traceback.", "", "```text", parser.format_help().rstrip(), "```"]
+        for name, sub in subs.choices.items():
+            lines += ["", f"## `rollslip {name}`", "", "```text", sub.format_help().rstrip(),
+                      "```"]
+    finally:
+        if old is None:
+            del os.environ["COLUMNS"]
+        else:
+            os.environ["COLUMNS"] = old
+    target.parent.mkdir(parents=True, exist_ok=True)
+    target.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return list(subs.choices)
