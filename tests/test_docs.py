@@ -18,6 +18,10 @@ reason (``BROKEN``) until the documentation is fixed, so a fix shows.  Both
 tables are keyed by a piece of the snippet's source, not by its line, so that
 editing the text above a snippet does not move a mark onto another one; a key
 that matches no snippet fails ``test_marks_name_existing_snippets``.
+
+The ```` ```bash ```` blocks are checked by ``tests/test_docs_commands.py``, the
+documentation site (its build, the gallery, the reference, the docstrings' examples)
+by ``tests/test_docs_site.py``.
 """
 
 from __future__ import annotations

@@ -9,7 +9,6 @@ from scratch each time, so a removed name leaves no stale page.
 
 from __future__ import annotations
 
-import enum
 import importlib
 import inspect
 import shutil
@@ -59,8 +58,6 @@ def _page(qualname: str, obj: object) -> str:
     if kind == "class":
         lines.append(f".. autoclass:: {name}")
         lines.append("   :members:")
-        if isinstance(obj, type) and issubclass(obj, enum.Enum):
-            lines.append("   :undoc-members:")
         lines.append("   :special-members: __call__")
     elif kind == "exception":
         lines += [f".. autoexception:: {name}", "   :show-inheritance:"]
