@@ -97,7 +97,8 @@ def test_every_page_has_version_and_commit(site):
     pages = sorted(p for p in site.rglob("*.html") if "_static" not in p.parts)
     assert len(pages) > 20
     mark = re.compile(r"version " + re.escape(rollslip_analytic.__version__)
-                      + r" &middot; commit&nbsp;<code>([0-9a-f]{7,}(\+dirty)?|unknown commit)</code>")
+                      + r" &middot; commit&nbsp;<code>"
+                      + r"([0-9a-f]{7,}(\+dirty)?|unknown commit)</code>")
     bare = [p.relative_to(site).as_posix() for p in pages
             if not mark.search(p.read_text(encoding="utf-8"))]
     assert not bare, bare

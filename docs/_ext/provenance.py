@@ -98,8 +98,8 @@ def _from_self(path: Path) -> tuple[str, str] | None:
     elif suffix in (".csv", ".md"):
         with path.open(encoding="utf-8") as fh:
             first = fh.readline()
-        m = re.match(r"#?\s*(?:made|produced) by `?(.+?)`?(?: at commit `?([0-9a-f]{7,40})|$|\s*\()",
-                     first.strip(), re.I)
+        m = re.match(r"#?\s*(?:made|produced) by `?(.+?)`?"
+                     r"(?: at commit `?([0-9a-f]{7,40})|$|\s*\()", first.strip(), re.I)
         if m:
             return _clean(m[1]), _short(m[2])
         if path.name == "PROVENANCE.md":
@@ -147,7 +147,8 @@ def command_of(rel: str, root: Path, bash: list[str]) -> tuple[str, str, str]:
             return cmd, "", "the docs"
     for script in sorted(path.parent.glob("*.py")):
         source = script.read_text(encoding="utf-8")
-        if path.name in source or f"Writes into {path.parent.relative_to(root).as_posix()}/" in source:
+        folder = path.parent.relative_to(root).as_posix()
+        if path.name in source or f"Writes into {folder}/" in source:
             return f"python {script.relative_to(root).as_posix()}", "", script.name
     jsons = sorted(path.parent.glob("*.json"))
     if len(jsons) == 1:

@@ -7,9 +7,10 @@ A sweep on a local Dask cluster
 ``client.get_executor()``.  Here a local cluster of two workers (threads of this
 process, ``processes=False``: quick to start, and the compiled kernel runs without
 Python's lock, so the threads compute in parallel; a real cluster has worker
-processes or machines, and the call is the same) computes a small frequency sweep at two ``mu_s`` (one that slips, one that
-never does), and the result is checked against the same sweep run in this process:
-the points are computed the same way wherever they run.
+processes or machines, and the call is the same) computes a small frequency sweep
+at two ``mu_s`` (one that slips, one that never does).  The result is checked
+against the same sweep run in this process: the points are computed the same way
+wherever they run.
 """
 
 import matplotlib.pyplot as plt

@@ -129,7 +129,7 @@ class EndReason(str, enum.Enum):
     segment of a run (and only it).
     """
 
-    SLIP_ONSET = "slip_onset"  #: ends a rolling segment: ``|P_r|`` reached ``mu_s m g`` (roll -> slip)
+    SLIP_ONSET = "slip_onset"  #: ends a rolling segment: ``|P_r|`` reached mu_s m g (roll -> slip)
     STICK = "stick"            #: ends a slip: vc returned to 0 and rolling follows
     REVERSAL = "reversal"      #: ends a slip s: vc returned to 0 and slip -s follows
     T_END = "t_end"            #: the last segment: the end of the requested time span
