@@ -26,6 +26,7 @@ from ..exact.warmup import kernel_cached
 from ..model.errors import SolverError
 from ..model.params import PARAM_FIELDS, DiskParams
 from ..studies.outputs import check_output_path as _check_output_path
+from .loading import add_loading_options, loading_from_args
 
 
 __all__ = ["CommandError", "KNOWN_ERRORS", "run_command", "error_line", "positive_int",
@@ -273,6 +274,7 @@ def add_param_options(ap: argparse.ArgumentParser, skip: tuple[str, ...] = ()) -
         else:
             g.add_argument(flag, dest=name, type=finite_float, default=thesis[name],
                            help=f"{_PARAM_HELP.get(name, name)} (default {thesis[name]:g})")
+    add_loading_options(ap)
 
 
 def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
@@ -291,7 +293,8 @@ def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
     Raises
     ------
     ValueError
-        From :class:`DiskParams`, naming the field and its value.
+        From :class:`DiskParams`, naming the field and its value; for a bad
+        ``--load`` file (:mod:`.loading`).
     """
     values = {name: getattr(args, name) for name in param_fields() if name not in fixed}
-    return DiskParams(**values, **fixed)
+    return DiskParams(**values, **loading_from_args(args), **fixed)

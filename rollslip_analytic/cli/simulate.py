@@ -21,6 +21,7 @@ from ..exact.solver import solve
 from ..exact.warmup import compile_kernel
 from ..solution import Solution
 from ..studies.thesis import THESIS_PERIODS
+from ..model.params import DiskParams
 from .common import (CommandError, add_param_options, check_output_path, finite_float,
                      non_negative_int, params_from_args, positive_float)
 
@@ -166,6 +167,7 @@ def summary(sol: Solution, wall: float, show: int = 6) -> str:
     lines = [
         f"roll-slip disk: m={p.m:g} R={p.R:g} I={p.I:g} k={p.k:g} c={p.c:g} L={p.L:g} "
         f"F={p.F:g} omega={p.omega:g} mu_s={p.mu_s:g} mu_k={p.mu_k:g} g={p.g:g}",
+        *_loading_lines(p),
         f"time span [{sol.t0:g}, {sol.t_end:.6g}] s"
         + (f" = {(sol.t_end - sol.t0) / p.period:.6g} forcing periods" if p.omega > 0 else ""),
         f"{sol.n_segments} segments: " + ", ".join(f"{k} {v}" for k, v in counts.items()),
@@ -188,3 +190,16 @@ def summary(sol: Solution, wall: float, show: int = 6) -> str:
     lines += ["", f"final state: x={x:.12g} m, x_dot={xd:.12g} m/s, theta={th:.12g} rad, "
                   f"theta_dot={thd:.12g} rad/s"]
     return "\n".join(lines)
+
+
+def _loading_lines(p: DiskParams) -> list[str]:
+    """The loading beyond the single sinusoid, one line each (none for the default)."""
+    out = []
+    if p.F_mean != 0.0:
+        out.append(f"shear preload F_mean={p.F_mean:g} N")
+    for j, a, ph in p.harmonics:
+        out.append(f"shear harmonic {a:g} sin({j} omega t + {ph:g}) N")
+    if p.N_mean is not None or p.normal_harmonics:
+        terms = "".join(f" + {b:g} sin({j} omega t + {ps:g})" for j, b, ps in p.normal_harmonics)
+        out.append(f"normal load N(t) = {p.normal_load:g}{terms} N")
+    return out
