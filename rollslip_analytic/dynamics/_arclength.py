@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 from ..model.errors import SolverError
-from ..model.forces import rolling_force_and_rate
+from ..model.forces import normal_load, rolling_force_and_rate
 from ..model.params import DiskParams
 from ..model.switching import END_REASON_CODE, EndReason
 from .orbits import PeriodicOrbit, _multipliers
@@ -170,17 +170,26 @@ class _Problem:
 
 
 def _onset_rate(p: DiskParams, pt: _Point) -> float:
-    """The smallest normalised outward rate ``s dP_r/dt / ((1 - gamma) |F| omega)`` at a slip
-    onset of the orbit (``s`` the new slip's direction; ``inf`` without onsets)."""
+    """The smallest normalised outward rate of the gap, ``(s dP_r/dt - mu_s dN/dt) /
+    scale``, at a slip onset of the orbit (``s`` the new slip's direction; ``inf``
+    without onsets); the scale is ``(1 - gamma) |F| omega`` for the thesis's loading,
+    the loading's largest possible rates in general."""
     tb = pt.mj.solution.table
-    scale = p.one_minus_gamma * abs(p.F) * p.omega
+    if p.single_harmonic:
+        scale = p.one_minus_gamma * abs(p.F) * p.omega
+    else:
+        scale = p.omega * (p.one_minus_gamma * (abs(p.F) + sum(j * abs(a) for j, a, _ in
+                                                               p.harmonics))
+                           + p.mu_s * sum(j * abs(b) for j, b, _ in p.normal_harmonics))
     rates = []
     for i in range(len(tb) - 1):
         if int(tb.end_reason[i]) == _ONSET:
             s = 1.0 if int(tb.regime[i + 1]) == 1 else -1.0
-            rate = rolling_force_and_rate(p, float(tb.t_end[i]), float(tb.y_end[i][0]),
+            t = float(tb.t_end[i])
+            rate = rolling_force_and_rate(p, t, float(tb.y_end[i][0]),
                                           float(tb.y_end[i][1]))[1]
-            rates.append(s * rate / scale)
+            dthr = p.mu_s * normal_load(p, t)[1] if p.varying_load else 0.0
+            rates.append((s * rate - dthr) / scale)
     return min(rates) if rates and scale > 0.0 else math.inf
 
 

@@ -39,7 +39,7 @@ converged step (up to ``max_step``) and halve after a failed one.
   trial a corrected branch point, to an arclength bracket of ``1e-11`` scaled units
   (the multipliers on both sides are in the branch);
 * ``grazing``: the segment sequence of the orbit changes (a maximum of ``|P_r|`` in a
-  roll reaches ``mu_s m g`` tangentially, a slip onset becomes tangential, or a segment
+  roll reaches ``mu_s N(t)`` tangentially, a slip onset becomes tangential, or a segment
   shrinks to zero length).  It is located by bisection in ``lam`` between the last point
   with the old sequence and a value where Newton at fixed ``lam`` no longer finds it, to
   a bracket of width :data:`LOCATE_TOL`; the event's value is the bracket's midpoint.

@@ -46,7 +46,7 @@ from typing import Any, cast
 import numpy as np
 
 from ..exact.closed_form import ClosedForm
-from ..model.forces import rolling_force, rolling_force_and_rate
+from ..model.forces import normal_load, rolling_force, rolling_force_and_rate
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE, REGIME_CODE, Regime
 from ..model.switching import END_REASON_CODE, EndReason, slip_onset_regime
@@ -157,6 +157,15 @@ def segment_matrices(params: DiskParams) -> SegmentMatrices:
     return sm
 
 
+def _limits(params: DiskParams, t: float) -> tuple[float, float, float]:
+    """``(mu_s N(t), mu_k N(t), mu_s dN/dt)``: the constants ``static_limit``,
+    ``kinetic_force`` and 0 for a constant normal load."""
+    if not params.varying_load:
+        return params.static_limit, params.kinetic_force, 0.0
+    n, nd, _ = normal_load(params, t)
+    return params.mu_s * n, params.mu_k * n, params.mu_s * nd
+
+
 def _projector_term(params: DiskParams) -> np.ndarray:
     """``n grad(vc)^T / (grad vc . n)``."""
     n, g = impulse_direction(params), contact_gradient(params)
@@ -166,9 +175,11 @@ def _projector_term(params: DiskParams) -> np.ndarray:
 def saltation_roll_slip(params: DiskParams, t: float, x: float, v: float, s: int) -> np.ndarray:
     """Saltation matrix of a roll -> slip ``s`` switch at time ``t`` and state ``(x, v)``.
 
-    ``S = I - [(1 - gamma)(mu_s m g - mu_k m g) / (s dP_r/dt)] n (k, c, 0)``, with
-    ``dP_r/dt`` the rolling force's rate along the roll
-    (:func:`~rollslip_analytic.model.forces.rolling_force_and_rate`).
+    ``S = I - [(1 - gamma)(mu_s - mu_k) N(t) / (s dP_r/dt - mu_s dN/dt)] n (k, c, 0)``,
+    with ``dP_r/dt`` the rolling force's rate along the roll
+    (:func:`~rollslip_analytic.model.forces.rolling_force_and_rate`) and ``N(t)`` the
+    normal load (``m g`` by default, ``dN/dt = 0``): the denominator is the rate at
+    which the gap ``s P_r - mu_s N(t)`` crosses zero.
 
     Parameters
     ----------
@@ -186,15 +197,17 @@ def saltation_roll_slip(params: DiskParams, t: float, x: float, v: float, s: int
     Raises
     ------
     FloatingPointError
-        When ``dP_r/dt`` is exactly zero (a tangential onset: the switch is not
+        When the gap's rate is exactly zero (a tangential onset: the switch is not
         transversal and the flow has no derivative there).
     """
     _, dP = rolling_force_and_rate(params, t, x, v)
-    if dP == 0.0:
+    thr, fk, dthr = _limits(params, t)
+    rate = s * dP - dthr
+    if rate == 0.0:
         raise FloatingPointError(
             f"roll -> slip switch at t={t!r}, x={x!r}, x_dot={v!r} is tangential "
-            f"(dP_r/dt = 0): the saltation matrix does not exist")
-    coef = params.one_minus_gamma * (params.static_limit - params.kinetic_force) / (s * dP)
+            f"(s dP_r/dt - mu_s dN/dt = 0): the saltation matrix does not exist")
+    coef = params.one_minus_gamma * (thr - fk) / rate
     return np.eye(3) - coef * np.outer(impulse_direction(params),
                                        np.array([params.k, params.c, 0.0]))
 
@@ -218,8 +231,9 @@ def saltation_slip_roll(params: DiskParams) -> np.ndarray:
 def saltation_reversal(params: DiskParams, t: float, x: float, v: float, s: int) -> np.ndarray:
     """Saltation matrix of a slip reversal ``s -> -s`` at time ``t`` and state ``(x, v)``.
 
-    ``S = I + [2 s mu_k m g / (P_r - s mu_k m g)] n grad(vc)^T / (grad vc . n)``, with
-    ``P_r`` from :func:`~rollslip_analytic.model.forces.rolling_force`.
+    ``S = I + [2 s mu_k N(t) / (P_r - s mu_k N(t))] n grad(vc)^T / (grad vc . n)``, with
+    ``P_r`` from :func:`~rollslip_analytic.model.forces.rolling_force` and the normal
+    load ``N(t)`` (``m g`` by default).
 
     Parameters
     ----------
@@ -239,7 +253,7 @@ def saltation_reversal(params: DiskParams, t: float, x: float, v: float, s: int)
     FloatingPointError
         When ``P_r = s mu_k m g`` (``vc`` stationary at the switch: not transversal).
     """
-    fk = params.kinetic_force
+    fk = _limits(params, t)[1]
     den = rolling_force(params, t, x, v) - s * fk
     if den == 0.0:
         raise FloatingPointError(
