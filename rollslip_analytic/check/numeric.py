@@ -53,6 +53,7 @@ from ..model.switching import RunGuard, run_start, touch_rel
 from ..solution import EndReason, Segment, Solution, State
 from .ode_events import SUBSTEPS_PER_PERIOD
 from .ode_segment import OdeSegmentDense, _const, integrate_regime
+from .scales import forcing_size, friction_size
 
 __all__ = ["METHODS", "SUBSTEPS_PER_PERIOD", "OdeSegmentDense", "default_atol",
            "integrate_segment", "solve_ode"]
@@ -62,15 +63,6 @@ METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 
 
 # ---------------------------------------------------------------------------- arguments
-
-def _check_supported(params: DiskParams) -> None:
-    """``NotImplementedError`` for a varying normal load (its friction and moving limit
-    are not in the numerical check yet); shear harmonics and preloads are."""
-    if params.varying_load:
-        raise NotImplementedError(
-            "the numerical check does not support a varying normal load yet "
-            f"(normal_harmonics={params.normal_harmonics!r})")
-
 def _check_method(method: Any) -> str:
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -127,9 +119,13 @@ def default_atol(params: DiskParams, y0: Sequence[float], rtol: float) -> np.nda
     ndarray, shape (4,)
         ``rtol * (Y, w Y, Y/R, w Y/R)`` where ``w = max(omega, sqrt(k/m_eff))``
         is the characteristic frequency and the length scale ``Y`` is the
-        largest of ``|F|/k`` (static deflection under the forcing),
+        largest of ``|F|/k`` (static deflection under the forcing; with a
+        preload or harmonics the bound ``(|F| + |F_mean| + sum |A_j|)/k``,
+        :func:`~rollslip_analytic.check.scales.forcing_size`),
         ``mu_k m g/k`` (static deflection under kinetic friction, the size of
-        the slip equilibrium shift), ``|x0 - L|`` and
+        the slip equilibrium shift; with a varying normal load
+        ``mu_k (N_mean + sum |B_j|)/k``,
+        :func:`~rollslip_analytic.check.scales.friction_size`), ``|x0 - L|`` and
         ``max(|x_dot0|, R |theta_dot0|)/w`` (initial amplitude), with a floor of
         ``1e-9 L``.  These scales are deliberately no larger than the motion,
         so ``atol`` only matters near zero crossings of a component; ``x``
@@ -137,7 +133,8 @@ def default_atol(params: DiskParams, y0: Sequence[float], rtol: float) -> np.nda
     """
     x, v, _th, w_dot = (float(a) for a in y0)
     w = max(params.omega, params.w_roll)
-    Y = max(abs(params.F) / params.k, params.kinetic_force / params.k, abs(x - params.L),
+    Y = max(forcing_size(params) / params.k, friction_size(params) / params.k,
+            abs(x - params.L),
             max(abs(v), params.R * abs(w_dot)) / w, 1e-9 * params.L)
     return rtol * np.array([Y, w * Y, Y / params.R, w * Y / params.R])
 
@@ -160,7 +157,7 @@ def integrate_segment(params: DiskParams, regime: Regime, t_start: float, y_star
     regime : Regime or str
         ``"roll"``, ``"slip+"`` or ``"slip-"``.  The start state is used as
         given: a rolling start with ``vc != 0`` keeps its ``vc`` constant, and
-        an inconsistent start (``|P_r| > mu_s m g`` for rolling, ``vc``
+        an inconsistent start (``|P_r| > mu_s N(t)`` for rolling, ``vc``
         moving against ``s`` for a slip) is integrated as such, its exit
         function staying unarmed until it has been strictly before its
         threshold.
@@ -201,7 +198,6 @@ def integrate_segment(params: DiskParams, regime: Regime, t_start: float, y_star
         makes no progress (time, regime and state in the message).
     """
     check_params(params)
-    _check_supported(params)
     try:
         regime = Regime(regime)
     except ValueError:
@@ -281,7 +277,6 @@ def solve_ode(params: DiskParams, t_end: float, y0: ArrayLike | None = None, t0:
         ``solve_ivp`` fails, or the state becomes non-finite.
     """
     check_params(params)
-    _check_supported(params)
     t0, t_end = check_time_span(t0, t_end)
     y = check_state(params, y0)
     method = _check_method(method)

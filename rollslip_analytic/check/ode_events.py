@@ -3,8 +3,11 @@
 Exit events (each written as a function ``h`` whose *upward* crossing of 0 ends
 the segment):
 
-* rolling: ``h = P_r - mu_s m g`` and ``h = -P_r - mu_s m g``, with the rolling
-  force ``P_r`` of :mod:`rollslip_analytic.model.forces`;
+* rolling: ``h = P_r - mu_s N(t)`` and ``h = -P_r - mu_s N(t)``, with the rolling
+  force ``P_r`` of :mod:`rollslip_analytic.model.forces` and the static limit
+  ``mu_s N(t)`` (the constant ``mu_s m g``, or ``mu_s N_mean``, for a constant
+  normal load; with ``normal_harmonics`` the limit moves, and ``h`` is the gap
+  ``|P_r| - mu_s N(t)`` on either side, its rate ``s dP_r/dt - mu_s N'(t)``);
 * slip ``s``: ``h = -s vc`` with ``vc = x_dot - R theta_dot`` (``s vc``
   decreasing through 0).
 
@@ -21,11 +24,17 @@ Grazing (hidden crossings)
 ``solve_ivp`` only compares the signs of the event functions at step ends.  With
 ``detect_grazing=True`` every accepted step ``[a, b]`` of the segment is also
 cut into ``n = max(SUBSTEPS_MIN, ceil((b - a) / dt_cap))`` equal sub-intervals,
-``dt_cap = 2 pi / max(omega, sqrt(k/m)) / SUBSTEPS_PER_PERIOD``.  On that grid
-the event function ``h`` and its exact time derivative (computed from the state
-with :func:`~rollslip_analytic.model.forces.rolling_force_rate` and
+``dt_cap = 2 pi / max(j_max omega, sqrt(k/m)) / SUBSTEPS_PER_PERIOD``, ``j_max`` the
+highest harmonic of the shear forcing and of the normal load (1 for the
+single-harmonic model).  On that grid the event function ``h`` and its exact time
+derivative (computed from the state with
+:func:`~rollslip_analytic.model.forces.rolling_force_rate`, the rate of the moving
+limit from :func:`~rollslip_analytic.model.forces.normal_load`, and
 :func:`~rollslip_analytic.model.forces.slip_velocity_rate`) are evaluated from
-the dense output.  Wherever the derivative changes sign from + to - between two
+the dense output: for rolling under a varying normal load the scan runs on the gap
+``|P_r| - mu_s N(t)`` itself, so an overshoot is found where the gap peaks, which
+can be well after a peak of ``|P_r|`` (the limit may be falling), never on ``P_r``
+alone.  Wherever the derivative changes sign from + to - between two
 consecutive grid points (a maximum of ``h``), the maximum is located with
 ``brentq`` on the derivative and inserted in the grid.  The first armed sign
 change ``h < 0 -> h >= 0`` on this refined grid is then located with ``brentq``
@@ -46,8 +55,8 @@ function is armed at its first dip below 0, found the same way: a dip between
 two grid points with ``h >= 0`` is seen when its minimum is bracketed by a
 - to + change of the derivative (e.g. the thin first lobe of ``s vc`` of a
 slip that the tie rule starts from ``vc = 0`` with ``mu_s == mu_k``).  With grid
-spacing at most ``1/SUBSTEPS_PER_PERIOD`` of the shortest forcing or natural
-period that requires a derivative oscillating ~8 times faster than any
+spacing at most ``1/SUBSTEPS_PER_PERIOD`` of the shortest forcing period (of the
+highest harmonic) or natural period that requires a derivative oscillating ~8 times faster than any
 time scale of the model.  For slips the same applies to minima of ``s vc``.
 
 With ``detect_grazing=False`` only the step-end sign changes of ``solve_ivp``
@@ -65,10 +74,11 @@ import numpy as np
 from scipy.integrate import OdeSolution
 from scipy.optimize import brentq
 
-from ..model.forces import rolling_force, rolling_force_rate, slip_velocity_rate
+from ..model.forces import normal_load, rolling_force, rolling_force_rate, slip_velocity_rate
 from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..model.switching import EPS, vc_is_zero
+from .scales import fastest_rate
 
 __all__ = ["SUBSTEPS_MIN", "SUBSTEPS_PER_PERIOD", "exit_events", "scan_dt_cap", "scan_for_crossing"]
 
@@ -80,9 +90,10 @@ SUBSTEPS_PER_PERIOD = 16
 
 
 def scan_dt_cap(p: DiskParams) -> float:
-    """The grazing scan's grid spacing [s]: ``2 pi / max(omega, sqrt(k/m)) /
-    SUBSTEPS_PER_PERIOD`` (the guarantee of the module docstring is stated on it)."""
-    return 2.0 * math.pi / max(p.omega, p.w_n) / SUBSTEPS_PER_PERIOD
+    """The grazing scan's grid spacing [s]: ``2 pi / max(j_max omega, sqrt(k/m)) /
+    SUBSTEPS_PER_PERIOD`` with ``j_max`` the highest harmonic of the loading (1 for the
+    single-harmonic model; the guarantee of the module docstring is stated on it)."""
+    return 2.0 * math.pi / fastest_rate(p, p.w_n) / SUBSTEPS_PER_PERIOD
 
 _BRENT_XTOL = 4.0 * EPS
 _BRENT_RTOL = 4.0 * EPS
@@ -118,6 +129,8 @@ def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: Seq
     p = params
     lim = p.static_limit
     events: list[_Event] = []
+    if regime is Regime.ROLL and p.varying_load:
+        return _rolling_events_moving(p, t_start, y_start, unarmed)
     if regime is Regime.ROLL:
         pr0 = rolling_force(p, t_start, y_start[0], y_start[1])
         for sgn in (1.0, -1.0):
@@ -152,6 +165,34 @@ def exit_events(params: DiskParams, regime: Regime, t_start: float, y_start: Seq
     events.append(_Event(ev_slip, lambda t, Y: -s * (Y[1] - R * Y[3]),
                          lambda t, Y: -s * slip_velocity_rate(p, regime.sign, t, Y[0], Y[1], np),
                          armed))
+    return events
+
+
+def _rolling_events_moving(p: DiskParams, t_start: float, y_start: Sequence[float],
+                           unarmed: bool) -> list[_Event]:
+    """The rolling exits under a varying normal load: ``h = sgn P_r - mu_s N(t)`` for
+    ``sgn = +-1``, the gap to the moving limit, with rate ``sgn dP_r/dt - mu_s N'(t)``."""
+    mu = p.mu_s
+    pr0 = rolling_force(p, t_start, y_start[0], y_start[1])
+    lim0 = mu * normal_load(p, t_start)[0]
+    events: list[_Event] = []
+    for sgn in (1.0, -1.0):
+        armed = (sgn * pr0 - lim0) < 0.0 and not unarmed
+
+        def ev(t: float, y: np.ndarray, sgn: float = sgn, armed: bool = armed) -> float:
+            if t == t_start and not armed:
+                return _UNARMED
+            return sgn * rolling_force(p, t, y[0], y[1]) - mu * normal_load(p, t)[0]
+
+        def h_vec(t: Any, Y: np.ndarray, sgn: float = sgn) -> Any:
+            return sgn * rolling_force(p, t, Y[0], Y[1], np) - mu * normal_load(p, t, np)[0]
+
+        def dh_vec(t: Any, Y: np.ndarray, sgn: float = sgn) -> Any:
+            return sgn * rolling_force_rate(p, t, Y[0], Y[1], np) - mu * normal_load(p, t, np)[1]
+
+        cast(_ScipyEvent, ev).terminal = True
+        cast(_ScipyEvent, ev).direction = 1.0
+        events.append(_Event(ev, h_vec, dh_vec, armed))
     return events
 
 

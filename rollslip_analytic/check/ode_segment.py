@@ -1,11 +1,15 @@
 """One regime segment of the ODE cross-check: right-hand sides, dense output, integration.
 
 The dimensional equations of motion (``docs/model.md``, "Equations"), state
-``y = (x, x_dot, theta, theta_dot)``, ``Q = F sin(omega t) - c x_dot - k (x - L)``:
+``y = (x, x_dot, theta, theta_dot)``, ``Q = F(t) - c x_dot - k (x - L)`` with the
+shear forcing ``F(t)`` (``F sin(omega t)``, or with a preload and harmonics,
+:func:`~rollslip_analytic.model.forces.shear_forcing`):
 
 * rolling: ``m_eff x'' = Q`` and ``theta'' = x''/R`` (so that ``theta_dot``
   stays equal to ``x_dot/R`` up to rounding);
-* slip ``s = +-1``: ``m x'' = Q - s mu_k m g`` and ``I theta'' = s mu_k m g R``.
+* slip ``s = +-1``: ``m x'' = Q - s mu_k N(t)`` and ``I theta'' = s mu_k N(t) R``,
+  with the normal load ``N(t)`` (``m g`` by default; ``N_mean`` plus harmonics,
+  :func:`~rollslip_analytic.model.forces.kinetic_friction`).
 
 A segment is integrated with :func:`scipy.integrate.solve_ivp` until its first
 exit event (:mod:`~rollslip_analytic.check.ode_events`); what follows is
@@ -31,7 +35,7 @@ import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 
 from ..model.errors import EventSearchError, IntegrationError
-from ..model.forces import applied_force
+from ..model.forces import applied_force, kinetic_friction
 from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..model.switching import (EPS, MAX_RESUME, after_event, forced_end, frictionless_rest,
@@ -56,7 +60,7 @@ class _Const(NamedTuple):
     R: float
     I: float
     m_eff: float
-    fk: float       # mu_k m g
+    fk: float       # mu_k N_mean (mu_k m g by default); mu_k N(t) when varying_load
     dt_cap: float   # spacing of the grazing scan's grid [s] (ode_events.scan_dt_cap)
     chunk: float    # longest solve_ivp call with grazing detection [s]
 
@@ -79,7 +83,16 @@ def _rhs(C: _Const, regime: Regime) -> Callable[[float, np.ndarray], list[float]
             return [v, a, w, a / R]
         return f_roll
     m = C.m
-    sfk = regime.sign * C.fk
+    s = regime.sign
+    if p.varying_load:
+        R, I = C.R, C.I
+
+        def f_slip_n(t: float, y: np.ndarray) -> list[float]:
+            x, v, _th, w = y.tolist()
+            sfk = s * kinetic_friction(p, t)
+            return [v, (applied_force(p, t, x, v) - sfk) / m, w, sfk * R / I]
+        return f_slip_n
+    sfk = s * C.fk
     th_acc = sfk * C.R / C.I
 
     def f_slip(t: float, y: np.ndarray) -> list[float]:
