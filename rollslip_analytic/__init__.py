@@ -3,6 +3,8 @@
 from ._version import __version__
 from .model.params import DiskParams
 from .model.regimes import Regime
+from .model.waveforms import (GaitLoading, HarmonicFit, fit_harmonics, gait_like_curves,
+                              loading_from_waveforms)
 from .solution import EndReason, Segment, Solution
 from .exact.closed_form import ClosedForm
 from .model.errors import EventSearchError, SegmentLimitError
@@ -27,7 +29,9 @@ __all__ = ["DiskParams", "Regime", "EndReason", "Segment", "Solution", "ClosedFo
            "ShootingError", "lyapunov_exponents", "LyapunovResult", "steady_state", "SteadyState",
            "bifurcation_diagram", "BifurcationDiagram", "attractor_map", "AttractorMap",
            "sweep_fields", "FieldSweepResult", "fourier_coefficients", "FourierCoefficients",
-           "response_spectrum", "Spectrum", "continue_orbit", "Branch"]
+           "response_spectrum", "Spectrum", "continue_orbit", "Branch",
+           "fit_harmonics", "HarmonicFit", "loading_from_waveforms", "GaitLoading",
+           "gait_like_curves"]
 
 
 def __getattr__(name: str) -> object:
