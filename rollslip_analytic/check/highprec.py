@@ -16,6 +16,15 @@ coefficients are formed in mpmath from the float64 fields of
 :class:`~rollslip_analytic.model.params.DiskParams` (taken as exact binary numbers),
 so the only approximation is the working precision.
 
+Under the general loading (``docs/model.md`` section 1) the right-hand side is
+``C + sum_i a_i sin(w_i t + phi_i)`` (:func:`hp_forcing_terms`): ``C`` takes the
+preload ``F_mean/mass`` and the slip's mean friction ``-s mu_k N_mean/m``; the terms
+are ``F sin(omega t)``, the shear harmonics ``A_j/mass`` at ``j omega`` and, while
+slipping, the friction's harmonics ``-s mu_k B_j/m`` at ``j omega``; ``theta''`` is
+``s mu_k N(t) R / I``, integrated twice term by term.  Each term has the particular
+part below with its own ``w_i`` and phase (secular at its own exact resonance), and
+the working precision is raised for the worst of them.
+
 * Particular part (textbook): ``y_p = a_s sin(omega t) + a_c cos(omega t) + C/q``
   with ``D = (q - omega^2)^2 + (p omega)^2``, ``a_s = A (q - omega^2)/D``,
   ``a_c = -A p omega / D``.  At exact undamped resonance (``p = 0`` and
@@ -38,7 +47,8 @@ so the only approximation is the working precision.
 
 Event equations
 ---------------
-* Rolling, ending in a slip of direction ``s``: ``s P_r(t) - mu_s m g = 0``.
+* Rolling, ending in a slip of direction ``s``: ``s P_r(t) - mu_s N(t) = 0`` (the gap
+  to the moving limit; ``mu_s m g`` for a constant load).
 * Slip ``s``: ``s vc(t) = 0``.
 
 ``P_r``, ``dP_r/dt``, ``vc`` and ``vc'`` are those of :mod:`rollslip_analytic.model.forces`
@@ -56,254 +66,25 @@ y_start)`` (taken as exact), so only the segment's own computation is tested
 
 from __future__ import annotations
 
-from collections import namedtuple
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence, cast
+from typing import Callable, Sequence, cast
 
 import mpmath
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..model import forces
 from ..model.params import DiskParams
 from ..model.regimes import Regime
 from ..solution import Segment
 from ..model.switching import EPS
+from .hp_segment import (DEFAULT_DPS, MIN_DPS, HPSegment, MPFields, MPNumber, hp_coefficients,
+                         hp_forcing_terms, mp_fields, mpf)
 from .scales import state_scales, time_scale
 
 __all__ = ["DEFAULT_DPS", "MIN_DPS", "HPSegment", "MPFields", "mp_fields", "hp_coefficients",
+           "hp_forcing_terms",
            "hp_event_time", "EventRoot", "SegmentReport", "confirm_segment", "state_scales",
            "time_scale"]
-
-#: Default working precision [significant decimal digits].
-DEFAULT_DPS = 40
-#: Smallest precision accepted.
-MIN_DPS = 30
-
-mpf = mpmath.mpf
-#: An mpmath number (or a float taken as exact); mpmath has no type information.
-MPNumber = Any
-
-
-def _check_dps(dps: Any) -> int:
-    dps = int(dps)
-    if dps < MIN_DPS:
-        raise ValueError(f"dps must be >= {MIN_DPS}, got {dps}")
-    return dps
-
-
-# ---------------------------------------------------------------------------- parameters in mpf
-#: The parameter fields of :class:`~rollslip_analytic.model.params.DiskParams` and the
-#: derived quantities :mod:`rollslip_analytic.model.forces` reads, as mpf numbers (the
-#: float64 inputs taken as exact), so the force functions evaluate in mpmath without
-#: the float64 rounding of ``m_eff`` or ``1 - gamma``.
-MPFields = namedtuple("MPFields", "m R I k c L F omega g mu_s mu_k m_eff one_minus_gamma "
-                                  "kinetic_force static_limit F_mean harmonics normal_load "
-                                  "normal_harmonics single_harmonic")
-
-
-def mp_fields(params: DiskParams, dps: int = DEFAULT_DPS) -> MPFields:
-    """The parameters as mpf numbers at ``dps`` digits (derived quantities rounded there).
-
-    Parameters
-    ----------
-    params : DiskParams
-    dps : int
-
-    Returns
-    -------
-    MPFields
-    """
-    with mpmath.workdps(int(dps)):
-        m, R, I, g = (mpf(v) for v in (params.m, params.R, params.I, params.g))
-        mu_s, mu_k = mpf(params.mu_s), mpf(params.mu_k)
-        n_mean = m * g if params.N_mean is None else mpf(params.N_mean)
-        harm = tuple((j, mpf(a), mpf(ph)) for j, a, ph in params.harmonics)
-        normal = tuple((j, mpf(b), mpf(ps)) for j, b, ps in params.normal_harmonics)
-        return MPFields(m, R, I, mpf(params.k), mpf(params.c), mpf(params.L), mpf(params.F),
-                        mpf(params.omega), g, mu_s, mu_k, m + I / (R * R), I / (I + m * R * R),
-                        mu_k * n_mean, mu_s * n_mean, mpf(params.F_mean), harm, n_mean,
-                        normal, params.single_harmonic)
-
-
-# ---------------------------------------------------------------------------- coefficients
-_HPCoeffs = namedtuple("_HPCoeffs", "p q A C w theta_acc")
-
-
-def hp_coefficients(params: DiskParams, regime: Regime | str, dps: int = DEFAULT_DPS) -> _HPCoeffs:
-    """``(p, q, A, C, omega, theta_acc)`` of a regime, in mpmath at ``dps`` digits.
-
-    Formed from the float64 parameter fields taken as exact (``docs/model.md``, section 3):
-    rolling ``(c, k, F, 0)/m_eff`` with ``m_eff = m + I/R^2``, ``theta_acc = 0``;
-    slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I``.
-
-    Parameters
-    ----------
-    params : DiskParams
-    regime : Regime or str
-    dps : int
-
-    Returns
-    -------
-    namedtuple ``(p, q, A, C, w, theta_acc)`` of mpf
-    """
-    regime = Regime(regime)
-    dps = _check_dps(dps)
-    mq = mp_fields(params, dps)
-    with mpmath.workdps(dps):
-        if regime is Regime.ROLL:
-            me = mq.m_eff
-            return _HPCoeffs(mq.c / me, mq.k / me, mq.F / me, mpf(0), mq.omega, mpf(0))
-        s, m = regime.sign, mq.m
-        return _HPCoeffs(mq.c / m, mq.k / m, mq.F / m, -s * mq.mu_k * mq.g, mq.omega,
-                         s * mq.kinetic_force * mq.R / mq.I)
-
-
-# ---------------------------------------------------------------------------- segment
-class HPSegment:
-    """Exact solution of one regime from ``(t_start, y_start)``, evaluated in mpmath.
-
-    Parameters
-    ----------
-    params : DiskParams
-    regime : Regime or str
-    t_start : float
-        Start time [s] (taken as an exact binary number).
-    y_start : sequence of 4 numbers
-        ``(x, x_dot, theta, theta_dot)`` at ``t_start`` (floats or mpf, exact).
-        For rolling, ``theta_dot`` is ignored: ``theta' = x'/R`` throughout.
-    dps : int
-        Requested significant digits (``>= 30``).  Internally the precision is
-        raised near resonance (see the module docstring).
-
-    Notes
-    -----
-    Methods take times as floats or mpf and return mpf values at the working
-    precision.
-    """
-
-    def __init__(self, params: DiskParams, regime: Regime | str, t_start: MPNumber,
-                 y_start: Sequence[MPNumber], dps: int = DEFAULT_DPS) -> None:
-        self.params = params
-        self.regime = Regime(regime)
-        self.dps = _check_dps(dps)
-        co0 = hp_coefficients(params, self.regime, self.dps + 10)
-        with mpmath.workdps(self.dps + 10):
-            z2 = (co0.q - co0.w ** 2) ** 2 + (co0.p * co0.w) ** 2
-            big = max(co0.q, co0.w ** 2)
-            extra = 0 if z2 == 0 else max(0, int(mpmath.ceil(mpmath.log10(big / mpmath.sqrt(z2)))))
-        self.work_dps = self.dps + 10 + extra
-        self.co = co = hp_coefficients(params, self.regime, self.work_dps)
-        self.mq = mp_fields(params, self.work_dps)
-        with mpmath.workdps(self.work_dps):
-            self.t0 = mpf(t_start)
-            x0, v0, th0, thd0 = (mpf(v) for v in y_start)
-            self.x0, self.v0, self.th0 = x0, v0, th0
-            self.thd0 = v0 / self.mq.R if self.regime is Regime.ROLL else thd0
-            p, q, A, w = co.p, co.q, co.A, co.w
-            D = (q - w * w) ** 2 + (p * w) ** 2
-            self.resonant = (D == 0)
-            if self.resonant:
-                self.a_s = self.a_c = mpf(0)
-                self.a_sec = -A / (2 * w)     # y_p = a_sec sigma cos(w t) + C/q
-            else:
-                self.a_s = A * (q - w * w) / D
-                self.a_c = -A * p * w / D
-                self.a_sec = mpf(0)
-            yp0, ypd0 = self._particular(mpf(0))
-            self.h0 = h0 = (x0 - self.mq.L) - yp0
-            self.B = (v0 - ypd0) + p / 2 * h0
-            self.Om2 = q - p * p / 4
-            self.kind = ("underdamped" if self.Om2 > 0 else
-                         "overdamped" if self.Om2 < 0 else "critical")
-            self.W = mpmath.sqrt(abs(self.Om2))   # 0 when critical
-
-    # -- pieces (all at the working precision, sigma an mpf) --
-    def _particular(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
-        w = self.co.w
-        wt = w * (self.t0 + sigma)
-        sn, cs = mpmath.sin(wt), mpmath.cos(wt)
-        y = self.a_s * sn + self.a_c * cs + self.co.C / self.co.q
-        yd = w * (self.a_s * cs - self.a_c * sn)
-        if self.resonant:
-            y += self.a_sec * sigma * cs
-            yd += self.a_sec * (cs - sigma * w * sn)
-        return y, yd
-
-    def _CS(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
-        if self.kind == "underdamped":
-            return mpmath.cos(self.W * sigma), mpmath.sin(self.W * sigma) / self.W
-        if self.kind == "overdamped":
-            return mpmath.cosh(self.W * sigma), mpmath.sinh(self.W * sigma) / self.W
-        return mpf(1), sigma
-
-    def _y(self, sigma: MPNumber) -> tuple[MPNumber, MPNumber]:
-        p = self.co.p
-        e = mpmath.exp(-p * sigma / 2)
-        Cc, S = self._CS(sigma)
-        h = e * (self.h0 * Cc + self.B * S)
-        hd = e * ((self.B - p / 2 * self.h0) * Cc - (p / 2 * self.B + self.Om2 * self.h0) * S)
-        yp, ypd = self._particular(sigma)
-        return h + yp, hd + ypd
-
-    # -- public evaluation --
-    def sigma(self, t: MPNumber) -> MPNumber:
-        """Local time ``t - t_start`` as an mpf at the working precision."""
-        with mpmath.workdps(self.work_dps):
-            return mpf(t) - self.t0
-
-    def state(self, t: MPNumber) -> tuple[MPNumber, MPNumber, MPNumber, MPNumber]:
-        """``(x, x_dot, theta, theta_dot)`` at time ``t`` (mpf tuple)."""
-        with mpmath.workdps(self.work_dps):
-            s = mpf(t) - self.t0
-            y, yd = self._y(s)
-            x = y + self.mq.L
-            if self.regime is Regime.ROLL:
-                return x, yd, self.th0 + (x - self.x0) / self.mq.R, yd / self.mq.R
-            a = self.co.theta_acc
-            return x, yd, self.th0 + self.thd0 * s + a * s * s / 2, self.thd0 + a * s
-
-    def residual(self, t: MPNumber) -> tuple[MPNumber, MPNumber]:
-        """ODE residual ``y'' + p y' + q y - A sin(omega t) - C`` of this twin at
-        ``t``, with ``y''`` from numerical differentiation (mpmath ``diff``) of
-        the closed form: a self-check of the twin, ~``10^-(dps-10)`` of the
-        terms."""
-        with mpmath.workdps(self.work_dps):
-            s0 = mpf(t) - self.t0
-            ydd = mpmath.diff(lambda s: self._y(s)[0], s0, 2)
-            y, yd = self._y(s0)
-            co = self.co
-            r = ydd + co.p * yd + co.q * y - co.A * mpmath.sin(co.w * mpf(t)) - co.C
-            scale = abs(ydd) + abs(co.p * yd) + abs(co.q * y) + abs(co.A) + abs(co.C)
-            return r, scale
-
-    # -- exit functions --
-    def exit_function(self, t: MPNumber, direction: int = 0
-                      ) -> tuple[MPNumber, MPNumber, MPNumber]:
-        """Exit function and its time derivative at ``t``: ``(f, f', S_f)``.
-
-        Rolling: ``f = direction * P_r - mu_s m g`` (``direction = +-1``, the
-        slip direction that would follow; ``0`` means ``sign(P_r)`` at ``t``).
-        Slip ``s``: ``f = -s vc`` (the slip ends when ``f`` rises to 0).  ``S_f``
-        is the size of the terms of ``f`` (for relative residuals).
-        """
-        with mpmath.workdps(self.work_dps):
-            t = mpf(t)
-            y, yd = self._y(t - self.t0)
-            mq = self.mq
-            fp = cast(DiskParams, mq)   # forces reads only fields that MPFields carries
-            x = y + mq.L
-            if self.regime is Regime.ROLL:
-                Pr, dPr = forces.rolling_force_and_rate(fp, t, x, yd, mpmath)
-                sgn = direction if direction else (1 if Pr >= 0 else -1)
-                scale = mq.static_limit + mq.one_minus_gamma * (
-                    abs(mq.F * mpmath.sin(mq.omega * t)) + abs(mq.c * yd) + abs(mq.k * y))
-                return sgn * Pr - mq.static_limit, sgn * dPr, scale
-            s = self.regime.sign
-            thd = self.thd0 + self.co.theta_acc * (t - self.t0)
-            vc = forces.contact_velocity(fp, yd, thd)
-            dvc = forces.slip_velocity_rate(fp, s, t, x, yd, mpmath)
-            return -s * vc, -s * dvc, abs(yd) + abs(mq.R * thd)
 
 
 # ---------------------------------------------------------------------------- events
@@ -391,7 +172,7 @@ def hp_event_time(params: DiskParams, segment_or_regime: Segment | HPSegment | R
     with mpmath.workdps(hp.work_dps):
         tg = mpf(t_guess)
         if hp.regime is Regime.ROLL and direction == 0:
-            direction = 1 if hp.exit_function(tg, 1)[0] + hp.mq.static_limit >= 0 else -1
+            direction = 1 if hp.rolling_force(tg) >= 0 else -1
         f0, df0, scale = hp.exit_function(tg, direction)
         tol = mpf(10) ** (-(hp.dps - 5))
         t_root, ok, it = _newton(lambda t: hp.exit_function(t, direction)[:2], tg, tol)

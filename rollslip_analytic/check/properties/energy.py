@@ -1,8 +1,9 @@
 """The energy ledger of the method's solutions, per segment and over a run.
 
 Kinetic plus spring energy (:func:`rollslip_analytic.model.forces.mechanical_energy`)
-changes by the forcing work minus the viscous and contact dissipation
-(``docs/model.md``, section 3); the integrals are Gauss-Legendre quadratures of
+changes by the work of the shear forcing ``F(t)`` minus the viscous and contact
+dissipation, the latter ``mu_k N(t) |vc|`` while slipping (``docs/model.md``,
+sections 1 and 3); the integrals are Gauss-Legendre quadratures of
 the dense output (:func:`.measures.panels`).
 """
 
@@ -28,10 +29,12 @@ def ledger(p: DiskParams, seg: Segment
 
     Returns ``(dE, work, visc, fric, gross, tres, abs_work)``: the change of kinetic
     plus spring energy between the recorded end states, the forcing work
-    ``int F sin(omega t) x'``, the viscous dissipation ``int c x'^2``, the contact
-    dissipation ``int P vc``, the gross size
-    ``max(E_start, E_end, int|F sin x'|, int c x'^2, int|P vc|)``, the time-resolution
-    allowance ``tres`` and ``int|F sin x'|``.
+    ``int F(t) x'`` (``F sin(omega t)``, or the whole shear forcing with its preload
+    and harmonics, :func:`rollslip_analytic.model.forces.shear_forcing`), the viscous
+    dissipation ``int c x'^2``, the contact dissipation ``int P vc`` (while slipping
+    ``P = s mu_k N(t)``, so ``int mu_k N(t) |vc|`` under a varying normal load), the
+    gross size ``max(E_start, E_end, int|F(t) x'|, int c x'^2, int|P vc|)``, the
+    time-resolution allowance ``tres`` and ``int|F(t) x'|``.
 
     The quadrature nodes are absolute times, each rounded to float64 (half an ulp of
     ``t``), so every integrand is sampled up to that far from its node: ``tres`` is
@@ -45,23 +48,34 @@ def ledger(p: DiskParams, seg: Segment
     if nodes.size == 0:
         return E1 - E0, 0.0, 0.0, 0.0, max(E0, E1), 0.0, 0.0
     Y = seg.dense(nodes)
-    wt = p.omega * nodes
-    sn = np.sin(wt)
-    fw = p.F * sn * Y[1]
+    xdd = acc(p, seg.regime, nodes, Y[0], Y[1])
+    if p.single_harmonic:
+        wt = p.omega * nodes
+        sn = np.sin(wt)
+        fw = p.F * sn * Y[1]
+        f_rate = np.abs(p.F * (p.omega * np.cos(wt) * Y[1] + sn * xdd))
+    else:
+        # the work of the whole shear forcing F(t) = F_mean + F sin + sum A_j sin(...)
+        fs, fd, _, _ = forces.shear_forcing(p, nodes, np)
+        fw = fs * Y[1]
+        f_rate = np.abs(fd * Y[1] + fs * xdd)
     cv = p.c * Y[1] ** 2
     vc = Y[1] - p.R * Y[3]
-    xdd = acc(p, seg.regime, nodes, Y[0], Y[1])
-    vcd = xdd - p.R * theta_acc(p, seg.regime, xdd)
+    vcd = xdd - p.R * theta_acc(p, seg.regime, xdd, nodes)
     Pd: float | np.ndarray
     if seg.regime is Regime.ROLL:
         P = forces.rolling_force_array(p, nodes, Y[0], Y[1])
         Pd = forces.rolling_force_rate_array(p, nodes, Y[0], Y[1])
+    elif p.varying_load:
+        # the friction force s mu_k N(t) and its rate s mu_k N'(t)
+        n, nd, _ = forces.normal_load(p, nodes, np)
+        P = seg.regime.sign * p.mu_k * n
+        Pd = seg.regime.sign * p.mu_k * nd
     else:
         P = np.full(nodes.shape, seg.regime.sign * p.kinetic_force)
         Pd = 0.0
     pv = P * vc
-    rates = (np.abs(p.F * (p.omega * np.cos(wt) * Y[1] + sn * xdd))
-             + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
+    rates = (f_rate + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
     tres = float(w @ (rates * np.spacing(np.abs(nodes))))
     work, visc, fric = float(w @ fw), float(w @ cv), float(w @ pv)
     abs_work = float(w @ np.abs(fw))

@@ -96,7 +96,8 @@ def check_exact_ode(case: Case, method: Method) -> Outcome:
     ``x(b) - x(a) - int x'``, ``x'(b) - x'(a) - int x''(t, x, x')``,
     ``theta(b) - theta(a) - int theta'`` and ``theta'(b) - theta'(a) - int theta''``,
     with ``x''``, ``theta''`` from the regime's ODE evaluated exactly on the float64
-    samples and the sums in mpmath; each relative to the segment's state scales,
+    samples (the shear forcing ``F(t)`` and, slipping, the friction ``s mu_k N(t)`` at
+    each node) and the sums in mpmath; each relative to the segment's state scales,
     tolerance ``TOL_ODE_RESIDUAL``.  Interior points are also compared with the
     mpmath twin (``TOL_STATE_MP``).
 
@@ -150,6 +151,11 @@ def check_exact_ode(case: Case, method: Method) -> Outcome:
                     if s == 0:
                         acc = Q / m_eff
                         tacc = acc / R
+                    elif p.varying_load:
+                        # the friction s mu_k N(t) at the node, in mpmath
+                        fk_t = forces.kinetic_friction(fp, mp(tt), mpmath)
+                        acc = (Q - s * fk_t) / m
+                        tacc = s * fk_t * R / mq.I
                     else:
                         acc = (Q - s * fk) / m
                         tacc = s * th_acc_slip

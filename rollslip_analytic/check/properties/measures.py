@@ -30,10 +30,11 @@ from ...model.params import DiskParams
 from ...model.regimes import Regime
 from ...model.switching import EPS
 from ...solution import Segment, Solution
-from ..scales import state_scales, time_scale
+from ..scales import fastest_rate, state_scales, time_scale
 
 __all__ = ["ULP_DISCOUNT", "GL_N", "rate_max", "time_err", "t_allow", "state_err", "scales",
-           "dense_samples", "sol_scales", "segment_scales", "panels", "acc", "theta_acc",
+           "dense_samples", "sol_scales", "segment_scales", "panels", "friction_at", "acc",
+           "theta_acc",
            "shift_state", "energy", "pick_segments", "time_scale"]
 
 #: Differences below this many ulps of the stored numbers are representation, not error.
@@ -41,7 +42,8 @@ ULP_DISCOUNT = 16
 
 
 def rate_max(p: DiskParams) -> float:
-    """Fastest rate of any regime: forcing, slip natural frequency, viscous decay ``c/m``.
+    """Fastest rate of any regime: forcing (its highest harmonic, shear or normal), slip
+    natural frequency, viscous decay ``c/m``.
 
     Parameters
     ----------
@@ -52,7 +54,7 @@ def rate_max(p: DiskParams) -> float:
     float
         [1/s]
     """
-    return max(p.omega, p.w_n, p.c / p.m)
+    return max(fastest_rate(p, p.w_n), p.c / p.m)
 
 
 def time_err(p: DiskParams, ta: float, tb: float) -> float:
@@ -205,9 +207,23 @@ def panels(p: DiskParams, t_a: float, t_b: float) -> tuple[np.ndarray, np.ndarra
     return nodes, weights, edges
 
 
+def friction_at(p: DiskParams, t: ArrayLike) -> float | np.ndarray:
+    """``mu_k N(t)`` at times ``t``: the constant ``mu_k m g`` (``kinetic_force``) for a
+    constant normal load, else :func:`rollslip_analytic.model.forces.kinetic_friction`
+    elementwise.
+
+    Returns
+    -------
+    float or ndarray
+    """
+    if not p.varying_load:
+        return p.kinetic_force
+    return forces.kinetic_friction(p, np.asarray(t, dtype=float), np)
+
+
 def acc(p: DiskParams, regime: Regime, t: ArrayLike, x: ArrayLike, v: ArrayLike) -> np.ndarray:
     """``x''`` of a regime (``docs/model.md``, section 3), elementwise: ``Q/m_eff``
-    rolling, ``(Q - s mu_k m g)/m`` slipping in direction ``s``.
+    rolling, ``(Q - s mu_k N(t))/m`` slipping in direction ``s``.
 
     Returns
     -------
@@ -216,12 +232,13 @@ def acc(p: DiskParams, regime: Regime, t: ArrayLike, x: ArrayLike, v: ArrayLike)
     Q = forces.applied_force_array(p, t, x, v)
     if regime is Regime.ROLL:
         return Q / p.m_eff
-    return (Q - regime.sign * p.kinetic_force) / p.m
+    return (Q - regime.sign * friction_at(p, t)) / p.m
 
 
-def theta_acc(p: DiskParams, regime: Regime, xdd: float | np.ndarray) -> float | np.ndarray:
-    """``theta''`` of a regime given its ``x''`` (``x''/R`` rolling, ``s mu_k m g R/I``
-    slipping).
+def theta_acc(p: DiskParams, regime: Regime, xdd: float | np.ndarray,
+              t: ArrayLike | None = None) -> float | np.ndarray:
+    """``theta''`` of a regime given its ``x''`` (``x''/R`` rolling, ``s mu_k N(t) R/I``
+    slipping; the times ``t`` are needed only for a varying normal load).
 
     Returns
     -------
@@ -229,6 +246,11 @@ def theta_acc(p: DiskParams, regime: Regime, xdd: float | np.ndarray) -> float |
     """
     if regime is Regime.ROLL:
         return xdd / p.R
+    if p.varying_load:
+        if t is None:
+            raise ValueError("theta_acc of a slip under a varying normal load needs t")
+        return np.broadcast_to(regime.sign * friction_at(p, t) * p.R / cast(float, p.I),
+                               np.shape(xdd)).copy()
     return np.full(np.shape(xdd), regime.sign * p.kinetic_force * p.R / cast(float, p.I))
 
 
@@ -250,7 +272,7 @@ def shift_state(p: DiskParams, regime: Regime, t_from: float, y: ArrayLike,
     if dt == 0.0:
         return y
     xdd = float(acc(p, regime, t_from, y[0], y[1]))
-    thdd = float(theta_acc(p, regime, xdd))
+    thdd = float(theta_acc(p, regime, xdd, t_from))
     return y + dt * np.array([y[1], xdd, y[3], thdd])
 
 

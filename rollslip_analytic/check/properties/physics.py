@@ -17,6 +17,7 @@ from ...model.regimes import Regime
 from ...model.switching import EPS, TIE_BAND
 from ...solution import Segment
 from .cases import Case, Method
+from ..scales import forcing_size
 from .measures import ULP_DISCOUNT, acc, panels, sol_scales, state_err, t_allow, theta_acc
 from .outcomes import Outcome, fail
 from .tolerances import TOL_PHYSICS
@@ -164,11 +165,12 @@ def check_rolling_constraint(case: Case, method: Method) -> Outcome:
 
 
 def check_friction_bound(case: Case, method: Method) -> Outcome:
-    """While rolling, ``|P_r| <= mu_s m g``: at every Gauss-Legendre node and every
-    local maximum of ``|P_r|`` (located with brentq on ``dP_r/dt`` from the dense
-    output), ``|P_r| <= mu_s m g (1 + TIE_BAND) + TOL_PHYSICS S_P``, ``S_P`` the size
-    of the force terms.  A skipped grazing slip onset shows up here.  The reported
-    error is ``max(0, |P_r|/(mu_s m g) - 1)``.
+    """While rolling, ``|P_r| <= mu_s N(t)`` (``mu_s m g`` for a constant load): at every
+    Gauss-Legendre node and every local maximum of the gap ``|P_r| - mu_s N(t)``
+    (located with brentq on its rate from the dense output; on ``dP_r/dt`` for a
+    constant load), ``|P_r| <= mu_s N(t) (1 + TIE_BAND) + TOL_PHYSICS S_P``, ``S_P`` the
+    size of the force terms.  A skipped grazing slip onset shows up here.  The
+    reported error is ``max(0, |P_r|/(mu_s N(t)) - 1)``.
 
     Parameters
     ----------
@@ -190,6 +192,9 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
     p = case.params
     sol = method.run(case)
     lim = p.static_limit
+    # the largest limit: mu_s (N_mean + sum |B_j|) under a varying load
+    lim_top = p.mu_s * p.normal_load + p.mu_s * sum(abs(b) for _, b, _ in p.normal_harmonics) \
+        if p.varying_load else lim
     S = sol_scales(sol)
     worst = 0.0
     omg = p.one_minus_gamma
@@ -204,23 +209,36 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
             y = seg.dense(np.array([tt]))[:, 0]
             return float(forces.rolling_force_rate_array(p, tt, y[0], y[1]))
 
-        tm = _refine_extrema(dfun, t, dP, "max")
-        tn = _refine_extrema(dfun, t, dP, "min")
+        if p.varying_load:
+            # the gap to the moving limit, P_r - mu_s N(t) and -P_r - mu_s N(t): its
+            # maxima are where d/dt (P_r -+ mu_s N) changes sign, not where dP_r does
+            def dlim(tt: Any) -> Any:
+                return p.mu_s * forces.normal_load(p, tt, np)[1]
+
+            tm = _refine_extrema(lambda tt: dfun(tt) - float(dlim(tt)), t, dP - dlim(t), "max")
+            tn = _refine_extrema(lambda tt: dfun(tt) + float(dlim(tt)), t, dP + dlim(t), "min")
+        else:
+            tm = _refine_extrema(dfun, t, dP, "max")
+            tn = _refine_extrema(dfun, t, dP, "min")
         te = np.concatenate([tm, tn])
         if te.size:
             Ye = seg.dense(te)
             Pr = np.concatenate([Pr, forces.rolling_force_array(p, te, Ye[0], Ye[1])])
             t = np.concatenate([t, te])
-        S_P = lim + omg * (abs(p.F) + p.c * S[1] + p.k * S[0])
-        excess = np.abs(Pr) - lim * (1.0 + TIE_BAND) - (TOL_PHYSICS + t_allow(p, seg.t_end)) * S_P
-        j = int(np.argmax(np.abs(Pr)))
-        rel = max(0.0, float(abs(Pr[j]) / lim - 1.0)) if lim > 0 else 0.0
+        lim_t = lim if not p.varying_load else p.mu_s * forces.normal_load(p, t, np)[0]
+        S_P = lim_top + omg * (forcing_size(p) + p.c * S[1] + p.k * S[0])
+        excess = np.abs(Pr) - lim_t * (1.0 + TIE_BAND) - (TOL_PHYSICS + t_allow(p, seg.t_end)) * S_P
+        ratio = np.abs(Pr) / lim_t if lim > 0 else np.zeros(1)
+        j = int(np.argmax(ratio))
+        rel = max(0.0, float(ratio[j]) - 1.0) if lim > 0 else 0.0
         worst = max(worst, rel)
         if np.max(excess) > 0.0:
             k = int(np.argmax(excess))
+            lk = float(np.broadcast_to(lim_t, t.shape)[k])
             fail(prop, f"rolling segment {i} (t={seg.t_start!r}..{seg.t_end!r}): |P_r| = "
-                        f"{abs(Pr[k]):.12g} > mu_s m g = {lim:.12g} at t={t[k]!r} (relative excess "
-                        f"{abs(Pr[k]) / lim - 1:.3e}): a slip onset was skipped", rel, TIE_BAND)
+                        f"{abs(Pr[k]):.12g} > mu_s N(t) = {lk:.12g} at t={t[k]!r} (relative "
+                        f"excess {abs(Pr[k]) / lk - 1:.3e}): a slip onset was skipped", rel,
+                 TIE_BAND)
     return Outcome(worst, TIE_BAND, {})
 
 
@@ -260,7 +278,7 @@ def check_slip_sign(case: Case, method: Method) -> Outcome:
         def dvc(tt: Any, Yt: np.ndarray | None = None) -> Any:
             y = seg.dense(np.atleast_1d(tt)) if Yt is None else Yt
             xdd = acc(p, seg.regime, tt, y[0], y[1])
-            return s * (xdd - p.R * theta_acc(p, seg.regime, xdd))
+            return s * (xdd - p.R * theta_acc(p, seg.regime, xdd, tt))
 
         d = dvc(t, Y)
         tm = _refine_extrema(lambda tt: float(dvc(tt)[0]), t, d, "min")

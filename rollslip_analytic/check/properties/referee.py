@@ -44,8 +44,10 @@ __all__ = ["band_scale", "mp_sup", "EventVerdict", "adjudicate_event", "switch_i
 
 
 def band_scale(p: DiskParams, regime: Regime, S: Sequence[float] | np.ndarray) -> float:
-    """What the tie band is relative to: ``mu_s m g`` for rolling (the documented
-    TIE_BAND), the velocity scale for the ``vc = 0`` threshold of a slip.
+    """What the tie band is relative to: ``mu_s m g`` (``mu_s N_mean``) for rolling (the
+    documented TIE_BAND; under a varying normal load the band at an instant is relative
+    to ``mu_s N(t)``, within ``sum |B_j| / N_mean`` of this), the velocity scale for the
+    ``vc = 0`` threshold of a slip.
 
     Parameters
     ----------
@@ -222,7 +224,8 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start: Seq
 
 def switch_is_tie(p: DiskParams, t: float, y: Sequence[float]) -> bool:
     """Whether the stick/reversal decision at a slip end at ``(t, y)`` is a tie:
-    ``| |P_r| - mu_s m g | <= TIE_BAND mu_s m g`` (the documented tie band).
+    ``| |P_r| - mu_s N(t) | <= TIE_BAND mu_s N(t)`` (the documented tie band; ``mu_s m g``
+    for a constant normal load).
 
     Parameters
     ----------
@@ -235,7 +238,7 @@ def switch_is_tie(p: DiskParams, t: float, y: Sequence[float]) -> bool:
     bool
     """
     apr = abs(float(forces.rolling_force_array(p, t, y[0], y[1])))
-    lim = p.static_limit
+    lim = p.static_limit if not p.varying_load else p.mu_s * forces.normal_load(p, t)[0]
     return abs(apr - lim) <= TIE_BAND * lim * (1.0 + 1e-6)
 
 
