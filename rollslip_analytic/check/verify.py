@@ -27,6 +27,7 @@ from typing import Any, Callable, Sequence
 
 from ..solution import Solution
 from .properties import PROPERTIES, Case, Method, PropertyFailure, as_method
+from .properties.registry import properties_for
 from .properties.strategies import HypothesisMissing, require_hypothesis
 
 __all__ = ["PropertyStats", "VerifyReport", "verify", "run_property", "HypothesisMissing"]
@@ -106,6 +107,7 @@ class VerifyReport:
     examples: int
     time_budget: float | None
     elapsed: float = 0.0
+    loading: bool = False
 
     @property
     def ok(self) -> bool:
@@ -120,13 +122,14 @@ class VerifyReport:
     def to_dict(self) -> dict:
         """The report as plain data (for JSON)."""
         return {"seed": self.seed, "examples": self.examples, "time_budget": self.time_budget,
-                "elapsed": self.elapsed, "ok": self.ok,
+                "elapsed": self.elapsed, "ok": self.ok, "loading": self.loading,
                 "properties": {k: asdict(v) for k, v in self.properties.items()}}
 
     def format(self) -> str:
         """A plain-text report."""
         lines = [f"rollslip verify: seed {self.seed}, {self.examples} examples per property"
                  + (f", budget {self.time_budget:g} s" if self.time_budget else "")
+                 + (", loading strategies" if self.loading else "")
                  + f", {self.elapsed:.1f} s",
                  "",
                  f"{'property':<22} {'examples':>9} {'worst error':>12} {'tolerance':>10} "
@@ -155,18 +158,21 @@ class VerifyReport:
         return "\n".join(lines)
 
 
-def _repro(name: str, case: Case) -> str:
+def _repro(name: str, case: Case, loading: bool = False) -> str:
     call = case.solve_call()
+    family = "LOADING_PROPERTIES" if loading else "PROPERTIES"
     return (call + "\n"
             "# re-check the property:\n"
-            "from rollslip_analytic.check.properties import PROPERTIES, Case, Method\n"
-            f"PROPERTIES[{name!r}].check(Case(sol.params, sol.t_end, "
+            f"from rollslip_analytic.check.properties.registry import {family}\n"
+            "from rollslip_analytic.check.properties import Case, Method\n"
+            f"{family}[{name!r}].check(Case(sol.params, sol.t_end, "
             f"{None if case.y0 is None else tuple(case.y0)!r}, sol.t0), Method(solve))")
 
 
 def run_property(name: str, examples: int, seed: int, time_budget: float | None = None,
                  on_example: Callable[[str, PropertyStats], None] | None = None, *,
-                 method: Method | Callable[..., Solution]) -> PropertyStats:
+                 method: Method | Callable[..., Solution], loading: bool = False
+                 ) -> PropertyStats:
     """Run one property through hypothesis.
 
     Parameters
@@ -184,6 +190,10 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
         ``on_example(name, stats)`` after every example (progress display).
     method : Method or callable
         The solver under test (keyword only).
+    loading : bool
+        Draw the examples from the loading strategies
+        (:data:`~rollslip_analytic.check.properties.registry.LOADING_PROPERTIES`:
+        shear harmonics, a preload, a varying normal load; keyword only).
 
     Returns
     -------
@@ -199,7 +209,7 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
     from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import seed as hseed
 
-    prop = PROPERTIES[name]
+    prop = properties_for(loading)[name]
     stats = PropertyStats(name=name, requested=int(examples), tol=prop.tol)
     start = time.monotonic()
     deadline = None if time_budget is None else start + float(time_budget)
@@ -249,7 +259,7 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
         stats.shrunk = True
     if state["failed"]:
         stats.failure = state["message"]
-        stats.counterexample = _repro(name, state["failing"])
+        stats.counterexample = _repro(name, state["failing"], loading)
         stats.examples += 1
     stats.elapsed = time.monotonic() - start
     return stats
@@ -296,14 +306,14 @@ class _Progress:
             print(file=sys.stderr)
 
 
-def _worker(args: tuple[str, int, int, float | None, Method]) -> PropertyStats:
-    name, examples, seed, budget, method = args
-    return run_property(name, examples, seed, budget, method=method)
+def _worker(args: tuple[str, int, int, float | None, Method, bool]) -> PropertyStats:
+    name, examples, seed, budget, method, loading = args
+    return run_property(name, examples, seed, budget, method=method, loading=loading)
 
 
 def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
            properties: Sequence[str] | None = None, progress: bool = True, jobs: int = 1, *,
-           method: Method | Callable[..., Solution]) -> VerifyReport:
+           method: Method | Callable[..., Solution], loading: bool = False) -> VerifyReport:
     """Run the property suite through hypothesis.
 
     Parameters
@@ -328,6 +338,11 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
     method : Method or callable
         The solver under test, e.g. ``rollslip_analytic.solve`` (keyword only;
         picklable for ``jobs > 1``).
+    loading : bool
+        Run the properties on the loading strategies (shear harmonics, a preload, a
+        varying normal load; :mod:`~rollslip_analytic.check.properties.loading`)
+        instead of the single-harmonic ones (keyword only; off by default: it needs
+        a method that solves such loadings).
 
     Returns
     -------
@@ -375,7 +390,7 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
 
         for i, name in enumerate(names):
             results[name] = run_property(name, examples, seed, share(len(names) - i, 1), on_example,
-                                         method=method)
+                                         method=method, loading=loading)
             done = results[name].examples - seen.get(name, 0)
             if done > 0:
                 bar.update(name, done, results[name].worst_error, results[name].tol)
@@ -388,7 +403,8 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
                 while pending and len(running) < int(jobs):
                     name = pending.pop(0)
                     budget = share(len(pending) + len(running) + 1, int(jobs))
-                    running[ex.submit(_worker, (name, examples, seed, budget, method))] = name
+                    running[ex.submit(_worker, (name, examples, seed, budget, method,
+                                                loading))] = name
                 finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
                 for fut in finished:
                     name = running.pop(fut)
@@ -398,4 +414,4 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
         results = {n: results[n] for n in names}
     bar.close()
     return VerifyReport(results, int(seed), int(examples), time_budget,
-                        time.monotonic() - t_start)
+                        time.monotonic() - t_start, bool(loading))

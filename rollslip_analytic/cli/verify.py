@@ -59,6 +59,10 @@ def add_verify_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
                     help="run only this property (repeatable); one of: " + ", ".join(PROPERTIES))
     ap.add_argument("--jobs", type=positive_int, default=1,
                     help="properties run in parallel (default 1)")
+    ap.add_argument("--loading", action="store_true",
+                    help="draw the examples from the loading strategies (shear harmonics, a "
+                         "preload, a varying normal load) instead of the single-harmonic "
+                         "ones; needs a solver with harmonics")
     ap.add_argument("--no-progress", dest="progress", action="store_false",
                     help="no progress display")
     ap.add_argument("--json", metavar="PATH", default=None, help="also write the report as JSON (with the commit and command)")
@@ -91,7 +95,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
     meta = provenance(command_line())     # gathered before the run: the code that ran
     report = verify(examples=args.examples, seed=args.seed, time_budget=args.budget,
                     properties=args.properties, progress=args.progress, jobs=args.jobs,
-                    method=solve)
+                    method=solve, loading=args.loading)
     print(report.format())
     if args.json:
         try:

@@ -8,6 +8,7 @@ the strategies of :mod:`.strategies`.  The method under test is handed in (a
 cross-check stays independent of the code it checks.
 
 Modules: :mod:`.cases` (examples, the method), :mod:`.strategies` (hypothesis),
+:mod:`.loading` (opt-in strategies over harmonics and normal loads),
 :mod:`.outcomes`, :mod:`.measures` (scales and relative errors),
 :mod:`.tolerances`, :mod:`.horizon` (the reproducible prefix), :mod:`.referee`
 (which disagreements are excused), and the properties: :mod:`.agreement`,
@@ -24,14 +25,16 @@ from .outcomes import Outcome, PropertyFailure
 from .physics import (check_continuity, check_friction_bound, check_rolling_constraint,
                       check_slip_sign)
 from .referee import compare_runs, switch_is_tie
-from .registry import PROPERTIES, Property, property_names
+from .loading import loading_cases, loading_numeric_cases, loadings
+from .registry import LOADING_PROPERTIES, PROPERTIES, Property, properties_for, property_names
 from .strategies import HypothesisMissing, cases, disk_params, initial_states, numeric_cases
 from .symmetry import check_mirror, check_scaling, check_time_shift, scaled_case
 from .tolerances import AMP_MAX, PERTURBATIONS
 
 __all__ = [
     "Case", "Method", "as_method", "Outcome", "PropertyFailure", "Property", "PROPERTIES",
-    "property_names", "HypothesisMissing", "disk_params", "initial_states", "cases",
+    "property_names", "LOADING_PROPERTIES", "properties_for", "loadings", "loading_cases",
+    "loading_numeric_cases", "HypothesisMissing", "disk_params", "initial_states", "cases",
     "numeric_cases", "reproducible_prefix", "compare_runs", "switch_is_tie", "scaled_case",
     "AMP_MAX", "PERTURBATIONS",
     "check_segment_agreement", "check_trajectory_agreement", "check_exact_events",

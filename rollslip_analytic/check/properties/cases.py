@@ -129,6 +129,10 @@ class Case:
         p = self.params
         fields = ", ".join(f"{n}={_fmt(getattr(p, n))}" for n in
                            ("m", "R", "k", "c", "L", "F", "omega", "mu_s", "mu_k", "I", "g"))
+        for name in ("F_mean", "harmonics", "N_mean", "normal_harmonics"):
+            val = getattr(p, name)
+            if val not in (0.0, (), None):
+                fields += f", {name}={val!r}"
         y0 = "None" if self.y0 is None else "(" + ", ".join(_fmt(v) for v in self.y0) + ")"
         return ("from rollslip_analytic import DiskParams, solve\n"
                 f"sol = solve(DiskParams({fields}), t_end={_fmt(self.t_end)}, y0={y0}, "
@@ -138,5 +142,19 @@ class Case:
         p = self.params
         return (f"Case({self.label}: m={p.m:.4g} R={p.R:.4g} I={p.I:.4g} k={p.k:.4g} c={p.c:.4g} "
                 f"L={p.L:.4g} F={p.F:.4g} omega={p.omega:.6g} mu_s={p.mu_s:.4g} "
-                f"mu_k={p.mu_k:.4g} g={p.g:.4g}; t0={self.t0:.6g} t_end={self.t_end:.6g} "
-                f"y0={self.y0})")
+                f"mu_k={p.mu_k:.4g} g={p.g:.4g}{_loading_repr(p)}; t0={self.t0:.6g} "
+                f"t_end={self.t_end:.6g} y0={self.y0})")
+
+
+def _loading_repr(p: DiskParams) -> str:
+    """The loading fields that are set, for :meth:`Case.__repr__`."""
+    out = ""
+    if p.F_mean != 0.0:
+        out += f" F_mean={p.F_mean:.4g}"
+    if p.harmonics:
+        out += f" harmonics={p.harmonics!r}"
+    if p.N_mean is not None:
+        out += f" N_mean={p.N_mean:.6g}"
+    if p.normal_harmonics:
+        out += f" normal_harmonics={p.normal_harmonics!r}"
+    return out

@@ -18,12 +18,13 @@ from .energy import check_energy_run, check_energy_segment
 from .exactness import check_exact_events, check_exact_ode
 from .physics import (check_continuity, check_friction_bound, check_rolling_constraint,
                       check_slip_sign)
+from .loading import loading_cases, loading_numeric_cases
 from .strategies import cases, numeric_cases
 from .symmetry import check_mirror, check_scaling, check_time_shift
 from .tolerances import (TOL_ENERGY, TOL_EVENT_TIME, TOL_NUMERIC, TOL_ODE_RESIDUAL,
                          TOL_PHYSICS, TOL_SYMMETRY)
 
-__all__ = ["Property", "PROPERTIES", "property_names"]
+__all__ = ["Property", "PROPERTIES", "LOADING_PROPERTIES", "property_names", "properties_for"]
 
 
 @dataclass(frozen=True)
@@ -52,22 +53,51 @@ class Property:
         return (self.check.__doc__ or "").strip().split("\n\n")[0]
 
 
-PROPERTIES = {pr.name: pr for pr in (
-    Property("segment_agreement", check_segment_agreement, lambda: numeric_cases(), TOL_NUMERIC),
-    Property("trajectory_agreement", check_trajectory_agreement, lambda: numeric_cases(),
-             TOL_NUMERIC),
-    Property("exact_events", check_exact_events, lambda: cases(), TOL_EVENT_TIME),
-    Property("exact_ode", check_exact_ode, lambda: cases(), TOL_ODE_RESIDUAL),
-    Property("continuity", check_continuity, lambda: cases(), TOL_PHYSICS),
-    Property("rolling_constraint", check_rolling_constraint, lambda: cases(), TOL_PHYSICS),
-    Property("friction_bound", check_friction_bound, lambda: cases(), TIE_BAND),
-    Property("slip_sign", check_slip_sign, lambda: cases(), TOL_PHYSICS),
-    Property("energy_segment", check_energy_segment, lambda: cases(), TOL_ENERGY),
-    Property("energy_run", check_energy_run, lambda: cases(), TOL_ENERGY),
-    Property("mirror", check_mirror, lambda: cases(), TOL_SYMMETRY),
-    Property("time_shift", check_time_shift, lambda: cases(), TOL_SYMMETRY),
-    Property("scaling", check_scaling, lambda: cases(), TOL_SYMMETRY),
-)}
+#: The checks and their tolerances, each with the kind of example it draws:
+#: ``numeric`` (``L`` within 30 natural lengths, for the comparisons with solve_ode)
+#: or ``all``.
+_CHECKS = (
+    ("segment_agreement", check_segment_agreement, "numeric", TOL_NUMERIC),
+    ("trajectory_agreement", check_trajectory_agreement, "numeric", TOL_NUMERIC),
+    ("exact_events", check_exact_events, "all", TOL_EVENT_TIME),
+    ("exact_ode", check_exact_ode, "all", TOL_ODE_RESIDUAL),
+    ("continuity", check_continuity, "all", TOL_PHYSICS),
+    ("rolling_constraint", check_rolling_constraint, "all", TOL_PHYSICS),
+    ("friction_bound", check_friction_bound, "all", TIE_BAND),
+    ("slip_sign", check_slip_sign, "all", TOL_PHYSICS),
+    ("energy_segment", check_energy_segment, "all", TOL_ENERGY),
+    ("energy_run", check_energy_run, "all", TOL_ENERGY),
+    ("mirror", check_mirror, "all", TOL_SYMMETRY),
+    ("time_shift", check_time_shift, "all", TOL_SYMMETRY),
+    ("scaling", check_scaling, "all", TOL_SYMMETRY),
+)
+
+#: The registered properties on the single-harmonic model (the default family).
+PROPERTIES = {name: Property(name, check, numeric_cases if kind == "numeric" else cases, tol)
+              for name, check, kind, tol in _CHECKS}
+
+#: The same properties on examples under the general loading (shear harmonics, a
+#: preload, a varying normal load; :mod:`.loading`).  Opt-in (``rollslip verify
+#: --loading``): they need an exact solver that takes harmonics and ``N(t)``.
+LOADING_PROPERTIES = {
+    name: Property(name, check,
+                   loading_numeric_cases if kind == "numeric" else loading_cases, tol)
+    for name, check, kind, tol in _CHECKS}
+
+
+def properties_for(loading: bool = False) -> dict:
+    """The property family: :data:`LOADING_PROPERTIES` if ``loading`` else
+    :data:`PROPERTIES`.
+
+    Parameters
+    ----------
+    loading : bool
+
+    Returns
+    -------
+    dict of str to Property
+    """
+    return LOADING_PROPERTIES if loading else PROPERTIES
 
 
 def property_names() -> list:

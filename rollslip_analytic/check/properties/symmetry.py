@@ -54,7 +54,11 @@ def check_mirror(case: Case, method: Method) -> Outcome:
     """
     p = case.params
     L = p.L
-    q = p.replace(F=-p.F)
+    flip: dict = {"F": -p.F}
+    if p.F_mean != 0.0 or p.harmonics:
+        # the whole shear forcing changes sign; the normal load does not
+        flip.update(F_mean=-p.F_mean, harmonics=tuple((j, -a, ph) for j, a, ph in p.harmonics))
+    q = p.replace(**flip)
     y0 = None if case.y0 is None else (2.0 * L - case.y0[0], -case.y0[1], -case.y0[2], -case.y0[3])
     other = Case(q, case.t_end, y0, case.t0, case.label)
     frame = Frame(q, regime=lambda r: _MIRROR[r],
@@ -117,6 +121,14 @@ def scaled_case(case: Case, lam_m: float, lam_L: float, lam_T: float) -> Case:
     q = DiskParams(m=p.m * lm, R=p.R * lL, I=inertia * lm * lL * lL, k=p.k * lm / (lT * lT),
                    c=p.c * lm / lT, L=p.L * lL, F=p.F * lm * lL / (lT * lT), omega=p.omega / lT,
                    g=p.g * lL / (lT * lT), mu_s=p.mu_s, mu_k=p.mu_k)
+    if not p.single_harmonic or p.N_mean is not None:
+        # every force of the loading scales as F; phases and harmonic numbers do not
+        fs = lm * lL / (lT * lT)
+        q = q.replace(F_mean=p.F_mean * fs,
+                      harmonics=tuple((j, a * fs, ph) for j, a, ph in p.harmonics),
+                      N_mean=None if p.N_mean is None else p.N_mean * fs,
+                      normal_harmonics=tuple((j, b * fs, ps) for j, b, ps in
+                                             p.normal_harmonics))
     y0 = None if case.y0 is None else (case.y0[0] * lL, case.y0[1] * lL / lT, case.y0[2],
                                        case.y0[3] / lT)
     return Case(q, case.t_end * lT, y0, case.t0 * lT, case.label)
