@@ -120,3 +120,17 @@ def test_cli_flag_selects_the_loading_family(monkeypatch, capsys):
     assert seen["loading"] is True and "loading strategies" in capsys.readouterr().out
     assert CV.main(["--examples", "2", "--no-progress"]) == 0
     assert seen["loading"] is False
+
+
+@given(loading_cases())
+def test_starts_on_the_limit_follow_the_moving_limit(case):
+    from rollslip_analytic.model import forces
+    if "+on_limit" not in case.label:
+        return
+    p = case.params
+    x, v = case.y0[:2]
+    lim = p.mu_s * forces.normal_load(p, case.t0)[0]
+    pr = forces.rolling_force(p, case.t0, x, v)
+    # within the drawn offset (<= 1e-6) plus the few ulps x can resolve
+    assert abs(abs(pr) - lim) <= 1e-6 * lim + 1e-9 * (abs(pr) + lim)
+    assert case.y0[3] == v / p.R

@@ -13,7 +13,10 @@ parameters by :func:`loadings`:
   ``F_mean`` (either sign, ``1e-3..0.5`` of that scale) half of the time;
 * normal load: ``N_mean`` unset (``m g``) or ``0.5..2`` times ``m g``; 0-3 harmonics
   ``j`` in ``1..4`` with ``sum |B_j|`` up to ``0.9 N_mean``, phases in ``[-pi, pi]``;
-* no harmonics when ``omega = 0`` (``DiskParams`` refuses them there).
+* no harmonics when ``omega = 0`` (``DiskParams`` refuses them there);
+* a start drawn on the friction limit (``tie``, ``limit``) is moved onto the moving
+  limit ``mu_s N(t0)`` under the whole shear forcing (:func:`on_moving_limit`), within
+  ``0..1e-6`` relative, the tie rule's domain.
 """
 
 from __future__ import annotations
@@ -21,11 +24,12 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
+from ...model import forces
 from ...model.params import DiskParams
 from .cases import Case
 from .strategies import _composite, _logu, _signed, cases, st
 
-__all__ = ["loadings", "loading_cases", "loading_numeric_cases"]
+__all__ = ["loadings", "loading_cases", "loading_numeric_cases", "on_moving_limit"]
 
 #: Largest ``sum |B_j| / N_mean`` drawn: ``N(t) >= 0.1 N_mean``.
 NORMAL_SWING_MAX = 0.9
@@ -106,8 +110,53 @@ def loading_cases(draw: Callable[..., Any], max_periods: float = 20.0,
     """
     case = draw(cases(max_periods, max_natural_periods, None, L_ratio))
     fields, label = draw(loadings(case.params))
-    return Case(case.params.replace(**fields), case.t_end, case.y0, case.t0,
-                f"{case.label}/load:{label}")
+    p = case.params.replace(**fields)
+    y0 = case.y0
+    if y0 is not None and ("/y0:tie" in case.label or "/y0:limit" in case.label) \
+            and p.mu_s > 0.0:
+        # a rolling start on the friction limit: move it onto the moving limit mu_s N(t0)
+        sign = draw(st.sampled_from((1.0, -1.0)))
+        eps = draw(st.one_of(st.just(0.0), _signed(_logu(1e-12, 1e-6))))
+        y0 = on_moving_limit(p, case.t0, y0, sign, eps)
+        label += "+on_limit"
+    return Case(p, case.t_end, y0, case.t0, f"{case.label}/load:{label}")
+
+
+def on_moving_limit(p: DiskParams, t0: float, y0: tuple, sign: float, eps: float = 0.0
+                    ) -> tuple:
+    """A rolling state at ``t0`` with ``P_r = sign mu_s N(t0) (1 + eps)`` as exactly as
+    float64 allows: ``x0`` solved from ``Q = F(t0) - c x' - k (x0 - L)`` (the whole shear
+    forcing, :func:`rollslip_analytic.model.forces.shear_forcing`) and then moved by
+    ulps toward the float64 number whose rolling force is closest to the target;
+    ``x'``, ``theta`` kept, ``theta' = x'/R``.
+
+    Parameters
+    ----------
+    p : DiskParams
+    t0 : float
+    y0 : tuple of 4 floats
+        The state whose velocity and angle are kept.
+    sign : float
+        ``+1`` or ``-1``: the side of the friction cone.
+    eps : float
+        Relative offset from the limit.
+
+    Returns
+    -------
+    tuple of 4 floats
+    """
+    v0 = float(y0[1])
+    target = sign * p.mu_s * forces.normal_load(p, t0)[0] * (1.0 + eps)
+    x0 = p.L + (forces.shear_forcing(p, t0)[0] - p.c * v0 - target / p.one_minus_gamma) / p.k
+    best, best_d = x0, abs(forces.rolling_force(p, t0, x0, v0) - target)
+    for _ in range(64):
+        d = forces.rolling_force(p, t0, x0, v0) - target
+        if abs(d) < best_d:
+            best, best_d = x0, abs(d)
+        if d == 0.0:
+            break
+        x0 = math.nextafter(x0, math.inf if d > 0.0 else -math.inf)   # P_r falls as x grows
+    return (best, v0, float(y0[2]), v0 / p.R)
 
 
 def loading_numeric_cases() -> Any:
