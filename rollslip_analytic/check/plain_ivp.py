@@ -11,7 +11,8 @@ and :func:`~rollslip_analytic.model.forces.contact_velocity`, terminal
 events, and a restart at every event:
 
 * **rolling**: two terminal events, ``P_r - mu_s m g`` crossing upward and
-  ``P_r + mu_s m g`` crossing downward; the one that fires starts a slip in
+  ``P_r + mu_s m g`` crossing downward (``mu_s N(t)`` under a varying normal load; a
+  slip's friction is then ``s mu_k N(t)``); the one that fires starts a slip in
   its direction (``sign(P_r)``);
 * **slip s**: one terminal event, ``vc`` crossing zero in direction ``-s``;
   there the regime is decided the obvious way (:func:`decide_at_rest`): roll
@@ -37,7 +38,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..model.errors import EventSearchError, IntegrationError, SegmentLimitError
-from ..model.forces import applied_force, contact_velocity, rolling_force
+from ..model.forces import (applied_force, contact_velocity, kinetic_friction, normal_load,
+                            rolling_force)
 from ..model.params import DiskParams
 from ..model.regimes import Regime, linear_coefficients
 
@@ -100,9 +102,16 @@ def decide_at_rest(params: DiskParams, t: float, y: Sequence[float] | np.ndarray
     Regime
     """
     P = rolling_force(params, t, float(y[0]), float(y[1]))
-    if abs(P) < params.static_limit:
+    if abs(P) < _limit(params, t):
         return Regime.ROLL
     return Regime.SLIP_POS if P > 0 else Regime.SLIP_NEG
+
+
+def _limit(params: DiskParams, t: float) -> float:
+    """The static limit ``mu_s N(t)`` (the constant ``mu_s m g`` for a constant load)."""
+    if not params.varying_load:
+        return params.static_limit
+    return params.mu_s * normal_load(params, t)[0]
 
 
 def _rhs(params: DiskParams, regime: Regime) -> Callable[[float, np.ndarray], list[float]]:
@@ -115,6 +124,15 @@ def _rhs(params: DiskParams, regime: Regime) -> Callable[[float, np.ndarray], li
             a = applied_force(params, t, y[0], y[1]) / m_eff
             return [y[1], a, y[3], a / R]
         return roll
+    if params.F_mean != 0.0 or params.varying_load:
+        # Q already holds the preload; the friction s mu_k N(t) at each instant
+        s, inertia = regime.sign, params.I
+
+        def slip_loaded(t: float, y: np.ndarray) -> list[float]:
+            fk = s * kinetic_friction(params, t)
+            return [y[1], (applied_force(params, t, y[0], y[1]) - fk) / m, y[3],
+                    fk * R / inertia]
+        return slip_loaded
     coef = linear_coefficients(params, regime)
     C, th_acc = coef.C, coef.theta_acc
 
@@ -127,6 +145,15 @@ def _events(params: DiskParams, regime: Regime) -> list[Callable[[float, np.ndar
     """Terminal events: ``P_r -/+ mu_s m g`` while rolling, ``vc`` (direction ``-s``) in
     slip ``s``."""
     lim = params.static_limit
+    if regime is Regime.ROLL and params.varying_load:
+        def up(t: float, y: np.ndarray) -> float:
+            return rolling_force(params, t, y[0], y[1]) - _limit(params, t)
+
+        def down(t: float, y: np.ndarray) -> float:
+            return rolling_force(params, t, y[0], y[1]) + _limit(params, t)
+        up.terminal, up.direction = True, 1.0       # type: ignore[attr-defined]
+        down.terminal, down.direction = True, -1.0  # type: ignore[attr-defined]
+        return [up, down]
     if regime is Regime.ROLL:
         def up(t: float, y: np.ndarray) -> float:
             return rolling_force(params, t, y[0], y[1]) - lim

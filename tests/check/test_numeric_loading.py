@@ -221,3 +221,20 @@ def test_scales_account_for_all_the_loading():
     Y0 = max(abs(base.F) / base.k, base.kinetic_force / base.k, 1e-9 * base.L)
     assert np.array_equal(default_atol(base, y0, 1e-12),
                           1e-12 * np.array([Y0, w * Y0, Y0 / base.R, w * Y0 / base.R]))
+
+
+@pytest.mark.parametrize("params", [GAIT, DiskParams.thesis(omega=0.815, mu_s=0.01, F=0.15,
+                                                             F_mean=0.02)],
+                         ids=["gait", "preload"])
+def test_the_plain_loop_takes_the_loading_too(params):
+    """The benchmark's plain solve_ivp loop: the preload once (it is in Q, not again in
+    the slip's constant) and the friction mu_k N(t), the limit mu_s N(t)."""
+    from rollslip_analytic.check.plain_ivp import plain_solve_ivp
+    ref = solve_ode(params, 4 * params.period, rtol=1e-12)
+    run = plain_solve_ivp(params, 4 * params.period, "DOP853", 1e-12)
+    n = min(8, ref.n_segments - 1)
+    assert [s.regime for s in ref.segments[:n + 1]] == run.regimes[:n + 1]
+    # no grazing in these transversal switches: the two loops agree to the
+    # integration accuracy (rtol 1e-12 over a few periods: ~1e-10 s)
+    assert np.max(np.abs(np.array([s.t_end for s in ref.segments[:n]])
+                         - run.switch_times[:n])) <= 1e-8
