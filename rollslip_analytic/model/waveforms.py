@@ -12,6 +12,28 @@ anterior-posterior shear, shaped like the knee-simulator curves of ISO 14243, bu
 *not* that standard's tables).
 
 Pure numpy; every bad input is a ``ValueError`` naming the argument.
+
+Examples
+--------
+A gait-like cycle of 1.1 s on the thesis disk (``m g = 9.81 N``): the illustrative
+curves scaled so that the axial load swings between 0.6 and 1.6 ``m g`` and the
+shear peaks at 0.01 N, fitted with 4 shear and 3 axial harmonics:
+
+>>> from rollslip_analytic import DiskParams, gait_like_curves, loading_from_waveforms
+>>> phase, axial, shear = gait_like_curves(128, axial_peak=1.6, axial_swing=0.6,
+...                                        shear_peak=1.0)
+>>> load = loading_from_waveforms(0.01 * shear, 9.81 * axial, period=1.1,
+...                               n_shear=4, n_axial=3)
+>>> round(load.axial.rms_error, 3), round(load.shear.rms_error, 3)
+(0.055, 0.039)
+>>> params = DiskParams.thesis(mu_s=0.01, **load.params_fields())
+>>> len(params.harmonics), len(params.normal_harmonics)
+(4, 3)
+
+(``N_mean > sum |B_j|`` is required, a sufficient condition for ``N(t) > 0``; a
+curve whose swing level is far below its peaks, such as the default
+``axial_swing = 0.17`` of ``axial_peak = 2.6``, fails it with a few harmonics
+although the curve itself stays positive.)
 """
 
 from __future__ import annotations

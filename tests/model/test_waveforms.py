@@ -155,3 +155,12 @@ def test_realistic_swing_level_fails_the_positivity_bound():
 def test_bad_inputs_name_the_argument(call, words):
     with pytest.raises(ValueError, match=words):
         call()
+
+
+def test_module_example_runs_as_written():
+    """The module docstring's example (doctest format) gives the values it shows."""
+    import doctest
+
+    from rollslip_analytic.model import waveforms
+    res = doctest.testmod(waveforms)
+    assert res.attempted >= 5 and res.failed == 0
