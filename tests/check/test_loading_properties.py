@@ -134,3 +134,32 @@ def test_starts_on_the_limit_follow_the_moving_limit(case):
     # within the drawn offset (<= 1e-6) plus the few ulps x can resolve
     assert abs(abs(pr) - lim) <= 1e-6 * lim + 1e-9 * (abs(pr) + lim)
     assert case.y0[3] == v / p.R
+
+
+def _kernel_has_harmonics() -> bool:
+    from rollslip_analytic import solve
+    try:
+        solve(GAIT, 0.1)
+    except NotImplementedError:
+        return False
+    return True
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(LOADING_PROPERTIES))
+def test_loading_family_on_the_exact_kernel(name):
+    """Every property on the loading strategies with the exact solver (10 examples
+    each); skipped until the exact kernel solves harmonics and N(t)."""
+    from hypothesis import settings
+
+    from rollslip_analytic import solve
+    if not _kernel_has_harmonics():
+        pytest.skip("the exact kernel does not solve harmonics yet")
+    prop = LOADING_PROPERTIES[name]
+
+    @settings(max_examples=10)
+    @given(prop.strategy())
+    def run(case):
+        prop.check(case, Method(solve))
+
+    run()
