@@ -238,3 +238,21 @@ def test_the_plain_loop_takes_the_loading_too(params):
     # integration accuracy (rtol 1e-12 over a few periods: ~1e-10 s)
     assert np.max(np.abs(np.array([s.t_end for s in ref.segments[:n]])
                          - run.switch_times[:n])) <= 1e-8
+
+
+def test_a_normal_load_at_the_forcing_frequency_ratchets_the_angle():
+    """N(t) at omega: the slips of one direction happen under a heavier load than the
+    other's, so theta drifts, and flipping the load's phase reverses the drift."""
+    base = DiskParams.thesis(omega=0.815, mu_s=0.01, F=0.15)
+    T = base.period
+    drift = {}
+    for psi in (-math.pi / 2, math.pi / 2):
+        p = base.replace(normal_harmonics=((1, 6.0, psi),))
+        sol = solve_ode(p, 30 * T)
+        drift[psi] = sol(sol.t_end)[2]
+    plain = solve_ode(base, 30 * T)
+    d0 = plain(plain.t_end)[2]
+    # measured: -52.3 and +58.4 rad against -9.5 rad under the constant load (the
+    # transient's own drift); the ratchet is several times that, in opposite senses
+    assert drift[-math.pi / 2] < 4 * d0 < 0.0 < drift[math.pi / 2]
+    assert drift[math.pi / 2] - d0 > 4 * abs(d0)
