@@ -145,11 +145,11 @@ def _kernel_has_harmonics() -> bool:
     return True
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", list(LOADING_PROPERTIES))
 def test_loading_family_on_the_exact_kernel(name):
     """Every property on the loading strategies with the exact solver (10 examples
-    each); skipped until the exact kernel solves harmonics and N(t)."""
+    each, ~0.1-1.4 s per property with the kernel of s5-kernel13); skipped until the
+    exact kernel solves harmonics and N(t)."""
     from hypothesis import settings
 
     from rollslip_analytic import solve
