@@ -78,7 +78,10 @@ def hp_coefficients(params: DiskParams, regime: Regime | str, dps: int = DEFAULT
 
     Formed from the float64 parameter fields taken as exact (``docs/model.md``, section 3):
     rolling ``(c, k, F, 0)/m_eff`` with ``m_eff = m + I/R^2``, ``theta_acc = 0``;
-    slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I``.
+    slip ``s``: ``(c/m, k/m, F/m, -s mu_k g)``, ``theta_acc = s mu_k m g R / I`` (with
+    ``N_mean`` set, ``m g`` reads ``N_mean``: ``C = -s mu_k N_mean / m``).  The
+    single-harmonic part only: the preload and the harmonics are the forcing terms
+    of :func:`hp_forcing_terms`.
 
     Parameters
     ----------
@@ -98,7 +101,8 @@ def hp_coefficients(params: DiskParams, regime: Regime | str, dps: int = DEFAULT
             me = mq.m_eff
             return _HPCoeffs(mq.c / me, mq.k / me, mq.F / me, mpf(0), mq.omega, mpf(0))
         s, m = regime.sign, mq.m
-        return _HPCoeffs(mq.c / m, mq.k / m, mq.F / m, -s * mq.mu_k * mq.g, mq.omega,
+        C = -s * mq.mu_k * mq.g if params.N_mean is None else -s * mq.kinetic_force / m
+        return _HPCoeffs(mq.c / m, mq.k / m, mq.F / m, C, mq.omega,
                          s * mq.kinetic_force * mq.R / mq.I)
 
 
@@ -144,8 +148,6 @@ def hp_forcing_terms(params: DiskParams, regime: Regime | str, dps: int = DEFAUL
         th_mean = co.theta_acc
         if regime is not Regime.ROLL:
             s = regime.sign
-            if params.N_mean is not None:
-                C = mq.F_mean / mass - s * mq.kinetic_force / mq.m
             for j, b, ps in mq.normal_harmonics:
                 terms.append((-s * mq.mu_k * b / mq.m, j * w, ps))
                 th_terms.append((s * mq.mu_k * b * mq.R / mq.I, j * w, ps))

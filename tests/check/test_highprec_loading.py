@@ -149,3 +149,16 @@ def test_constant_load_twin_is_unchanged():
     seg = integrate_segment(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0), 30.0)
     hp = HPSegment(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
     assert abs(float(hp.state(30.0)[0]) - seg.y_end[0]) <= 1e-11
+
+
+def test_constant_normal_load_twin_equals_the_twin_with_g_replaced():
+    """``N_mean`` alone: the slip's mean friction -s mu_k N_mean / m in the x equation
+    as in the theta equation (the twin's C took mu_k g before the loading fields)."""
+    p = DiskParams.thesis(omega=0.815, mu_s=0.004, N_mean=7.0)
+    q = p.replace(N_mean=None, g=7.0 / p.m)
+    y0 = (p.L + 0.01, 0.2, 0.0, -0.1)
+    a = HPSegment(p, Regime.SLIP_POS, 0.0, y0)
+    b = HPSegment(q, Regime.SLIP_POS, 0.0, y0)
+    for t in (1.0, 4.0):
+        # 7.0 / m and m g are exact here (m = 1): the two agree to the working precision
+        assert max(abs(u - v) for u, v in zip(a.state(t), b.state(t))) <= 1e-35
