@@ -40,7 +40,7 @@ ODE = Method(ode13, "ode")
 def test_loading_strategy_draws_valid_loadings(case):
     p = case.params
     assert p.harmonics or p.normal_harmonics or p.F_mean != 0.0 or p.N_mean is not None \
-        or case.label.endswith("load:plain")
+        or "load:plain" in case.label
     swing = math.fsum(abs(b) for _, b, _ in p.normal_harmonics)
     # the drawn swing is at most 0.9 N_mean (plus the rounding of the weights' sum)
     assert swing <= NORMAL_SWING_MAX * p.normal_load * (1 + 1e-12)
