@@ -23,7 +23,7 @@ import numpy as np
 
 from .realnum import checked_scale, finite_real
 
-__all__ = ["MAX_HARMONICS", "harmonic_terms", "check_loading"]
+__all__ = ["MAX_HARMONICS", "harmonic_terms", "check_positive_load", "check_loading"]
 
 #: The largest number of harmonics in ``harmonics`` and in ``normal_harmonics`` (each).
 MAX_HARMONICS = 16
@@ -64,6 +64,37 @@ def harmonic_terms(name: str, value: Any, omega: float) -> tuple[tuple[int, floa
     return tuple(sorted(terms))
 
 
+def check_positive_load(n_mean: float, normal: tuple[tuple[int, float, float], ...]) -> None:
+    """``ValueError`` unless ``N(t) = n_mean + sum_j B_j sin(j u + psi_j)`` is positive for
+    every phase ``u = omega t``: at once when ``n_mean > sum |B_j|``, else by a proof on a
+    grid (the minimum on ``M`` phases less ``D h / 2``, ``D = sum j |B_j|`` bounding
+    ``|dN/du|``, ``h = 2 pi / M``, less the rounding of the sums; ``M`` doubled until the
+    bound is positive or a sample is not)."""
+    swing = math.fsum(abs(b) for _, b, _ in normal)
+    if n_mean > swing:
+        return
+    j = np.array([t[0] for t in normal], dtype=float)
+    b = np.array([t[1] for t in normal])
+    psi = np.array([t[2] for t in normal])
+    slope = float(np.sum(j * np.abs(b)))
+    noise = 8.0 * 2.220446049250313e-16 * (n_mean + swing) * (1 + len(normal))
+    m = 64 * int(j.max())
+    while m <= 1 << 22:
+        u = np.arange(m) * (2.0 * math.pi / m)
+        n = n_mean + np.sin(np.outer(u, j) + psi) @ b
+        k = int(np.argmin(n))
+        if not n[k] > 0.0:
+            raise ValueError(
+                f"the normal load N(t) = N_mean + sum_j B_j sin(j omega t + psi_j) must stay "
+                f"positive; with N_mean={n_mean!r} and normal_harmonics={normal!r} it is "
+                f"{float(n[k])!r} at omega t = {float(u[k])!r}")
+        if n[k] - slope * math.pi / m - noise > 0.0:
+            return
+        m *= 2
+    raise ValueError(f"the normal load N(t) comes within rounding of zero (N_mean={n_mean!r}, "
+                     f"normal_harmonics={normal!r}): it must stay positive")
+
+
 def check_loading(params: Any, values: Mapping[str, float], derived: dict[str, Any]) -> None:
     """Validate and normalise the loading fields of ``params`` (a ``DiskParams`` under
     construction, its scalar fields checked into ``values``) in place, and record the
@@ -84,10 +115,7 @@ def check_loading(params: Any, values: Mapping[str, float], derived: dict[str, A
         n_mean = finite_real("N_mean", params.N_mean)
         if n_mean <= 0.0:
             raise ValueError(f"N_mean must be > 0, got {n_mean!r}")
-    swing = math.fsum(abs(b) for _, b, _ in normal)
-    if not n_mean > swing:
-        raise ValueError(f"N_mean={n_mean!r} must exceed sum |B_j| = {swing!r} over "
-                         "normal_harmonics: the normal load N(t) must stay positive")
+    check_positive_load(n_mean, normal)
     for name, val in (("F_mean", f_mean), ("harmonics", harm), ("normal_harmonics", normal)):
         object.__setattr__(params, name, val)
     if params.N_mean is not None:

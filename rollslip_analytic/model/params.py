@@ -79,7 +79,9 @@ class DiskParams:
         Mean normal load [N]; ``None`` (the default) means ``m g``.
     normal_harmonics : sequence of (j, B_j, psi_j)
         The normal load is ``N(t) = N_mean + sum_j B_j sin(j omega t + psi_j)``;
-        it must stay positive: ``N_mean > sum_j |B_j|``.  Empty by default.
+        it must stay positive over the cycle (proved on construction: at once when
+        ``N_mean > sum_j |B_j|``, else on a grid with a slope bound).  Empty by
+        default.
 
     Raises
     ------
@@ -90,8 +92,8 @@ class DiskParams:
         ``mu_k < 0`` and ``mu_s < mu_k``; for harmonics that are not
         ``(j, amplitude, phase)`` triples with integer ``j >= 1`` given once, a
         ``j = 1`` shear harmonic beside a non-zero ``F``, harmonics with
-        ``omega = 0``, ``N_mean <= 0`` and ``N_mean <= sum |B_j|`` (the
-        load would not stay positive); and, naming the parameters involved,
+        ``omega = 0``, ``N_mean <= 0`` and a normal load ``N(t)`` that does
+        not stay positive; and, naming the parameters involved,
         when a derived scale (``m R^2``, ``m_eff``, ``k/m``, the friction
         limits, ``F/k``, ``mu_s g/omega^2``, a nondimensional group...)
         overflows float64, underflows to zero or is NaN.

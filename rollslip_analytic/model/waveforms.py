@@ -30,10 +30,10 @@ shear peaks at 0.01 N, fitted with 4 shear and 3 axial harmonics:
 >>> len(params.harmonics), len(params.normal_harmonics)
 (4, 3)
 
-(``N_mean > sum |B_j|`` is required, a sufficient condition for ``N(t) > 0``; a
-curve whose swing level is far below its peaks, such as the default
-``axial_swing = 0.17`` of ``axial_peak = 2.6``, fails it with a few harmonics
-although the curve itself stays positive.)
+(The fitted normal load must stay positive over the cycle, ``N(t) > 0``, as
+:class:`~rollslip_analytic.DiskParams` requires; a fit with too few harmonics of a
+curve whose swing level is far below its peaks can dip below zero where the curve
+itself does not, and is refused, naming ``axial``.)
 """
 
 from __future__ import annotations
@@ -43,6 +43,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
+from .load_terms import check_positive_load
 from numpy.typing import ArrayLike
 
 __all__ = ["HarmonicFit", "GaitLoading", "fit_harmonics", "loading_from_waveforms",
@@ -299,7 +301,7 @@ def loading_from_waveforms(shear: ArrayLike, axial: ArrayLike | None = None, *,
     ValueError
         As :func:`fit_harmonics` (naming the argument), ``axial`` of another
         length than ``shear``, and a fitted normal load that does not stay
-        positive (``N_mean <= sum |B_j|``, named as ``axial``).
+        positive over the cycle (named as ``axial``).
     """
     T = _positive("period", period)
     fs = fit_harmonics(shear, n_shear, t=t, period=T, endpoint=endpoint)
@@ -310,10 +312,10 @@ def loading_from_waveforms(shear: ArrayLike, axial: ArrayLike | None = None, *,
             raise ValueError(f"axial has {ax.size} samples but shear has "
                              f"{np.asarray(shear).size}")
         fa = fit_harmonics(ax, n_axial, t=t, period=T, endpoint=endpoint)
-        swing = math.fsum(a for _, a, _ in fa.terms)
-        if not fa.mean > swing:
-            raise ValueError(f"axial: the fitted normal load N_mean={fa.mean!r} does not "
-                             f"exceed sum |B_j| = {swing!r}, so N(t) would not stay positive")
+        try:
+            check_positive_load(fa.mean, tuple(fa.terms))
+        except ValueError as err:
+            raise ValueError(f"axial: as fitted, {err}") from None
     return GaitLoading(fs, fa, T)
 
 

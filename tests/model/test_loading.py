@@ -32,9 +32,9 @@ GAIT = BASE.replace(F_mean=0.0005, harmonics=[(3, 0.0007, 0.4), (2, 0.001, -1.1)
     (dict(N_mean=0.0), "N_mean must be > 0, got 0.0"),
     (dict(N_mean="9"), "N_mean must be a real number"),
     (dict(F_mean=math.nan), "F_mean must be finite"),
-    (dict(N_mean=2.0, normal_harmonics=[(1, 1.0, 0.0), (2, -1.0, 0.0)]),
-     "N_mean=2.0 must exceed sum |B_j| = 2.0"),
-    (dict(normal_harmonics=[(1, 9.81, 0.0)]), "N_mean=9.81 must exceed"),
+    (dict(N_mean=2.0, normal_harmonics=[(1, 1.5, 0.0), (2, 1.0, 0.0)]),
+     "must stay positive; with N_mean=2.0"),
+    (dict(normal_harmonics=[(1, 9.81, 0.0)]), "it is 0.0 at omega t"),
     (dict(harmonics=[(j, 1e-4, 0.0) for j in range(2, MAX_HARMONICS + 3)]), "at most 16"),
     (dict(omega=0.0, harmonics=[(2, 0.001, 0.0)]), "need omega > 0"),
 ])
@@ -42,6 +42,19 @@ def test_bad_loading_is_refused_naming_the_field(changes, words):
     with pytest.raises(ValueError) as err:
         BASE.replace(**changes)
     assert words in str(err.value)
+
+
+def test_a_positive_load_whose_swing_exceeds_its_mean_is_accepted():
+    # 2 + sin(u) - sin(2u) stays above 0.24 although sum |B_j| = 2 = N_mean; and a
+    # load that dips to +0.01 at one phase (u = -pi/2) is proved positive on a grid
+    for nh in ([(1, 1.0, 0.0), (2, -1.0, 0.0)], [(1, 1.0, 0.0), (2, 0.99, math.pi / 2)]):
+        p = BASE.replace(N_mean=2.0, normal_harmonics=nh)
+        u = np.linspace(0.0, 2 * math.pi, 200_001)
+        assert np.min(2.0 + sum(b * np.sin(j * u + ps) for j, b, ps in nh)) > 0.0
+        assert p.varying_load
+    # 2 + sin(u) + cos(2u) touches 0 exactly at u = -pi/2: refused
+    with pytest.raises(ValueError, match="must stay positive|within rounding of zero"):
+        BASE.replace(N_mean=2.0, normal_harmonics=[(1, 1.0, 0.0), (2, 1.0, math.pi / 2)])
 
 
 def test_loading_is_normalised_and_round_trips():

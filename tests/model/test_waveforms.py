@@ -122,12 +122,18 @@ def test_gait_like_curves_shape():
     assert shear.min() < 0.0 < shear.max()
 
 
-def test_realistic_swing_level_fails_the_positivity_bound():
-    """A swing load far below the peaks (0.17 of 2.6): the fitted ``sum |B_j|`` exceeds
-    ``N_mean`` though the curve stays positive; the helper says so, naming ``axial``."""
+def test_a_fit_that_dips_below_zero_is_refused_and_more_harmonics_pass():
+    """A swing load far below the peaks (0.17 of 2.6): with three axial harmonics the fit
+    dips below zero (about -0.008 of the peak) where the curve does not, and the helper
+    says so, naming ``axial``; with four or more the fitted load stays positive
+    (``sum |B_j| > N_mean`` there, so only the grid proof accepts it)."""
     _, axial, shear = gait_like_curves(96)
-    with pytest.raises(ValueError, match="axial: the fitted normal load"):
-        loading_from_waveforms(shear, axial, period=1.0)
+    with pytest.raises(ValueError, match="axial: as fitted, the normal load N.t. .* must "
+                                         "stay positive"):
+        loading_from_waveforms(shear, axial, period=1.0, n_axial=3)
+    load = loading_from_waveforms(shear, axial, period=1.0, n_axial=6)
+    assert sum(abs(b) for _, b, _ in load.axial.terms) > load.axial.mean
+    assert load.axial.rms_error < 0.01
 
 
 @pytest.mark.parametrize("call, words", [
