@@ -26,7 +26,7 @@ from typing import Any, NamedTuple, cast
 
 import numpy as np
 
-from .forces import contact_velocity_array, rolling_force_array
+from .forces import contact_velocity_array, kinetic_friction, rolling_force_array
 from .params import DiskParams
 
 __all__ = ["Regime", "REGIME_BY_CODE", "REGIME_CODE", "LinearCoefficients", "linear_coefficients", "rolling_force",
@@ -160,7 +160,7 @@ contact_velocity = contact_velocity_array
 
 def contact_force(params: DiskParams, regime: Regime | str, t: Any, x: Any,
                   x_dot: Any) -> np.ndarray:
-    """The actual contact force ``P`` [N]: ``P_r`` while rolling, ``s mu_k m g`` while slipping.
+    """The actual contact force ``P`` [N]: ``P_r`` while rolling, ``s mu_k N(t)`` while slipping.
 
     Parameters
     ----------
@@ -178,4 +178,7 @@ def contact_force(params: DiskParams, regime: Regime | str, t: Any, x: Any,
     regime = Regime(regime)
     if regime is Regime.ROLL:
         return rolling_force(params, t, x, x_dot)
-    return np.full(np.shape(np.asarray(t, dtype=float)), regime.sign * params.kinetic_force)
+    tt = np.asarray(t, dtype=float)
+    if not params.varying_load:
+        return np.full(np.shape(tt), regime.sign * params.kinetic_force)
+    return regime.sign * np.asarray(kinetic_friction(params, tt, np), dtype=float)

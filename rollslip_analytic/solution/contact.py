@@ -12,7 +12,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..model.forces import contact_velocity_array as _vc, rolling_force_array as _rolling_force
+from ..model.forces import (contact_velocity_array as _vc, kinetic_friction as _kinetic,
+                            rolling_force_array as _rolling_force)
 from ..model.regimes import REGIME_BY_CODE
 
 if TYPE_CHECKING:
@@ -32,7 +33,7 @@ def contact_quantity(sol: "Solution", t: Any, side: str, what: str) -> Any:
     codes = sol._table.regime[idx]
     roll = codes == 0
     if what == "force":
-        out = SIGN_OF_CODE[codes] * p.kinetic_force
+        out = SIGN_OF_CODE[codes] * _kinetic(p, ts, np)
         if roll.any():
             tr = ts[roll]
             y = sol.states_in(idx[roll], tr)
@@ -44,5 +45,5 @@ def contact_quantity(sol: "Solution", t: Any, side: str, what: str) -> Any:
             y = sol.states_in(idx[slip], ts[slip])
             vc = _vc(p, y[1], y[3])
             out[slip] = vc if what == "vc" else (
-                (p.kinetic_force * SIGN_OF_CODE[codes[slip]]) * vc)
+                (_kinetic(p, ts[slip], np) * SIGN_OF_CODE[codes[slip]]) * vc)
     return sol._unsorted(out, order, shape)
