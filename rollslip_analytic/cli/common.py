@@ -271,6 +271,10 @@ def add_param_options(ap: argparse.ArgumentParser, skip: tuple[str, ...] = ()) -
         if name == "I":
             g.add_argument(flag, dest=name, type=finite_float, default=None,
                            help=f"{_PARAM_HELP[name]} (default: uniform disk m R^2/2)")
+        elif name == "F":       # None until resolved: a --load file may set it (loading.py)
+            g.add_argument(flag, dest=name, type=finite_float, default=None,
+                           help=f"{_PARAM_HELP[name]} (default {thesis[name]:g}, or the "
+                                f"--load file's F)")
         else:
             g.add_argument(flag, dest=name, type=finite_float, default=thesis[name],
                            help=f"{_PARAM_HELP.get(name, name)} (default {thesis[name]:g})")
@@ -297,4 +301,11 @@ def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
         ``--load`` file (:mod:`.loading`).
     """
     values = {name: getattr(args, name) for name in param_fields() if name not in fixed}
-    return DiskParams(**values, **loading_from_args(args), **fixed)
+    loading = loading_from_args(args)
+    if "F" in values:
+        if "F" in loading and values["F"] is not None:
+            raise ValueError(f"F is given both in --load {args.load_file} and as --F")
+        if values["F"] is None:
+            values["F"] = loading.pop("F", DiskParams.thesis().F)
+    loading.pop("F", None)
+    return DiskParams(**values, **loading, **fixed)

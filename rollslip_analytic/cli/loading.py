@@ -13,8 +13,9 @@ Beyond the single sinusoid ``F sin(omega t)`` (``docs/model.md`` section 1):
 ``--load FILE``
     the same four fields from a JSON file (or TOML, ``.toml``, on Python 3.11+):
     ``{"F_mean": 0.0005, "harmonics": [[2, 0.001, 0.3]], "N_mean": 9.81,
-    "normal_harmonics": [[2, 1.5, 0.0]]}``, every key optional.  A field given both
-    in the file and as an option is refused.
+    "normal_harmonics": [[2, 1.5, 0.0]]}``, every key optional, and ``F`` too (the
+    amplitude of ``F sin(omega t)``: 0 when a ``j = 1`` harmonic takes its place).  A
+    field given both in the file and as an option is refused.
 """
 
 from __future__ import annotations
@@ -83,10 +84,10 @@ def _read_file(path: str) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ValueError(f"--load {path}: expected an object of loading fields, "
                          f"got {type(data).__name__}")
-    unknown = sorted(set(data) - set(LOAD_FIELDS))
+    unknown = sorted(set(data) - set(LOAD_FIELDS) - {"F"})
     if unknown:
         raise ValueError(f"--load {path}: unknown field(s) {', '.join(unknown)}; "
-                         f"known: {', '.join(LOAD_FIELDS)}")
+                         f"known: F, {', '.join(LOAD_FIELDS)}")
     return data
 
 

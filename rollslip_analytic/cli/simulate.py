@@ -198,8 +198,16 @@ def _loading_lines(p: DiskParams) -> list[str]:
     if p.F_mean != 0.0:
         out.append(f"shear preload F_mean={p.F_mean:g} N")
     for j, a, ph in p.harmonics:
-        out.append(f"shear harmonic {a:g} sin({j} omega t + {ph:g}) N")
+        out.append(f"shear harmonic {a:g} sin({_arg(j, ph)}) N")
     if p.N_mean is not None or p.normal_harmonics:
-        terms = "".join(f" + {b:g} sin({j} omega t + {ps:g})" for j, b, ps in p.normal_harmonics)
+        terms = "".join(f" + {b:g} sin({_arg(j, ps)})" for j, b, ps in p.normal_harmonics)
         out.append(f"normal load N(t) = {p.normal_load:g}{terms} N")
     return out
+
+
+def _arg(j: int, phase: float) -> str:
+    """``j omega t + phase`` as text."""
+    lead = "omega t" if j == 1 else f"{j} omega t"
+    if phase == 0.0:
+        return lead
+    return f"{lead} {'-' if phase < 0 else '+'} {abs(phase):g}"

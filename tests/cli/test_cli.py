@@ -103,7 +103,8 @@ def test_parameter_options_are_the_dataclass_fields_with_thesis_defaults():
     thesis = DiskParams.thesis()
     assert common.params_from_args(args) == thesis
     for name in fields:
-        expected = None if name == "I" else getattr(thesis, name)
+        # I: None is the uniform disk; F: None until resolved (a --load file may set it)
+        expected = None if name in ("I", "F") else getattr(thesis, name)
         assert getattr(args, name) == expected, name
     # I follows m and R (uniform disk) unless given
     assert common.params_from_args(build_parser().parse_args(["simulate", "--m", "2"])).I == \

@@ -45,7 +45,8 @@ def test_a_load_file_in_json_or_toml(tmp_path):
     ('{"harmonix": []}', [], "unknown field(s) harmonix"),
     ('[1, 2]', [], "expected an object of loading fields, got list"),
     ('{"harmonics": [[2, 1e-3]]}', [], "harmonics[0] must be a triple"),
-    ('{"N_mean": 1.0, "normal_harmonics": [[2, 2.0, 0]]}', [], "N(t) must stay positive"),
+    ('{"N_mean": 1.0, "normal_harmonics": [[2, 2.0, 0]]}', [], "N(t) = N_mean + sum_j B_j"),
+    ('{"F": 0.001}', ["--F", "0.002"], "F is given both in --load"),
     ('{oops', [], "not valid JSON"),
 ])
 def test_a_bad_load_is_one_line_and_exit_code_2(tmp_path, capsys, content, argv, words):
@@ -53,6 +54,15 @@ def test_a_bad_load_is_one_line_and_exit_code_2(tmp_path, capsys, content, argv,
     f.write_text(content)
     assert main(["simulate", "--periods", "1", "--load", str(f), *argv]) == 2
     one_line_fault(capsys, "simulate", words)
+
+
+def test_a_load_file_may_set_F_for_a_first_harmonic_in_its_place(tmp_path):
+    f = tmp_path / "j1.json"
+    f.write_text('{"F": 0.0, "harmonics": [[1, 0.003, 0.5]]}')
+    assert _params(["--load", str(f)]) == DiskParams.thesis(F=0.0, harmonics=[(1, 0.003, 0.5)])
+    g = tmp_path / "mean.json"
+    g.write_text('{"F_mean": 0.001}')
+    assert _params(["--load", str(g)]).F == DiskParams.thesis().F      # the default F stays
 
 
 def test_a_harmonic_number_that_is_not_an_integer(capsys):
