@@ -27,6 +27,8 @@ import numpy as np
 
 from ..model.jit import kernel
 from ._core import core, higher
+from ._harm import core_x, higher_x, start_x
+from ._harm_bounds import dd_window_bounds, harm_derivative_bound
 from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF_BAI, CF_BAR,
                      CF_BBI, CF_BBR, CF_BKIND, CF_CAP0, CF_CPHI, CF_DDA0, CF_DDA1, CF_DDB0,
                      CF_DDB1, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_ENV, CF_FA,
@@ -36,9 +38,11 @@ from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF
                      RC_A1R, RC_A2I, RC_A2R, RC_BEAT, RC_DD, RC_FMAG0, RC_FMAG1, RC_HP,
                      RC_INVDI, RC_INVDR, RC_IR2, RC_KAPPA, RC_KEXIT, RC_KIND, RC_LIP0, RC_LIP1,
                      RC_LSLOW, RC_OM, RC_P, RC_PR0I, RC_PR0R, RC_PR1I, RC_PR1R, RC_PW0I,
-                     RC_PW0R, RC_PW1I, RC_PW1R, RC_Q, RC_RMAG0, RC_RMAG1, RC_S, RC_TAR, RC_W)
+                     RC_PW0R, RC_PW1I, RC_PW1R, RC_Q, RC_RMAG0, RC_RMAG1, RC_S, RC_TAR, RC_W,
+                     CF_HH0, CF_HH1, RC_ENVX, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_R, RC_XM2,
+                     RC_XM3)
 
-__all__ = ["BOUND_SAFETY", "bound_constants", "probe", "derivative_bound",
+__all__ = ["BOUND_SAFETY", "bound_constants", "probe", "probe_x", "derivative_bound",
            "global_exit_bound", "envelope"]
 
 #: Relative safety factor applied to every rigorous bound, covering the rounding
@@ -56,9 +60,18 @@ def _comb(n: int, k: int) -> float:
 
 
 @kernel
+def _hom0(rc: np.ndarray, cf: np.ndarray) -> tuple[float, float]:
+    """``(h(0), h'(0))`` of the homogeneous part of the representation: ``(al0, al1)``,
+    plus ``(hh0, hh1)`` of the extra harmonics (:mod:`._harm`) when there are any."""
+    if rc[RC_NH] == 0.0:
+        return cf[CF_AL0], cf[CF_AL1]
+    return cf[CF_AL0] + cf[CF_HH0], cf[CF_AL1] + cf[CF_HH1]
+
+
+@kernel
 def _hom_ic(rc: np.ndarray, cf: np.ndarray, k: int) -> tuple[float, float]:
     """``(h^(k)(0), h^(k+1)(0))`` of the homogeneous part of the representation."""
-    h0, h1 = cf[CF_AL0], cf[CF_AL1]
+    h0, h1 = _hom0(rc, cf)
     p, q = rc[RC_P], rc[RC_Q]
     for _ in range(k):
         h0, h1 = h1, -p * h1 - q * h0
@@ -75,7 +88,8 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
         # y - yc = Re(Fc e^{i w s} + beta e^{r1 s})
         A = rc[RC_A]
         Fc = complex(A * cf[CF_WI], -A * cf[CF_WR])           # -i A W
-        beta = complex(cf[CF_AL0], -(rc[RC_HP] * cf[CF_AL0] + cf[CF_AL1]) / rc[RC_OM])
+        al0, al1 = _hom0(rc, cf)
+        beta = complex(al0, -(rc[RC_HP] * al0 + al1) / rc[RC_OM])
         ab = abs(beta)
         Fa = complex(rc[RC_PW0R], rc[RC_PW0I]) * Fc
         Ba = complex(rc[RC_PR0R], rc[RC_PR0I]) * beta
@@ -89,6 +103,10 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
         # the rounding terms cover a few ulps of the parts' sizes in the complex sums
         cf[CF_RA] = 1e-14 * (rc[RC_FMAG0] + rc[RC_RMAG0] * ab)
         cf[CF_RB] = 1e-14 * (rc[RC_FMAG1] + rc[RC_RMAG1] * ab)
+        if rc[RC_NH] != 0.0:
+            # the extra harmonics' particular parts, by the triangle inequality
+            cf[CF_RA] += rc[RC_HFA]
+            cf[CF_RB] += rc[RC_HFB]
         cf[CF_BKIND] = BOUND_SIGNAL
         return
     if rc[RC_KIND] == KIND_UNDER:
@@ -111,6 +129,9 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
     cf[CF_LIMINF], cf[CF_M0CAP] = lim_inf, m0_cap
     cf[CF_HA0], cf[CF_HA1], cf[CF_FA] = abs(ha0), abs(ha1), fa
     cf[CF_HB0], cf[CF_HB1], cf[CF_FB] = abs(hb0), abs(hb1), fb
+    if rc[RC_NH] != 0.0:
+        cf[CF_FA] += rc[RC_HFA]
+        cf[CF_FB] += rc[RC_HFB]
     cf[CF_CAP0] = cf[CF_DDA0] = cf[CF_DDA1] = cf[CF_DDB0] = cf[CF_DDB1] = 0.0
     if dd:
         # |G^(k)| <= |invd| sum_j C(k,j) w^(k-j) (|phi1^(j)| + |phi2^(j)|), with
@@ -134,16 +155,30 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
 
 
 @kernel
-def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
-          ) -> tuple[float, float, float, float, float]:
-    """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
-    at local time ``sig``, and rigorous bounds of ``|f''|``, ``|f'''|`` on
-    ``[sig, sig + H]``.  One closed-form evaluation; none at ``sig = 0``."""
-    if sig == 0.0:
-        y, yd, s_abs, c_abs, E = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0
+def probe_x(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
+            ) -> tuple[float, float, float, float, float, float, float, float]:
+    """``(f, f', f'', M2, M3, l0, l1, l2)``: the exit quantity and its first two time
+    derivatives at local time ``sig``, rigorous bounds ``M2``, ``M3`` on ``[sig, sig +
+    H]`` and, rolling, the moving friction limit's harmonic part ``mu_s N(t) - mu_s
+    N_mean`` and its first two rates at ``sig`` (zeros without a varying normal load).
+    Rolling, ``M2`` and ``M3`` bound the second and third derivatives of both exit
+    functions ``+-P_r - mu_s N(t)`` (those of ``P_r`` plus those of the moving limit);
+    in slip those of ``s vc``.  One closed-form evaluation; none at ``sig = 0``."""
+    harm = rc[RC_NH] != 0.0
+    g0 = g1 = g2 = a0 = a1 = a2 = am1 = 0.0
+    if harm:
+        if sig == 0.0:
+            y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = start_x(rc, cf)
+        else:
+            y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = core_x(
+                rc, cf, sig, False)
+        ydd, yddd, y4 = higher_x(rc, y, yd, s_abs, c_abs, g0, g1, g2)
     else:
-        y, yd, s_abs, c_abs, E = core(rc, cf, sig, False)
-    ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
+        if sig == 0.0:
+            y, yd, s_abs, c_abs, E = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0
+        else:
+            y, yd, s_abs, c_abs, E = core(rc, cf, sig, False)
+        ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
     if cf[CF_BKIND] == BOUND_NONE:
         bound_constants(rc, cf)
     if cf[CF_BKIND] == BOUND_SIGNAL:
@@ -170,13 +205,36 @@ def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
             j0 = 2.0 * s2 if 2.0 * s2 < cf[CF_CAP0] else cf[CF_CAP0]
             Ma += cf[CF_DDA0] * j0 + cf[CF_DDA1] * E
             Mb += cf[CF_DDB0] * j0 + cf[CF_DDB1] * E
+    if harm and rc[RC_HDD] != 0.0:
+        da, db = dd_window_bounds(rc, sig + H, E)
+        Ma += da
+        Mb += db
     k = rc[RC_KEXIT]
     ks = k * BOUND_SAFETY
     s = rc[RC_S]
     if s == 0.0:
-        return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb
+        if harm:
+            return (k * ydd, k * yddd, k * y4, ks * Ma + BOUND_SAFETY * rc[RC_XM2],
+                    ks * Mb + BOUND_SAFETY * rc[RC_XM3], a0, a1, a2)
+        return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb, 0.0, 0.0, 0.0
+    if harm:
+        R = rc[RC_R]
+        vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig - R * am1
+        return (s * vc, s * (ydd - rc[RC_TAR] - R * a0), s * (yddd - R * a1),
+                ks * Ma + BOUND_SAFETY * rc[RC_XM2], ks * Mb + BOUND_SAFETY * rc[RC_XM3],
+                0.0, 0.0, 0.0)
     vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig
-    return s * vc, s * (ydd - rc[RC_TAR]), s * yddd, ks * Ma, ks * Mb
+    return s * vc, s * (ydd - rc[RC_TAR]), s * yddd, ks * Ma, ks * Mb, 0.0, 0.0, 0.0
+
+
+@kernel
+def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
+          ) -> tuple[float, float, float, float, float]:
+    """``(f, f', f'', M2, M3)`` of :func:`probe_x`: the exit quantity and its first two
+    time derivatives at local time ``sig``, and rigorous bounds of the second and third
+    derivatives' magnitudes on ``[sig, sig + H]``."""
+    v, v1, v2, M2, M3, _, _, _ = probe_x(rc, cf, sig, H)
+    return v, v1, v2, M2, M3
 
 
 @kernel
@@ -227,6 +285,8 @@ def derivative_bound(rc: np.ndarray, cf: np.ndarray, k: int, s1: float, s2: floa
                 b2 = math.pow(n2, float(j - 1)) * E1
             tot += _comb(k, j) * math.pow(w, float(k - j)) * (b1 + b2)
         b += A * abs(complex(rc[RC_INVDR], rc[RC_INVDI])) * tot
+    if rc[RC_NH] != 0.0:
+        b += harm_derivative_bound(rc, k, s1, s2)
     return b * BOUND_SAFETY
 
 
@@ -241,15 +301,20 @@ def envelope(rc: np.ndarray, cf: np.ndarray) -> bool:
     """Whether the rolling force has the simple form
     ``P_r(sigma) = Re(e^{i omega sigma} (a + b e^{-a1 sigma}))`` (underdamped rolling,
     particular+homogeneous form); if so ``(a, b, a1)`` are stored in ``cf``.
-    ``|a + b e^{-a1 sigma}|`` varies at the beat ``|omega - W|`` and decays at ``p/2``."""
+    ``|a + b e^{-a1 sigma}|`` varies at the beat ``|omega - W|`` and decays at ``p/2``.
+    With extra harmonics (none in the divided-difference form) ``b`` holds the whole
+    homogeneous part and ``|P_r|`` exceeds the envelope by at most ``RC_ENVX`` (their
+    particular parts, ``(I/R^2) sum |W_j| nu^2``)."""
     if cf[CF_ENV] != 0.0:
         return cf[CF_ENV] > 0.0
-    if rc[RC_S] != 0.0 or rc[RC_KIND] != KIND_UNDER or rc[RC_DD] != 0.0:
+    if (rc[RC_S] != 0.0 or rc[RC_KIND] != KIND_UNDER or rc[RC_DD] != 0.0
+            or rc[RC_HDD] != 0.0):
         cf[CF_ENV] = -1.0
         return False
     k = rc[RC_IR2]
     Om, hp, w = rc[RC_OM], rc[RC_HP], rc[RC_W]
-    beta = complex(cf[CF_AL0], -(hp * cf[CF_AL0] + cf[CF_AL1]) / Om)
+    al0, al1 = _hom0(rc, cf)
+    beta = complex(al0, -(hp * al0 + al1) / Om)
     r1 = complex(-hp, Om)
     a = k * 1j * rc[RC_A] * w * w * complex(cf[CF_WR], cf[CF_WI])
     b = k * r1 * r1 * beta

@@ -23,7 +23,7 @@ from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI,
                      RC_P, RC_Q, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH, RC_WL, RC_YC)
 from .phases import PHASE_EXACT_ABOVE, product_error, reduced_phase_parts
 
-__all__ = ["cf_init", "homogeneous", "core", "higher", "theta_of", "state", "exit3", "derivatives",
+__all__ = ["cf_init", "homogeneous", "core_parts", "core", "higher", "theta_of", "state", "exit3", "derivatives",
            "evaluate"]
 
 _product_error = product_error          # (compiled: exact.phases is part of the kernel)
@@ -117,12 +117,13 @@ def homogeneous(rc: np.ndarray, sig: float, fix_always: bool
 
 
 @kernel
-def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
-         ) -> tuple[float, float, float, float, float]:
-    """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig``; ``E`` is the
-    slowest homogeneous decay factor there.  The rounding of the phases ``W sig``
-    and ``omega sig`` is compensated above :data:`PHASE_EXACT_ABOVE` (always, with
-    ``fix_always``: the dense output's convention)."""
+def core_parts(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
+               ) -> tuple[float, float, float, float, float, float, float, float, float,
+                          float, float, float]:
+    """:func:`core` and the parts it is built from, ``(y, y', sin(omega t),
+    cos(omega t), E, cos(omega sig), sin(omega sig), Phi0, Phi1, cos W sig,
+    sin W sig, expm1(-p sig/2))`` (the extra harmonics, :mod:`._harm`, are built
+    from the same parts)."""
     q, w, p, A, yc = rc[RC_Q], rc[RC_W], rc[RC_P], rc[RC_A], rc[RC_YC]
     dd = rc[RC_DD] != 0.0
     phi0, phi1, E, cO, sO, em1 = homogeneous(rc, sig, fix_always)
@@ -156,6 +157,18 @@ def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
         al0, al1 = cf[CF_AL0], cf[CF_AL1]
         y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
         yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
+    return y, yd, s_abs, c_abs, E, cw, sw, phi0, phi1, cO, sO, em1
+
+
+@kernel
+def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
+         ) -> tuple[float, float, float, float, float]:
+    """``(y, y', sin(omega t), cos(omega t), E)`` at local time ``sig``; ``E`` is the
+    slowest homogeneous decay factor there.  The rounding of the phases ``W sig``
+    and ``omega sig`` is compensated above :data:`PHASE_EXACT_ABOVE` (always, with
+    ``fix_always``: the dense output's convention).  The single-harmonic forcing only
+    (``A sin(omega t) + C``); :func:`._harm.core_x` adds the extra harmonics."""
+    y, yd, s_abs, c_abs, E, _, _, _, _, _, _, _ = core_parts(rc, cf, sig, fix_always)
     return y, yd, s_abs, c_abs, E
 
 

@@ -16,13 +16,13 @@ import math
 import numpy as np
 
 from ..model.jit import kernel
-from ..model.packed import NO_END, R as P_R, RESUME, ROLL, T_END, THR
+from ..model.packed import N_NH, NO_END, R as P_R, RESUME, ROLL, T_END, THR
 from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_regime,
-                           rolling_rates)
+                           rolling_rates, threshold_rates)
 from ..model.switching import MAX_ZERO_RUN
-from ._core import cf_init, exit3, state
+from ._harm import cf_init_x, exit3_x, state_x
 from ._scan import NONE, find_exit
-from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_P, RC_Q, RC_TAR
+from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
 
 __all__ = ["advance", "run_chunk", "OK", "DONE", "FULL", "E_STATE_NAN", "E_RESUME",
            "E_SEGLIMIT", "E_CHATTER", "N_ERR", "N_RUNSTATE"]
@@ -46,12 +46,14 @@ def _rising_through_zero(rc: np.ndarray, cf: np.ndarray, sig: float, x: float,
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the end
     of the slip: ``s vc`` must be decreasing there, but its exact derivative says it
     is increasing by more than the derivative's own rounding error."""
-    dv = exit3(rc, cf, sig)[1]
+    dv = exit3_x(rc, cf, sig)[1]
     if dv <= 0.0:
         return False
     y = x - rc[RC_L]
     noise = 16.0 * EPS * (abs(rc[RC_A]) + abs(rc[RC_P] * xd) + abs(rc[RC_Q] * y) + abs(rc[RC_C])
                           + abs(rc[RC_TAR]))
+    if rc[RC_NH] != 0.0:
+        noise += 16.0 * EPS * rc[RC_XNOISE]
     return dv > noise
 
 
@@ -67,7 +69,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
     its dense output agree to the last bit."""
     _context(err, r, t_start, x0, v0, th0, thd0)
     rc = RC[r]
-    cf_init(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
+    cf_init_x(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
     span = t_max - t_start
     sig_from = sig_last = 0.0
     resumes = 0
@@ -87,7 +89,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         else:
             t_end = t_start + sig        # rounded to nearest, then the local time it stands for
             sig = t_end - t_start
-        x, xd, th, thd = state(rc, cf, sig)
+        x, xd, th, thd = state_x(rc, cf, sig)
         y_end[0], y_end[1], y_end[2], y_end[3] = x, xd, th, thd
         if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th)
                 and math.isfinite(thd)):
@@ -114,10 +116,16 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         sig_last = sig
         # a no-end event inside the segment: scan on from it; past a tangential touch,
         # from its mirror point, where |P_r| is back at its level and moving inward
+        # (with a varying normal load, where |P_r| - mu_s N(t) is back at 0)
         if r != ROLL:
             sig_from = sig
         else:
-            _, dP, d2P = rolling_rates(P, t_end, x, xd)
+            Pr, dP, d2P = rolling_rates(P, t_end, x, xd)
+            if P[N_NH] > 0.0:
+                _, dthr, d2thr = threshold_rates(P, t_end)
+                if Pr < 0.0:
+                    dP, d2P = -dP, -d2P
+                dP, d2P = dP - dthr, d2P - d2thr
             sig_from = sig + 2.0 * abs(dP) / abs(d2P)
 
 

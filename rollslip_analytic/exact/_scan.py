@@ -18,11 +18,14 @@ import numpy as np
 
 from ..model.jit import kernel
 from ..model.rules import EPS
-from ._bounds import derivative_bound, envelope, global_exit_bound, probe
+from ._bounds import derivative_bound, envelope, global_exit_bound, probe_x
 from ._core import core, exit3, higher
+from ._harm import core_x, exit_level, higher_x, start_x
+from ._harm_bounds import aux_bound
 from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
-                     CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_FTERMS, RC_HP, RC_KEXIT, RC_L,
-                     RC_P, RC_Q, RC_S, RC_SFACT, RC_TAR, RC_W)
+                     CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
+                     RC_KEXIT, RC_L, RC_NH, RC_NUMAX, RC_P, RC_Q, RC_R, RC_S, RC_SFACT, RC_TAR,
+                     RC_THRMIN, RC_W, RC_XNOISE)
 from .taylor import SAFE, first_root, start_step, steps
 
 __all__ = ["find_exit", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
@@ -59,6 +62,14 @@ def scale(rc: np.ndarray, cf: np.ndarray) -> float:
 def _start_noise(rc: np.ndarray, cf: np.ndarray, H: float) -> float:
     """Evaluation error of the exit function next to the segment start (a few ulps of
     the largest term in it), the size below which a crossing is a tie."""
+    if rc[RC_NH] != 0.0:
+        # with the extra harmonics' forcing (and the moving limit's, rolling) added
+        if rc[RC_S] == 0.0:
+            return 16.0 * EPS * (abs(rc[RC_KEXIT]) * (abs(rc[RC_A]) + abs(rc[RC_P] * cf[CF_V0])
+                                                      + abs(rc[RC_Q] * cf[CF_Y0])
+                                                      + abs(rc[RC_C])) + rc[RC_XNOISE])
+        return 16.0 * EPS * (abs(cf[CF_V0]) + abs(cf[CF_VC0])
+                             + (abs(rc[RC_A]) + abs(rc[RC_TAR]) + rc[RC_XNOISE]) * H)
     if rc[RC_S] == 0.0:
         return 16.0 * EPS * abs(rc[RC_KEXIT]) * (abs(rc[RC_A]) + abs(rc[RC_P] * cf[CF_V0])
                                                  + abs(rc[RC_Q] * cf[CF_Y0]) + abs(rc[RC_C]))
@@ -80,7 +91,20 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     below the exit function's evaluation error ``noise`` (a crossing that small is a tie,
     as in ``start_step``): ``h`` is shortened until they do."""
     A, p, q, w, C = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W], rc[RC_C]
-    if sig == 0.0:
+    harm = rc[RC_NH] != 0.0
+    # the extra harmonics' forcing g, and R times theta's extra acceleration ra (k-th rates)
+    g = np.zeros(4)
+    ra = np.zeros(4)
+    if harm:
+        if sig == 0.0:
+            y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
+                start_x(rc, cf)
+        else:
+            y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
+                core_x(rc, cf, sig, False)
+        for i in range(4):
+            ra[i] *= rc[RC_R]
+    elif sig == 0.0:
         y, yd, sa, ca = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI]
     else:
         y, yd, sa, ca, _ = core(rc, cf, sig, False)
@@ -90,21 +114,29 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     aA = abs(A)
     d[0], d[1] = y, yd
     T[0], T[1] = abs(y) + abs(rc[RC_L]), abs(yd)
-    d[2], d[3], d[4] = higher(rc, y, yd, sa, ca)
+    wT = w
+    if harm:
+        d[2], d[3], d[4] = higher_x(rc, y, yd, sa, ca, g[0], g[1], g[2])
+        aA += rc[RC_XNOISE]             # the harmonics' forcing sizes (nu <= nu_max)
+        wT = max(w, rc[RC_NUMAX])
+    else:
+        d[2], d[3], d[4] = higher(rc, y, yd, sa, ca)
     T[2] = aA + abs(p * yd) + q * T[0] + abs(C)
-    T[3] = aA * w + p * T[2] + q * T[1]
-    T[4] = aA * w * w + p * T[3] + q * T[2]
-    d[5] = -A * w * w * w * ca - p * d[4] - q * d[3]
-    T[5] = aA * w * w * w + p * T[4] + q * T[3]
+    T[3] = aA * wT + p * T[2] + q * T[1]
+    T[4] = aA * wT * wT + p * T[3] + q * T[2]
+    d[5] = -A * w * w * w * ca - p * d[4] - q * d[3] + g[3]
+    T[5] = aA * wT * wT * wT + p * T[4] + q * T[3]
     s, taR = rc[RC_S], rc[RC_TAR]
     for k in range(1, 5):
-        gk = -s * (d[2] - taR) if k == 1 else -s * d[k + 1]
+        gk = -s * (d[2] - taR - ra[0]) if k == 1 else -s * (d[k + 1] - ra[k - 1])
         nk = 16.0 * EPS * ((T[2] + abs(taR)) if k == 1 else T[k + 1])
         if abs(gk) <= nk:
             continue
         if gk > 0.0 or k <= 2:
             return 0.0          # outward, or an order start_step has judged already
         M = derivative_bound(rc, cf, k + 2, sig, sig + H)
+        if harm:
+            M += aux_bound(rc, k, True) * (1.0 + 1e-9)
         h = H if not M > 0.0 else min(H, (k + 1) * (-gk) / M * SAFE)
         # shorten h until each lower-order term is at most noise / (k - 1)
         fact = 1.0
@@ -120,6 +152,12 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
 @kernel
 def _fun(rc: np.ndarray, cf: np.ndarray, side: float, level: float, x: float
          ) -> tuple[float, float, float]:
+    """``side * v - level`` and its first two rates at local time ``x``, ``v`` the exit
+    quantity; with extra harmonics ``level`` is the mean of the moving friction limit
+    (rolling) and its harmonic part is added here."""
+    if rc[RC_NH] != 0.0:
+        a, b, c, l0, l1, l2 = exit_level(rc, cf, x)
+        return side * a - (level + l0), side * b - l1, side * c - l2
     a, b, c = exit3(rc, cf, x)
     return side * a - level, side * b, side * c
 
@@ -254,16 +292,19 @@ def _refine(rc: np.ndarray, cf: np.ndarray, side: float, level: float, x: float,
 @kernel
 def _both_sides(rc: np.ndarray, cf: np.ndarray, sig: float, v: float, v1: float, v2: float,
                 M2: float, M3: float, H: float, thr: float, smax: float, method: int,
-                stats: np.ndarray, err: np.ndarray, sig0: float) -> tuple[int, float]:
+                stats: np.ndarray, err: np.ndarray, sig0: float, l0: float, l1: float,
+                l2: float) -> tuple[int, float]:
     """One rolling scan step analysing both exit functions ``+-P_r - thr`` (when ``|P_r|``
     can swing across its whole range within the window): ``(EVENT or NONE or a fault,
-    time)`` when the scan is over, ``(CONTINUE, next time)`` otherwise."""
+    time)`` when the scan is over, ``(CONTINUE, next time)`` otherwise.  ``l0, l1, l2``:
+    the moving friction limit's harmonic part and its rates at ``sig`` (zeros for a
+    constant normal load)."""
     best_safe = H
     have = False
     c_safe = c_sure = c_side = c_f = c_d1 = c_d2 = 0.0
     for k in range(2):
         side = 1.0 if k == 0 else -1.0
-        f, d1, d2 = side * v - thr, side * v1, side * v2
+        f, d1, d2 = side * v - (thr + l0), side * v1 - l1, side * v2 - l2
         if f >= 0.0:
             if sig != sig0:
                 return EVENT, sig
@@ -301,9 +342,12 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
               sig0: float, stats: np.ndarray, err: np.ndarray) -> tuple[int, float]:
     """First exit time of the segment ``cf`` in local time ``(sig0, smax]``:
     ``(EVENT, time)``, ``(NONE, _)`` when the segment reaches ``smax`` without one,
-    or a fault.  Rolling: ``|P_r|`` reaching ``thr = mu_s m g``; slip: ``s vc``
-    reaching 0 (a slip started at a switch, or resumed at ``sig0 > 0``, starts on
-    the boundary)."""
+    or a fault.  Rolling: ``|P_r|`` reaching the friction limit, ``thr = mu_s N_mean``
+    (``mu_s m g`` by default) plus, with a varying normal load, its harmonic part: the
+    exit functions ``+-P_r - mu_s N(t)`` are scanned as they are, with bounds of their own
+    derivatives (``_bounds.probe_x``), so a crossing is found wherever ``|P_r| - mu_s
+    N(t)`` has its worst margin, also while ``|P_r|`` falls; slip: ``s vc`` reaching 0 (a
+    slip started at a switch, or resumed at ``sig0 > 0``, starts on the boundary)."""
     sc = scale(rc, cf)
     if not sc < SCALE_LIMIT:
         err[0] = sc
@@ -313,6 +357,11 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
     cap = rc[RC_CAP]
     env = envelope(rc, cf) if rolling else False
     env_thr = thr * _ENV_MARGIN
+    env_x = 0.0
+    if rc[RC_NH] != 0.0:
+        # the lowest friction limit, and how far |P_r| can exceed the envelope
+        env_thr = rc[RC_THRMIN] * _ENV_MARGIN
+        env_x = rc[RC_ENVX]
     ea = eb = complex(0.0, 0.0)
     abs_b = abs_a1 = hp = beat = 0.0
     if env:
@@ -339,7 +388,7 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             # slowly varying amplitude of P_r: skip stretches where it stays below mu_s m g
             dec = math.exp(-hp * sig)
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
-            amp = abs(z)
+            amp = abs(z) + env_x
             if amp < env_thr:
                 lip = abs_b * abs_a1 * dec
                 w = math.inf if lip == 0.0 else (env_thr - amp) / lip
@@ -354,18 +403,21 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
                 return NONE, sig
             next_global = it + 64
         H = cap if cap < rem else rem
-        v, v1, v2, M2, M3 = probe(rc, cf, sig, H)
+        v, v1, v2, M2, M3, l0, l1, l2 = probe_x(rc, cf, sig, H)
         stats[0] += 1
         if not (v - v == 0.0 and v1 - v1 == 0.0 and M2 - M2 == 0.0 and M3 - M3 == 0.0):
             # a NaN or infinite value or bound: no step can be proven (never step by NaN)
             return _stall(err, 0, sig, math.nan, v, v1, M2, M3)
+        lev = thr
         if rolling:
             # the side |P_r| is on first; the far side (-|P_r| - thr <= -thr) is
             # analysed fully only if its quadratic bound does not clear the step
+            # (l0, l1, l2: the moving limit's harmonic part, zeros for a constant load)
+            lev = lev + l0
             if v >= 0.0:
-                side, f, d1, d2 = 1.0, v - thr, v1, v2
+                side, f, d1, d2 = 1.0, v - lev, v1 - l1, v2 - l2
             else:
-                side, f, d1, d2 = -1.0, -v - thr, -v1, -v2
+                side, f, d1, d2 = -1.0, -v - lev, -v1 - l1, -v2 - l2
             level = thr
         else:
             side, level, f, d1, d2 = -1.0, 0.0, -v, -v1, -v2
@@ -380,15 +432,15 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             if h0 <= 0.0:
                 return EVENT, sig
             if rolling:
-                h0 = min(h0, first_root(-side * v - thr, -d1, 0.5 * M2) * SAFE)
+                h0 = min(h0, first_root(-side * v - lev, -side * v1 - l1, 0.5 * M2) * SAFE)
             if h0 >= rem:
                 return NONE, sig
             sig += h0
             continue
         safe, sure = steps(f, d1, d2, M2, M3, H)
-        if rolling and first_root(-side * v - thr, -d1, 0.5 * M2) < safe:
+        if rolling and first_root(-side * v - lev, -side * v1 - l1, 0.5 * M2) < safe:
             st, val = _both_sides(rc, cf, sig, v, v1, v2, M2, M3, H, thr, smax, method,
-                                  stats, err, sig0)
+                                  stats, err, sig0, l0, l1, l2)
             if st != CONTINUE:
                 return st, val
             sig = val

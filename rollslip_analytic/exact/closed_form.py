@@ -65,12 +65,12 @@ from ..dense import DenseOutput
 from ..model.packed import params_vector
 from ..model.params import DiskParams
 from ..model.regimes import Regime
-from . import _bounds, _core
+from . import _bounds, _core, _harm, _harm_bounds
 from . import layout as _L
 from .constants import RESONANCE_SWITCH, RegimeConstants, regime_constants
 from .phases import reduced_phase
 
-__all__ = ["ClosedForm", "RESONANCE_SWITCH", "reduced_phase"]
+__all__ = ["ClosedForm", "RESONANCE_SWITCH", "reduced_phase", "evaluate"]
 
 _CODE = {Regime.ROLL: 0, Regime.SLIP_POS: 1, Regime.SLIP_NEG: 2}
 #: The segment-record columns exposed as attributes (name -> column).
@@ -78,6 +78,15 @@ _COLUMNS = {"x0": _L.CF_X0, "v0": _L.CF_V0, "theta0": _L.CF_TH0, "thetad0": _L.C
             "vc_start": _L.CF_VC0, "sphi": _L.CF_SPHI, "cphi": _L.CF_CPHI, "y0": _L.CF_Y0,
             "u0": _L.CF_U0, "u1": _L.CF_U1, "al0": _L.CF_AL0, "al1": _L.CF_AL1,
             "Wr": _L.CF_WR, "Wi": _L.CF_WI}
+
+
+def evaluate(P: np.ndarray, RC: np.ndarray, *args: np.ndarray) -> None:
+    """The compiled dense evaluation (``_core.evaluate``'s arguments): the plain kernel
+    for the single-harmonic model, :func:`._harm.evaluate_x` with extra harmonics."""
+    if RC[0, _L.RC_NH] == 0.0:
+        _core.evaluate(P, RC, *args)
+    else:
+        _harm.evaluate_x(P, RC, *args)
 
 
 class ClosedForm:
@@ -116,7 +125,7 @@ class ClosedForm:
         regime = Regime(regime)
         x0, v0, th0, thd0 = (float(v) for v in y_start)
         self._setup(params, regime, float(t_start), (x0, v0, th0, thd0))
-        _core.cf_init(self._P, self._RC, _CODE[regime], self.t_start, x0, v0, th0, thd0,
+        _harm.cf_init_x(self._P, self._RC, _CODE[regime], self.t_start, x0, v0, th0, thd0,
                       0.0 if vc_start is None else float(vc_start), vc_start is not None,
                       self._cf)
 
@@ -168,7 +177,7 @@ class ClosedForm:
         tt = np.asarray(t, dtype=float)
         flat = np.ascontiguousarray(tt.ravel())
         out = np.empty((4, flat.size))
-        _core.evaluate(self._P, self._RC, np.array([_CODE[self.regime]], dtype=np.int8),
+        evaluate(self._P, self._RC, np.array([_CODE[self.regime]], dtype=np.int8),
                        np.array([self.t_start]), np.array([self.y_start]),
                        np.array([[self._cf[_L.CF_VC0]]]), np.zeros(flat.size, dtype=np.int64),
                        flat, out)
@@ -195,24 +204,24 @@ class ClosedForm:
     def state_scalar(self, sig: float) -> tuple[float, float, float, float]:
         """The state ``(x, x_dot, theta, theta_dot)`` at one local time
         ``sig = t - t_start`` [s]."""
-        return _core.state(self._row, self._cf, float(sig))
+        return _harm.state_x(self._row, self._cf, float(sig))
 
     def derivatives_scalar(self, sig: float) -> tuple[float, float, float, float, float]:
         """``y = x - L`` and its first four derivatives at local time ``sig`` [s] (the
         higher ones from the regime's ODE, ``docs/model.md`` section 5)."""
-        return _core.derivatives(self._row, self._cf, float(sig))
+        return _harm.derivatives_x(self._row, self._cf, float(sig))
 
     def exit_scalar(self, sig: float) -> tuple[float, float]:
         """The regime's exit quantity and its time derivative (``docs/model.md``,
         section 6): rolling ``(P_r, dP_r/dt)`` [N, N/s]; slip ``s``:
         ``(s vc, s dvc/dt)``, positive during the slip."""
-        v, v1, _ = _core.exit3(self._row, self._cf, float(sig))
+        v, v1, _ = _harm.exit3_x(self._row, self._cf, float(sig))
         return v, v1
 
     def exit3(self, sig: float) -> tuple[float, float, float]:
         """The exit quantity of :meth:`exit_scalar` with its first and second time
         derivatives at local time ``sig`` [s]."""
-        return _core.exit3(self._row, self._cf, float(sig))
+        return _harm.exit3_x(self._row, self._cf, float(sig))
 
     def transition_matrix(self, sig: float) -> np.ndarray:
         """The state-transition matrix of ``(x - L, x')`` over local time ``sig`` [s]:
@@ -233,8 +242,17 @@ class ClosedForm:
     def probe(self, sig: float, H: float) -> tuple[float, float, float, float, float]:
         """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
         at local time ``sig``, and upper bounds ``M2``, ``M3`` of the second and third
-        derivatives' magnitudes on ``[sig, sig + H]`` (``docs/model.md``, section 7)."""
+        derivatives' magnitudes on ``[sig, sig + H]`` (``docs/model.md``, section 7).
+        With a varying normal load, rolling, ``M2`` and ``M3`` bound the exit functions
+        ``+-P_r - mu_s N(t)`` (:meth:`moving_limit` gives the limit's harmonic part)."""
         return _bounds.probe(self._row, self._cf, float(sig), float(H))
+
+    def moving_limit(self, sig: float) -> tuple[float, float, float]:
+        """The friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` [N] and its
+        first two time derivatives at local time ``sig`` (rolling; zeros in slip and for
+        a constant normal load)."""
+        _, _, _, l0, l1, l2 = _harm.exit_level(self._row, self._cf, float(sig))
+        return l0, l1, l2
 
     def derivative_bound(self, k: int, s1: float, s2: float) -> float:
         """A rigorous upper bound of ``|y^(k)(sigma)|`` for local times ``sigma`` in
@@ -243,16 +261,23 @@ class ClosedForm:
         return _bounds.derivative_bound(self._row, self._cf, int(k), float(s1), float(s2))
 
     def exit_second_derivative_bound(self, s1: float, s2: float) -> float:
-        """Bound of the exit quantity's second time derivative (magnitude) on ``[s1, s2]``."""
+        """Bound of the exit quantity's second time derivative (magnitude) on ``[s1, s2]``
+        (rolling: of ``P_r``; slip: of ``s vc``, with theta's harmonic part)."""
         if self._rc.s == 0:
             return self._rc.I_R2 * self.derivative_bound(4, s1, s2)
-        return self.derivative_bound(3, s1, s2)
+        return self.derivative_bound(3, s1, s2) + self._aux_bound(1)
 
     def exit_third_derivative_bound(self, s1: float, s2: float) -> float:
-        """Bound of the exit quantity's third time derivative (magnitude) on ``[s1, s2]``."""
+        """Bound of the exit quantity's third time derivative (magnitude) on ``[s1, s2]``
+        (rolling: of ``P_r``; slip: of ``s vc``, with theta's harmonic part)."""
         if self._rc.s == 0:
             return self._rc.I_R2 * self.derivative_bound(5, s1, s2)
-        return self.derivative_bound(4, s1, s2)
+        return self.derivative_bound(4, s1, s2) + self._aux_bound(2)
+
+    def _aux_bound(self, k: int) -> float:
+        if self._row[_L.RC_NH] == 0.0:
+            return 0.0
+        return _harm_bounds.aux_bound(self._row, k, True) * _bounds.BOUND_SAFETY
 
     def rolling_envelope(self) -> tuple[complex, complex, complex] | None:
         """``(a, b, a1)`` with ``P_r(sigma) = Re(e^{i omega sigma} (a + b e^{-a1 sigma}))``

@@ -6,10 +6,14 @@ named column indices (the one place they are defined):
 * the **regime table** ``RC``, shape ``(3, N_RC)``: one row per regime code
   (:mod:`rollslip_analytic.model.packed`), holding what
   :class:`~rollslip_analytic.exact.constants.RegimeConstants` computes (built
-  once per parameter set by :func:`regime_table`);
+  once per parameter set by :func:`regime_table`); with shear harmonics or a varying
+  normal load each row carries one more block of ``HB_N`` columns per harmonic
+  (:mod:`.harm_constants`), and ``RC[r, RC_NH]`` says how many (0 by default);
 * the **segment record** ``CF``, length ``N_CF``: a segment's start, its
   closed-form coefficients (columns up to ``N_COEF_END``) and the per-segment
-  constants of the bounds and of the rolling envelope, filled lazily by the scan.
+  constants of the bounds and of the rolling envelope, filled lazily by the scan;
+  from ``CF_HARM``, one block of ``CB_N`` columns per extra harmonic (unused by the
+  single-harmonic model).
 
 A stored segment keeps its start state and the columns :data:`COEF_COLUMNS`;
 everything else is recomputed from them, bit for bit.
@@ -31,7 +35,8 @@ __all__ = ["N_RC", "N_CF", "COEF_COLUMNS", "COEF_NAMES", "regime_table"]
  RC_INVDI, RC_OMM, RC_OMP, RC_IZR, RC_IZI, RC_BEAT, RC_WH, RC_WL, RC_OMH, RC_OML, RC_CAP,
  RC_FTERMS, RC_SFACT, RC_IR2, RC_INVR, RC_PW0R, RC_PW0I, RC_PW1R, RC_PW1I, RC_PR0R, RC_PR0I,
  RC_PR1R, RC_PR1I, RC_LIP0, RC_LIP1, RC_FMAG0, RC_FMAG1, RC_RMAG0, RC_RMAG1, RC_L,
- N_RC) = range(54)
+ RC_NH, RC_HDD, RC_XM2, RC_XM3, RC_THRMIN, RC_XNOISE, RC_HFA, RC_HFB, RC_ENVX, RC_NUMAX,
+ N_RC) = range(64)
 
 #: Damping-case codes in ``RC[:, RC_KIND]``.
 KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
@@ -44,7 +49,22 @@ KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
  CF_LIMINF, CF_M0CAP, CF_HA0, CF_HA1, CF_FA, CF_HB0, CF_HB1, CF_FB, CF_CAP0, CF_DDA0, CF_DDA1,
  CF_DDB0, CF_DDB1,
  CF_ENV, CF_EAR, CF_EAI, CF_EBR, CF_EBI, CF_EA1R, CF_EA1I,
- N_CF) = range(51)
+ CF_HH0, CF_HH1,
+ CF_HARM) = range(53)
+
+#: Columns of one extra harmonic's block in a regime-table row (the blocks follow
+#: column ``N_RC``, ``RC[r, RC_NH]`` of them, stride ``HB_N``; see :mod:`.harm_constants`).
+(HB_J, HB_NU, HB_KR, HB_KI, HB_XR, HB_XI, HB_DD, HB_IZR, HB_IZI, HB_A1R, HB_A1I, HB_A2R,
+ HB_A2I, HB_INVDR, HB_INVDI, HB_OMM, HB_KMAG, HB_DA0, HB_DA1, HB_DB0, HB_DB1, HB_CAP0,
+ HB_N) = range(23)
+#: Columns of one extra harmonic's block in the segment record (from ``CF_HARM``, stride
+#: ``CB_N``): its forcing ``K`` and auxiliary ``X`` amplitudes at the segment start and
+#: its particular coefficient ``W = K / Z``.
+CB_KR, CB_KI, CB_WR, CB_WI, CB_XR, CB_XI, CB_N = range(7)
+#: The largest number of distinct extra harmonics (shear and normal-load ones together).
+MAX_BLOCKS = 32
+#: Length of the segment record.
+N_CF = CF_HARM + CB_N * MAX_BLOCKS
 
 #: ``CF[CF_BKIND]``: bound constants not computed yet, analytic-signal form, generic form.
 BOUND_NONE, BOUND_SIGNAL, BOUND_GENERIC = 0, 1, 2
@@ -68,17 +88,19 @@ def regime_table(params: DiskParams) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(3, N_RC)``, one row per regime code; shared, not to be modified.
+        Shape ``(3, N_RC + HB_N n)``, one row per regime code, with one block of
+        ``HB_N`` columns per distinct extra harmonic (``n = RC[r, RC_NH]``, 0 for the
+        single-harmonic model; :mod:`.harm_constants`); shared, not to be modified.
     """
     tab = params._derived.get("_regime_table")
     if tab is not None:
         return tab
-    if params.harmonics or params.normal_harmonics:
-        raise NotImplementedError(
-            "the exact kernel does not support shear harmonics or a varying normal load "
-            f"yet (harmonics={params.harmonics!r}, normal_harmonics="
-            f"{params.normal_harmonics!r}); F_mean and a constant N_mean are supported")
-    tab = np.zeros((3, N_RC))
+    extra = params.harmonics or params.normal_harmonics
+    if extra:
+        from .harm_constants import harmonic_columns, harmonic_numbers
+        tab = np.zeros((3, N_RC + HB_N * len(harmonic_numbers(params))))
+    else:
+        tab = np.zeros((3, N_RC))
     for row, regime in zip(tab, _ORDER):
         rc = regime_constants(params, regime)
         ka = 4 if rc.s == 0 else 3
@@ -102,5 +124,7 @@ def regime_table(params: DiskParams) -> np.ndarray:
         }
         for col, v in vals.items():
             row[col] = v
+        if extra:
+            harmonic_columns(params, rc, row)
     params._derived["_regime_table"] = tab
     return tab

@@ -4,7 +4,8 @@ A :class:`~rollslip_analytic.solution.SegmentTable` of the exact solver stores,
 per segment, its start and the coefficients of its closed form
 (:data:`~rollslip_analytic.exact.layout.COEF_NAMES`).  :data:`CLOSED_FORM`
 evaluates any number of times in any segments in one call of the compiled
-kernel (:func:`rollslip_analytic.exact._core.evaluate`), which rebuilds each
+kernel (:func:`rollslip_analytic.exact._core.evaluate`, or ``_harm.evaluate_x`` with
+extra harmonics), which rebuilds each
 segment's record from ``(regime, t_start, y_start, vc_start)``: bit for bit the
 solver's own (the construction is deterministic).  The other coefficient columns
 are kept for export and inspection.
@@ -20,8 +21,7 @@ from ..dense import DenseOutput, register_table_dense
 from ..model.packed import params_vector
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE
-from . import _core
-from .closed_form import ClosedForm
+from .closed_form import ClosedForm, evaluate
 from .layout import COEF_NAMES, regime_table
 
 __all__ = ["COEF_NAMES", "ClosedFormTable", "CLOSED_FORM"]
@@ -40,7 +40,7 @@ class ClosedFormTable:
         t = np.ascontiguousarray(t, dtype=np.float64)
         idx = np.ascontiguousarray(idx, dtype=np.int64)
         out = np.empty((4, t.shape[0]))
-        _core.evaluate(params_vector(params), regime_table(params), table.regime,
+        evaluate(params_vector(params), regime_table(params), table.regime,
                        table.t_start, table.y_start, table.coef, idx, t, out)
         return out
 

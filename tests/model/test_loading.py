@@ -176,6 +176,8 @@ def test_a_preload_is_the_model_with_the_spring_length_shifted():
     assert np.max(np.abs(np.asarray(ya) - np.asarray(yb))) <= 1e-11
 
 
-def test_exact_solver_refuses_harmonics_it_cannot_solve_yet():
-    with pytest.raises(NotImplementedError, match="harmonics"):
-        solve(GAIT, 1.0)
+def test_exact_solver_solves_harmonics_and_a_varying_load():
+    # (the kernel refused them until issue 13's exact kernel; tests/exact/test_harmonics*.py
+    # check its accuracy)
+    sol = solve(GAIT, 10.0)
+    assert sol.t_end == 10.0 and sol.n_segments >= 1

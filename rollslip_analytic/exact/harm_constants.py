@@ -1,0 +1,136 @@
+"""Per-regime constants of the extra harmonics: the loading beyond ``F sin(omega t)``.
+
+With shear harmonics ``A_j sin(j omega t + phi_j)`` and a normal load ``N(t) = N_mean +
+sum_j B_j sin(j omega t + psi_j)`` (``docs/model.md`` sections 1 and 3) every regime's
+equation stays linear with constant coefficients,
+
+    y'' + p y' + q y = A sin(omega t) + C + sum_j Im(c_j e^{i j omega t}),
+
+with one complex amplitude ``c_j`` per distinct harmonic number ``j`` (shear and
+normal-load terms of the same ``j`` merged):
+
+* rolling: ``c_j = A_j e^{i phi_j} / m_eff``; the normal load does not move the
+  centre, it moves the friction limit ``mu_s N(t)``, whose harmonic part is
+  ``sum_j Im(X_j e^{i j omega t})`` with ``X_j = mu_s B_j e^{i psi_j}``;
+* slip ``s``: ``m x'' = Q - s mu_k N(t)`` gives ``c_j = (A_j e^{i phi_j} - s mu_k B_j
+  e^{i psi_j}) / m``, and ``I theta'' = s mu_k N(t) R`` the extra angular acceleration
+  ``sum_j Im(X_j e^{i j omega t})`` with ``X_j = s mu_k B_j R e^{i psi_j} / I``.
+
+Each harmonic has its own response: ``Z_j = q - (j omega)^2 + i p j omega``, and the
+divided-difference form of ``exact/closed_form.py`` when ``|Z_j| <
+RESONANCE_SWITCH max(q, (j omega)^2)`` (underdamped), so each can resonate on its own
+(rolling at ``j omega = w_roll``, slip at ``j omega = w_n``).  This module computes the
+constants once per parameter set (:func:`harmonic_columns`); :mod:`.layout` appends
+them to the regime table, :mod:`._harm` and :mod:`._harm_bounds` use them.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from typing import cast
+
+import numpy as np
+
+from ..model.params import DiskParams
+from .constants import RESONANCE_SWITCH, UNDER, RegimeConstants
+from .layout import (HB_A1I, HB_A1R, HB_A2I, HB_A2R, HB_CAP0, HB_DA0, HB_DA1, HB_DB0, HB_DB1,
+                     HB_DD, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI, HB_KMAG, HB_KR,
+                     HB_N, HB_NU, HB_OMM, HB_XI, HB_XR, MAX_BLOCKS, N_RC, RC_CAP, RC_ENVX,
+                     RC_FTERMS, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_NUMAX, RC_SFACT, RC_THRMIN,
+                     RC_XM2, RC_XM3, RC_XNOISE)
+
+__all__ = ["harmonic_numbers", "harmonic_columns"]
+
+
+def harmonic_numbers(params: DiskParams) -> tuple[int, ...]:
+    """The distinct harmonic numbers ``j`` of ``harmonics`` and ``normal_harmonics``,
+    sorted (one block of constants each)."""
+    js = sorted({j for j, _, _ in params.harmonics} | {j for j, _, _ in params.normal_harmonics})
+    if len(js) > MAX_BLOCKS:      # cannot happen with load_terms.MAX_HARMONICS = 16
+        raise ValueError(f"at most {MAX_BLOCKS} distinct harmonics, got {len(js)}")
+    return tuple(js)
+
+
+def _comb(n: int, k: int) -> float:
+    return float(math.comb(n, k))
+
+
+def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -> None:
+    """Fill the harmonic columns of one regime-table row ``row`` (its fixed part already
+    filled from ``rc``): the summary columns ``RC_NH ... RC_ENVX`` and one block of
+    ``HB_N`` columns per harmonic from column ``N_RC``; and widen the scan's step cap
+    and scale check to the highest harmonic."""
+    js = harmonic_numbers(params)
+    shear = {j: a * cmath.exp(1j * ph) for j, a, ph in params.harmonics}
+    normal = {j: b * cmath.exp(1j * ps) for j, b, ps in params.normal_harmonics}
+    s = rc.s
+    w, p, q, hp = rc.omega, rc.p, rc.q, rc.hp
+    ka = 4 if s == 0 else 3
+    kb = ka + 1
+    I = cast(float, params.I)
+    hfa = hfb = xm2 = xm3 = envx = kmag = xmag = 0.0
+    any_dd = False
+    nu_max = w
+    for b, j in enumerate(js):
+        o = N_RC + HB_N * b
+        nu = j * w
+        nu_max = max(nu_max, nu)
+        if s == 0:
+            c = shear.get(j, 0j) / params.m_eff
+            X = params.mu_s * normal.get(j, 0j)
+        else:
+            c = (shear.get(j, 0j) - s * params.mu_k * normal.get(j, 0j)) / params.m
+            X = s * params.mu_k * params.R * normal.get(j, 0j) / I
+        Z = complex(q - nu * nu, p * nu)
+        dd = rc.kind == UNDER and c != 0 and abs(Z) < RESONANCE_SWITCH * max(q, nu * nu)
+        vals = {HB_J: float(j), HB_NU: nu, HB_KR: c.real, HB_KI: c.imag, HB_XR: X.real,
+                HB_XI: X.imag, HB_DD: float(dd), HB_KMAG: abs(c)}
+        if dd:
+            a1 = complex(hp, nu - rc.Om)
+            a2 = complex(hp, nu + rc.Om)
+            invd = 1.0 / (a2 - a1)
+            vals.update({HB_A1R: a1.real, HB_A1I: a1.imag, HB_A2R: a2.real, HB_A2I: a2.imag,
+                         HB_INVDR: invd.real, HB_INVDI: invd.imag, HB_OMM: nu - rc.Om})
+            n1, n2 = abs(a1), abs(a2)
+            vals[HB_CAP0] = (2.0 / n1 if n1 > 0 else math.inf) + 2.0 / n2
+            amp = abs(c) * abs(invd)
+            for k, c0col, c1col in ((ka, HB_DA0, HB_DA1), (kb, HB_DB0, HB_DB1)):
+                rest = sum(_comb(k, i) * nu ** (k - i) * (n1 ** (i - 1) + n2 ** (i - 1))
+                           for i in range(1, k + 1))
+                vals[c0col] = amp * nu ** k
+                vals[c1col] = amp * rest
+            any_dd = True
+        elif c != 0:
+            iz = 1.0 / Z
+            vals.update({HB_IZR: iz.real, HB_IZI: iz.imag})
+            wmag = abs(c) * abs(iz)
+            hfa += wmag * nu ** ka
+            hfb += wmag * nu ** kb
+            envx += wmag * nu * nu
+        for col, v in vals.items():
+            row[o + col] = v
+        kmag += abs(c)
+        xmag += abs(X)
+        if s == 0:
+            xm2 += abs(X) * nu ** 2
+            xm3 += abs(X) * nu ** 3
+        else:
+            xm2 += params.R * abs(X) * nu
+            xm3 += params.R * abs(X) * nu ** 2
+    row[RC_NH] = float(len(js))
+    row[RC_HDD] = float(any_dd)
+    row[RC_XM2], row[RC_XM3] = xm2, xm3
+    row[RC_HFA], row[RC_HFB] = hfa, hfb
+    row[RC_ENVX] = rc.k_exit * envx
+    if s == 0:
+        # the lowest friction limit, rounded down (used only as a bound)
+        row[RC_THRMIN] = (params.static_limit - xmag) * (1.0 - 1e-12)
+        row[RC_XNOISE] = rc.k_exit * kmag + xmag
+    else:
+        row[RC_THRMIN] = 0.0
+        row[RC_XNOISE] = kmag + params.R * xmag
+    row[RC_NUMAX] = nu_max
+    row[RC_FTERMS] = rc.force_terms + kmag + params.R * xmag
+    row[RC_SFACT] = max(1.0, rc.k_exit) * max(1.0, nu_max, math.sqrt(q), p) ** 3
+    row[RC_CAP] = min(rc.step_cap, 0.15 * 2.0 * math.pi / max(math.sqrt(q), nu_max))
