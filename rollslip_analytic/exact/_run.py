@@ -20,7 +20,7 @@ from ..model.packed import N_NH, NO_END, R as P_R, RESUME, ROLL, T_END, THR
 from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_regime,
                            rolling_rates, threshold_rates)
 from ..model.switching import MAX_ZERO_RUN
-from ._harm import cf_init_x, exit3_x, state_x
+from ._harm import cf_init_x, exit3_x, state_x as state  # (the state, harmonics included)
 from ._scan import NONE, find_exit
 from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
 
@@ -89,7 +89,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         else:
             t_end = t_start + sig        # rounded to nearest, then the local time it stands for
             sig = t_end - t_start
-        x, xd, th, thd = state_x(rc, cf, sig)
+        x, xd, th, thd = state(rc, cf, sig)
         y_end[0], y_end[1], y_end[2], y_end[3] = x, xd, th, thd
         if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th)
                 and math.isfinite(thd)):
