@@ -109,9 +109,13 @@ class Loading:
         assert self.t_ref == seg.t_start
         s = seg.regime.sign
         scale = max(1e-3, float(np.max(np.abs(seg.y_start))))
+        # with events, steps of at most 1/400 period: solve_ivp looks for sign changes only
+        # between its steps, and with a varying normal load an excursion of |P_r| - mu_s N(t)
+        # above 0 can be shorter than a DOP853 step (a 2 omega case has one of ~0.3 s)
+        kw = {"max_step": 2.0 * np.pi / self.p.omega / 400.0} if events else {}
         r = solve_ivp(self.rhs(s), (0.0, seg.t_end - seg.t_start if u_stop is None else u_stop),
                       list(seg.y_start), method="DOP853", rtol=RTOL, atol=RTOL * 1e-3 * scale,
-                      t_eval=u_eval, events=self.events(s) if events else None)
+                      t_eval=u_eval, events=self.events(s) if events else None, **kw)
         assert r.status >= 0, r.message
         return r
 
