@@ -155,30 +155,10 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
 
 
 @kernel
-def probe_x(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
-            ) -> tuple[float, float, float, float, float, float, float, float]:
-    """``(f, f', f'', M2, M3, l0, l1, l2)``: the exit quantity and its first two time
-    derivatives at local time ``sig``, rigorous bounds ``M2``, ``M3`` on ``[sig, sig +
-    H]`` and, rolling, the moving friction limit's harmonic part ``mu_s N(t) - mu_s
-    N_mean`` and its first two rates at ``sig`` (zeros without a varying normal load).
-    Rolling, ``M2`` and ``M3`` bound the second and third derivatives of both exit
-    functions ``+-P_r - mu_s N(t)`` (those of ``P_r`` plus those of the moving limit);
-    in slip those of ``s vc``.  One closed-form evaluation; none at ``sig = 0``."""
-    harm = rc[RC_NH] != 0.0
-    g0 = g1 = g2 = a0 = a1 = a2 = am1 = 0.0
-    if harm:
-        if sig == 0.0:
-            y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = start_x(rc, cf)
-        else:
-            y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = core_x(
-                rc, cf, sig, False)
-        ydd, yddd, y4 = higher_x(rc, y, yd, s_abs, c_abs, g0, g1, g2)
-    else:
-        if sig == 0.0:
-            y, yd, s_abs, c_abs, E = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0
-        else:
-            y, yd, s_abs, c_abs, E = core(rc, cf, sig, False)
-        ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
+def _window_bounds(rc: np.ndarray, cf: np.ndarray, sig: float, H: float, E: float
+                   ) -> tuple[float, float]:
+    """Bounds of ``|y^(ka)|`` and ``|y^(kb)|`` (the scan's two orders) on ``[sig, sig +
+    H]``, ``E`` the decay factor at ``sig``, before the safety factor."""
     if cf[CF_BKIND] == BOUND_NONE:
         bound_constants(rc, cf)
     if cf[CF_BKIND] == BOUND_SIGNAL:
@@ -205,36 +185,93 @@ def probe_x(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
             j0 = 2.0 * s2 if 2.0 * s2 < cf[CF_CAP0] else cf[CF_CAP0]
             Ma += cf[CF_DDA0] * j0 + cf[CF_DDA1] * E
             Mb += cf[CF_DDB0] * j0 + cf[CF_DDB1] * E
-    if harm and rc[RC_HDD] != 0.0:
-        da, db = dd_window_bounds(rc, sig + H, E)
-        Ma += da
-        Mb += db
-    k = rc[RC_KEXIT]
-    ks = k * BOUND_SAFETY
-    s = rc[RC_S]
-    if s == 0.0:
-        if harm:
-            return (k * ydd, k * yddd, k * y4, ks * Ma + BOUND_SAFETY * rc[RC_XM2],
-                    ks * Mb + BOUND_SAFETY * rc[RC_XM3], a0, a1, a2)
-        return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb, 0.0, 0.0, 0.0
-    if harm:
-        R = rc[RC_R]
-        vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig - R * am1
-        return (s * vc, s * (ydd - rc[RC_TAR] - R * a0), s * (yddd - R * a1),
-                ks * Ma + BOUND_SAFETY * rc[RC_XM2], ks * Mb + BOUND_SAFETY * rc[RC_XM3],
-                0.0, 0.0, 0.0)
-    vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig
-    return s * vc, s * (ydd - rc[RC_TAR]), s * yddd, ks * Ma, ks * Mb, 0.0, 0.0, 0.0
+    return Ma, Mb
 
 
 @kernel
 def probe(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
           ) -> tuple[float, float, float, float, float]:
-    """``(f, f', f'', M2, M3)`` of :func:`probe_x`: the exit quantity and its first two
-    time derivatives at local time ``sig``, and rigorous bounds of the second and third
-    derivatives' magnitudes on ``[sig, sig + H]``."""
-    v, v1, v2, M2, M3, _, _, _ = probe_x(rc, cf, sig, H)
-    return v, v1, v2, M2, M3
+    """``(f, f', f'', M2, M3)``: the exit quantity and its first two time derivatives
+    at local time ``sig``, and rigorous bounds of the second and third derivatives'
+    magnitudes on ``[sig, sig + H]``.  One closed-form evaluation; none at ``sig = 0``.
+    The single-harmonic model only (:func:`probe_x` with extra harmonics).  Its window
+    bounds are :func:`_window_bounds`'s statements written out (a call costs ~5 % of a
+    single-harmonic run; ``tests/exact/test_harmonic_kernel.py`` checks that the two
+    agree bit for bit)."""
+    if sig == 0.0:
+        y, yd, s_abs, c_abs, E = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0
+    else:
+        y, yd, s_abs, c_abs, E = core(rc, cf, sig, False)
+    ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
+    if cf[CF_BKIND] == BOUND_NONE:
+        bound_constants(rc, cf)
+    if cf[CF_BKIND] == BOUND_SIGNAL:
+        if sig == 0.0:
+            z = complex(1.0, 0.0)
+        else:
+            bs = cf[CF_SBEAT] * sig
+            z = complex(E * math.cos(bs), -E * math.sin(bs))
+        EH = E * H
+        Ma = (abs(complex(cf[CF_FAR], cf[CF_FAI]) + complex(cf[CF_BAR], cf[CF_BAI]) * z)
+              + cf[CF_LA] * EH + cf[CF_RA])
+        Mb = (abs(complex(cf[CF_FBR], cf[CF_FBI]) + complex(cf[CF_BBR], cf[CF_BBI]) * z)
+              + cf[CF_LB] * EH + cf[CF_RB])
+    else:
+        s2 = sig + H
+        lim = cf[CF_LIMINF] if s2 > cf[CF_LIMINF] else s2
+        m1 = E * lim
+        m0 = E * (1.0 + rc[RC_HP] * lim)
+        if E * cf[CF_M0CAP] < m0:
+            m0 = E * cf[CF_M0CAP]
+        Ma = cf[CF_HA0] * m0 + cf[CF_HA1] * m1 + cf[CF_FA]
+        Mb = cf[CF_HB0] * m0 + cf[CF_HB1] * m1 + cf[CF_FB]
+        if rc[RC_DD] != 0.0:
+            j0 = 2.0 * s2 if 2.0 * s2 < cf[CF_CAP0] else cf[CF_CAP0]
+            Ma += cf[CF_DDA0] * j0 + cf[CF_DDA1] * E
+            Mb += cf[CF_DDB0] * j0 + cf[CF_DDB1] * E
+    k = rc[RC_KEXIT]
+    ks = k * BOUND_SAFETY
+    s = rc[RC_S]
+    if s == 0.0:
+        return k * ydd, k * yddd, k * y4, ks * Ma, ks * Mb
+    vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig
+    return s * vc, s * (ydd - rc[RC_TAR]), s * yddd, ks * Ma, ks * Mb
+
+
+@kernel
+def probe_x(rc: np.ndarray, cf: np.ndarray, sig: float, H: float
+            ) -> tuple[float, float, float, float, float, float, float, float]:
+    """:func:`probe` with extra harmonics: ``(f, f', f'', M2, M3, l0, l1, l2)``, and,
+    rolling, the moving friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` and
+    its first two rates at ``sig`` (zeros without a varying normal load).  Rolling,
+    ``M2`` and ``M3`` bound the second and third derivatives of both exit functions
+    ``+-P_r - mu_s N(t)`` (those of ``P_r`` plus those of the moving limit); in slip
+    those of ``s vc``.  Without extra harmonics it is :func:`probe` with zeros."""
+    if rc[RC_NH] == 0.0:
+        v, v1, v2, M2, M3 = probe(rc, cf, sig, H)
+        return v, v1, v2, M2, M3, 0.0, 0.0, 0.0
+    if sig == 0.0:
+        y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = start_x(rc, cf)
+    else:
+        y, yd, s_abs, c_abs, E, g0, g1, g2, _, a0, a1, a2, _, am1, _ = core_x(
+            rc, cf, sig, False)
+    ydd, yddd, y4 = higher_x(rc, y, yd, s_abs, c_abs, g0, g1, g2)
+    Ma, Mb = _window_bounds(rc, cf, sig, H, E)
+    if rc[RC_HDD] != 0.0:
+        da, db = dd_window_bounds(rc, sig + H, E)
+        Ma += da
+        Mb += db
+    k = rc[RC_KEXIT]
+    ks = k * BOUND_SAFETY
+    M2 = ks * Ma + BOUND_SAFETY * rc[RC_XM2]
+    M3 = ks * Mb + BOUND_SAFETY * rc[RC_XM3]
+    s = rc[RC_S]
+    if s == 0.0:
+        return k * ydd, k * yddd, k * y4, M2, M3, a0, a1, a2
+    R = rc[RC_R]
+    vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig - R * am1
+    return (s * vc, s * (ydd - rc[RC_TAR] - R * a0), s * (yddd - R * a1), M2, M3,
+            0.0, 0.0, 0.0)
 
 
 @kernel

@@ -122,8 +122,8 @@ def core_parts(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
                           float, float, float]:
     """:func:`core` and the parts it is built from, ``(y, y', sin(omega t),
     cos(omega t), E, cos(omega sig), sin(omega sig), Phi0, Phi1, cos W sig,
-    sin W sig, expm1(-p sig/2))`` (the extra harmonics, :mod:`._harm`, are built
-    from the same parts)."""
+    sin W sig, expm1(-p sig/2))``: the extra harmonics (:mod:`._harm`) are built from
+    the same parts."""
     q, w, p, A, yc = rc[RC_Q], rc[RC_W], rc[RC_P], rc[RC_A], rc[RC_YC]
     dd = rc[RC_DD] != 0.0
     phi0, phi1, E, cO, sO, em1 = homogeneous(rc, sig, fix_always)
@@ -167,8 +167,44 @@ def core(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
     slowest homogeneous decay factor there.  The rounding of the phases ``W sig``
     and ``omega sig`` is compensated above :data:`PHASE_EXACT_ABOVE` (always, with
     ``fix_always``: the dense output's convention).  The single-harmonic forcing only
-    (``A sin(omega t) + C``); :func:`._harm.core_x` adds the extra harmonics."""
-    y, yd, s_abs, c_abs, E, _, _, _, _, _, _, _ = core_parts(rc, cf, sig, fix_always)
+    (``A sin(omega t) + C``); :func:`._harm.core_x` adds the extra harmonics.
+
+    The same statements as :func:`core_parts` (which returns the parts too): written
+    out again because a call through it costs ~10 % of a single-harmonic run;
+    ``tests/exact/test_harmonic_kernel.py`` checks that the two agree bit for bit."""
+    q, w, p, A, yc = rc[RC_Q], rc[RC_W], rc[RC_P], rc[RC_A], rc[RC_YC]
+    dd = rc[RC_DD] != 0.0
+    phi0, phi1, E, cO, sO, em1 = homogeneous(rc, sig, fix_always)
+    xw = w * sig
+    cw, sw = math.cos(xw), math.sin(xw)
+    if fix_always or abs(xw) > PHASE_EXACT_ABOVE:
+        lo = _product_error(w, rc[RC_WH], rc[RC_WL], sig)
+        cw, sw = cw - lo * sw, sw + lo * cw
+    sphi, cphi = cf[CF_SPHI], cf[CF_CPHI]
+    s_abs = sphi * cw + cphi * sw          # sin(omega t)
+    c_abs = cphi * cw - sphi * sw          # cos(omega t)
+    if dd:
+        # divided-difference form of the forced response (near resonance)
+        ym = -rc[RC_OMM] * sig
+        cy, sy, s2 = math.cos(ym), math.sin(ym), math.sin(0.5 * ym)
+        ex1 = complex(em1 * cy - 2.0 * s2 * s2, E * sy)         # expm1(-a1 sigma)
+        a1 = complex(rc[RC_A1R], rc[RC_A1I])
+        if rc[RC_A1R] == 0.0 and rc[RC_A1I] == 0.0:
+            f1 = complex(sig, 0.0)
+        else:
+            f1 = -ex1 / a1
+        cpl = cw * cO - sw * sO
+        spl = sw * cO + cw * sO
+        f2 = (1.0 - E * complex(cpl, -spl)) / complex(rc[RC_A2R], rc[RC_A2I])
+        eG = complex(c_abs, s_abs) * (f1 - f2) * complex(rc[RC_INVDR], rc[RC_INVDI])
+        u0, u1 = cf[CF_U0], cf[CF_U1]
+        y = yc + u0 * phi0 + u1 * phi1 + A * eG.imag
+        yd = -q * u0 * phi1 + u1 * (phi0 - p * phi1) + A * (w * eG.real + sphi * phi1)
+    else:
+        Wr, Wi = cf[CF_WR], cf[CF_WI]
+        al0, al1 = cf[CF_AL0], cf[CF_AL1]
+        y = yc + al0 * phi0 + al1 * phi1 + A * (Wr * sw + Wi * cw)
+        yd = -q * al0 * phi1 + al1 * (phi0 - p * phi1) + A * w * (Wr * cw - Wi * sw)
     return y, yd, s_abs, c_abs, E
 
 

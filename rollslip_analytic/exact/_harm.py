@@ -40,13 +40,15 @@ import numpy as np
 
 from ..model.jit import kernel
 from ._core import cf_init, core_parts, derivatives, evaluate as _evaluate_plain, exit3, state
+from .phases import PHASE_EXACT_ABOVE, product_error
 from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF_HARM, CF_HH0,
                      CF_HH1, CF_SPHI, CF_TH0, CF_THD0, CF_V0, CF_VC0, CF_Y0, HB_A1I, HB_A1R,
-                     HB_A2I, HB_A2R, HB_DD, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI,
+                     HB_A2I, HB_A2R, HB_DD, HB_INU, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI,
                      HB_KR, HB_N, HB_NU, HB_XI, HB_XR, HB_OMM, N_CF, N_RC, RC_A, RC_C, RC_DD, RC_HDD, RC_HP, RC_INVR,
-                     RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W)
+                     RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH,
+                     RC_WL)
 
-__all__ = ["harm_init", "cf_init_x", "core_x", "start_x", "higher_x", "theta_x", "state_x",
+__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "higher_x", "theta_x", "state_x",
            "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
 
 
@@ -124,36 +126,57 @@ def _sums(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float
             a1 += nu * vr
             a2 -= nu2 * vi
             a3 -= nu2 * nu * vr
-            am1 -= (vr - Xr) / nu
-            am2 -= (vi - Xi - (nu * sig) * Xr) / nu2
+            inu = rc[o + HB_INU]
+            am1 -= (vr - Xr) * inu
+            am2 -= (vi - Xi - (nu * sig) * Xr) * (inu * inu)
     return g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
 
 
 @kernel
-def _response(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, phi0: float,
-              phi1: float, E: float, cO: float, sO: float, em1: float) -> tuple[float, float]:
-    """The harmonics' part of ``(y, y')`` at local time ``sig`` (module docstring)."""
+def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, phi0: float,
+           phi1: float, E: float, cO: float, sO: float, em1: float
+           ) -> tuple[float, float, float, float, float, float, float, float, float, float,
+                      float, float]:
+    """The harmonics' part of ``(y, y')`` at local time ``sig`` (module docstring) and the
+    sums of :func:`_sums`, in one pass over the harmonics: ``(hy, hyd, g0..g3, a0..a3,
+    am1, am2)``."""
     q, p = rc[RC_Q], rc[RC_P]
     hh0, hh1 = cf[CF_HH0], cf[CF_HH1]
     y = hh0 * phi0 + hh1 * phi1
     yd = -q * hh0 * phi1 + hh1 * (phi0 - p * phi1)
-    dd_any = rc[RC_HDD] != 0.0
     Eh = E
-    if dd_any:
+    if rc[RC_HDD] != 0.0:
         if rc[RC_DD] == 0.0:                # the plain core did not compute it
             em1 = math.expm1(-rc[RC_HP] * sig)
         Eh = em1 + 1.0
-    n = int(rc[RC_NH])
+    g0 = g1 = g2 = g3 = a0 = a1 = a2 = a3 = am1 = am2 = 0.0
     zr, zi = 1.0, 0.0
     jp = 0
-    for b in range(n):
+    for b in range(int(rc[RC_NH])):
         o = N_RC + HB_N * b
         c = CF_HARM + CB_N * b
         j = int(rc[o + HB_J])
-        while jp < j:
+        while jp < j:                       # e^{i j omega sig} = (e^{i omega sig})^j
             zr, zi = zr * zr1 - zi * zi1, zr * zi1 + zi * zr1
             jp += 1
         nu = rc[o + HB_NU]
+        nu2 = nu * nu
+        Kr, Ki = cf[c + CB_KR], cf[c + CB_KI]
+        ur, ui = Kr * zr - Ki * zi, Kr * zi + Ki * zr
+        g0 += ui
+        g1 += nu * ur
+        g2 -= nu2 * ui
+        g3 -= nu2 * nu * ur
+        Xr, Xi = cf[c + CB_XR], cf[c + CB_XI]
+        if Xr != 0.0 or Xi != 0.0:
+            vr, vi = Xr * zr - Xi * zi, Xr * zi + Xi * zr
+            inu = rc[o + HB_INU]
+            a0 += vi
+            a1 += nu * vr
+            a2 -= nu2 * vi
+            a3 -= nu2 * nu * vr
+            am1 -= (vr - Xr) * inu
+            am2 -= (vi - Xi - (nu * sig) * Xr) * (inu * inu)
         if rc[o + HB_DD] == 0.0:
             Wr, Wi = cf[c + CB_WR], cf[c + CB_WI]
             y += Wr * zi + Wi * zr
@@ -171,11 +194,35 @@ def _response(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float
         cpl = zr * cO - zi * sO
         spl = zi * cO + zr * sO
         f2 = (1.0 - Eh * complex(cpl, -spl)) / complex(rc[o + HB_A2R], rc[o + HB_A2I])
-        KG = (complex(cf[c + CB_KR], cf[c + CB_KI]) * complex(zr, zi) * (f1 - f2)
+        KG = (complex(Kr, Ki) * complex(zr, zi) * (f1 - f2)
               * complex(rc[o + HB_INVDR], rc[o + HB_INVDI]))
         y += KG.imag
-        yd += nu * KG.real + cf[c + CB_KI] * phi1
-    return y, yd
+        yd += nu * KG.real + Ki * phi1
+    return y, yd, g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
+
+
+@kernel
+def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> float:
+    """The rolling friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` at local
+    time ``sig`` (``sum Im(X_j e^{i nu sig})``, the phase compensated as in ``core``)."""
+    w = rc[RC_W]
+    xw = w * sig
+    cw, sw = math.cos(xw), math.sin(xw)
+    if abs(xw) > PHASE_EXACT_ABOVE:
+        lo = product_error(w, rc[RC_WH], rc[RC_WL], sig)
+        cw, sw = cw - lo * sw, sw + lo * cw
+    tot = 0.0
+    zr, zi = 1.0, 0.0
+    jp = 0
+    for b in range(int(rc[RC_NH])):
+        o = N_RC + HB_N * b
+        c = CF_HARM + CB_N * b
+        j = int(rc[o + HB_J])
+        while jp < j:
+            zr, zi = zr * cw - zi * sw, zr * sw + zi * cw
+            jp += 1
+        tot += cf[c + CB_XR] * zi + cf[c + CB_XI] * zr
+    return tot
 
 
 @kernel
@@ -186,8 +233,8 @@ def core_x(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
     am2)`` at local time ``sig``: :func:`._core.core` with the extra harmonics, and the
     sums of :func:`_sums` (the extra forcing and auxiliary terms)."""
     y, yd, sa, ca, E, cw, sw, phi0, phi1, cO, sO, em1 = core_parts(rc, cf, sig, fix_always)
-    hy, hyd = _response(rc, cf, sig, cw, sw, phi0, phi1, E, cO, sO, em1)
-    g0, g1, g2, g3, a0, a1, a2, a3, am1, am2 = _sums(rc, cf, sig, cw, sw)
+    hy, hyd, g0, g1, g2, g3, a0, a1, a2, a3, am1, am2 = _terms(rc, cf, sig, cw, sw, phi0,
+                                                              phi1, E, cO, sO, em1)
     return y + hy, yd + hyd, sa, ca, E, g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
 
 

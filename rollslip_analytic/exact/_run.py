@@ -20,7 +20,8 @@ from ..model.packed import N_NH, NO_END, R as P_R, RESUME, ROLL, T_END, THR
 from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_regime,
                            rolling_rates, threshold_rates)
 from ..model.switching import MAX_ZERO_RUN
-from ._harm import cf_init_x, exit3_x, state_x as state  # (the state, harmonics included)
+from ._core import cf_init, exit3, state
+from ._harm import cf_init_x, exit3_x, state_x
 from ._scan import NONE, find_exit
 from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
 
@@ -46,7 +47,7 @@ def _rising_through_zero(rc: np.ndarray, cf: np.ndarray, sig: float, x: float,
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the end
     of the slip: ``s vc`` must be decreasing there, but its exact derivative says it
     is increasing by more than the derivative's own rounding error."""
-    dv = exit3_x(rc, cf, sig)[1]
+    dv = exit3(rc, cf, sig)[1] if rc[RC_NH] == 0.0 else exit3_x(rc, cf, sig)[1]
     if dv <= 0.0:
         return False
     y = x - rc[RC_L]
@@ -69,7 +70,13 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
     its dense output agree to the last bit."""
     _context(err, r, t_start, x0, v0, th0, thd0)
     rc = RC[r]
-    cf_init_x(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
+    # (the plain closed forms called directly without harmonics: a call through the
+    # harmonic wrappers costs ~10 % of the single-harmonic run)
+    harm = rc[RC_NH] != 0.0
+    if harm:
+        cf_init_x(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
+    else:
+        cf_init(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
     span = t_max - t_start
     sig_from = sig_last = 0.0
     resumes = 0
@@ -89,7 +96,10 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         else:
             t_end = t_start + sig        # rounded to nearest, then the local time it stands for
             sig = t_end - t_start
-        x, xd, th, thd = state(rc, cf, sig)
+        if harm:
+            x, xd, th, thd = state_x(rc, cf, sig)
+        else:
+            x, xd, th, thd = state(rc, cf, sig)
         y_end[0], y_end[1], y_end[2], y_end[3] = x, xd, th, thd
         if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th)
                 and math.isfinite(thd)):

@@ -18,14 +18,14 @@ import numpy as np
 
 from ..model.jit import kernel
 from ..model.rules import EPS
-from ._bounds import derivative_bound, envelope, global_exit_bound, probe_x
+from ._bounds import derivative_bound, envelope, global_exit_bound, probe, probe_x
 from ._core import core, exit3, higher
-from ._harm import core_x, exit_level, higher_x, start_x
+from ._harm import core_x, exit_level, higher_x, limit_at, start_x
 from ._harm_bounds import aux_bound
 from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
                      CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
                      RC_KEXIT, RC_L, RC_NH, RC_NUMAX, RC_P, RC_Q, RC_R, RC_S, RC_SFACT, RC_TAR,
-                     RC_THRMIN, RC_W, RC_XNOISE)
+                     RC_THRMIN, RC_W, RC_XLIP, RC_XNOISE)
 from .taylor import SAFE, first_root, start_step, steps
 
 __all__ = ["find_exit", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
@@ -37,6 +37,9 @@ E_SCALE, E_STALL, E_STALL_NAN, E_TIME_NAN, E_MAX_ITER, E_REFINE_NAN, E_REFINE = 
 NEWTON, BRENT = 0, 1
 
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
+#: Under a moving friction limit, envelope skips longer than this fraction of the step
+#: cap are taken too (tuned on the 3 + 3 harmonics benchmark case).
+_MOVING_SKIP = 0.1
 _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
 #: Halley iterations before the refinement bisects only (a double root whose sign
@@ -357,11 +360,16 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
     cap = rc[RC_CAP]
     env = envelope(rc, cf) if rolling else False
     env_thr = thr * _ENV_MARGIN
-    env_x = 0.0
-    if rc[RC_NH] != 0.0:
-        # the lowest friction limit, and how far |P_r| can exceed the envelope
+    env_x = env_lipx = l0 = l1 = l2 = 0.0
+    moving = False
+    harm = rc[RC_NH] != 0.0
+    if harm:
+        # the lowest friction limit (for the global check), how far |P_r| can exceed
+        # the envelope, and how fast a moving limit can fall
         env_thr = rc[RC_THRMIN] * _ENV_MARGIN
         env_x = rc[RC_ENVX]
+        env_lipx = rc[RC_XLIP]
+        moving = env_lipx > 0.0
     ea = eb = complex(0.0, 0.0)
     abs_b = abs_a1 = hp = beat = 0.0
     if env:
@@ -389,21 +397,34 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             dec = math.exp(-hp * sig)
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
             amp = abs(z) + env_x
-            if amp < env_thr:
-                lip = abs_b * abs_a1 * dec
-                w = math.inf if lip == 0.0 else (env_thr - amp) / lip
+            # the limit here (a moving one falls at most at env_lipx: |P_r| - mu_s N(t)
+            # stays below 0 while the amplitude's rise plus the limit's fall do not
+            # close the gap)
+            lim = env_thr if not moving else (thr + limit_at(rc, cf, sig)) * _ENV_MARGIN
+            if amp < lim:
+                lip = abs_b * abs_a1 * dec + env_lipx
+                w = math.inf if lip == 0.0 else (lim - amp) / lip
                 if w >= rem:
                     return NONE, sig
                 if w > cap:
                     stats[1] += 1
                     sig += w
                     continue
+                if moving and w > _MOVING_SKIP * cap:
+                    # shorter skips pay off under a moving limit; look again from there
+                    stats[1] += 1
+                    sig += w
+                    next_env = sig
+                    continue
         if global_check and it >= next_global:
             if global_exit_bound(rc, cf, sig) < env_thr:
                 return NONE, sig
             next_global = it + 64
         H = cap if cap < rem else rem
-        v, v1, v2, M2, M3, l0, l1, l2 = probe_x(rc, cf, sig, H)
+        if harm:
+            v, v1, v2, M2, M3, l0, l1, l2 = probe_x(rc, cf, sig, H)
+        else:
+            v, v1, v2, M2, M3 = probe(rc, cf, sig, H)
         stats[0] += 1
         if not (v - v == 0.0 and v1 - v1 == 0.0 and M2 - M2 == 0.0 and M3 - M3 == 0.0):
             # a NaN or infinite value or bound: no step can be proven (never step by NaN)

@@ -42,6 +42,15 @@ Measured against a 60-digit reference (``tests/exact/test_closed_form.py``): at
 most 37 ulps where the bound is 64 (overdamped, near-critical), 183 ulps at
 ``1/rho = 227`` (the thesis rolling case), 10 ulps next to resonance.
 
+Shear harmonics and a varying normal load (``docs/model.md`` sections 1 and 3) add
+one sinusoid of ``j omega`` per harmonic to the right-hand side, and in slip an
+angular acceleration ``s mu_k (N(t) - N_mean) R / I``: each harmonic gets the same
+treatment as the base one (its own ``Z_j``, its own divided-difference form near its
+own resonance), in segment-local time, and theta integrates the friction harmonics
+twice in closed form (:mod:`rollslip_analytic.exact._harm`,
+:mod:`rollslip_analytic.exact.harm_constants`).  The transition matrix of ``(y, y')``
+is the homogeneous one whatever the forcing.
+
 The class also provides rigorous upper bounds on ``|y^(k)|`` over an interval
 (:meth:`ClosedForm.derivative_bound`), which the event scan uses to *prove*
 steps free of crossings.

@@ -2,9 +2,13 @@
 
 Exit functions (``docs/model.md``, section 6)
 -----------------------------------
-* Rolling ends when ``|P_r|`` reaches ``mu_s m g``.  Two smooth functions are
-  watched, ``f+ = P_r - mu_s m g`` and ``f- = -P_r - mu_s m g``; the event is
-  the first time either reaches 0 from below.
+* Rolling ends when ``|P_r|`` reaches the friction limit ``mu_s N(t)`` (``mu_s m g``
+  by default).  Two smooth functions are watched, ``f+ = P_r - mu_s N(t)`` and
+  ``f- = -P_r - mu_s N(t)``; the event is the first time either reaches 0 from
+  below.  With a varying normal load both are still exponential polynomials
+  (:mod:`rollslip_analytic.exact._harm`), and the scan works on them as they are:
+  values, slopes and derivative bounds of ``+-P_r - mu_s N(t)`` (the limit's own
+  bounds added to those of ``P_r``), never of ``P_r`` alone.
 * Slip ``s`` ends when ``s vc`` decreases through 0; we watch ``g = -s vc``,
   which is ``<= 0`` at the start, and the event is the first time ``g`` reaches
   0 from below after the start.
@@ -39,6 +43,15 @@ in it (about ``1e-16`` relative to ``mu_s m g``); every crossing whose
 overshoot exceeds that error is found, and an overshoot smaller than it is a
 tie whichever way it is decided.  Bounds carry a relative safety factor
 ``1 + 1e-9``.  Tests check overshoots down to ``1e-10`` of the threshold.
+
+The guarantee holds unchanged for a moving limit ``mu_s N(t)`` and for shear
+harmonics: the Taylor bounds are those of ``+-P_r - mu_s N(t)`` (each harmonic's
+part bounded by its own amplitude, ``exact/_harm_bounds.py``), so a crossing is
+found wherever ``|P_r| - mu_s N(t)`` has its worst margin, also while ``|P_r|``
+falls and well after its peak (``tests/exact/test_harmonic_graze.py``: overshoots
+down to ``1e-12`` of the limit, 0.12 periods after the peak of ``|P_r|``).  The
+envelope skip uses the lowest limit ``mu_s (N_mean - sum |B_j|)`` and adds the
+harmonics' particular parts to the envelope.
 
 Starting on the boundary
 ------------------------
@@ -186,7 +199,8 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
     sigma_max : float
         Length of the time span left [s].
     threshold : float
-        ``mu_s m g`` [N] (used by rolling segments).
+        ``mu_s N_mean`` [N] (``mu_s m g`` by default; used by rolling segments, which add
+        the harmonic part of a varying normal load themselves).
     refine : {"newton", "brentq"}
         Bracket refinement (see the module docstring).
     stats : ScanStats, optional

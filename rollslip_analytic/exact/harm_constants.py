@@ -35,9 +35,9 @@ import numpy as np
 from ..model.params import DiskParams
 from .constants import RESONANCE_SWITCH, UNDER, RegimeConstants
 from .layout import (HB_A1I, HB_A1R, HB_A2I, HB_A2R, HB_CAP0, HB_DA0, HB_DA1, HB_DB0, HB_DB1,
-                     HB_DD, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI, HB_KMAG, HB_KR,
-                     HB_N, HB_NU, HB_OMM, HB_XI, HB_XR, MAX_BLOCKS, N_RC, RC_CAP, RC_ENVX,
-                     RC_FTERMS, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_NUMAX, RC_SFACT, RC_THRMIN,
+                     HB_DD, HB_INU, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI, HB_KMAG, HB_KR,
+                     HB_N, HB_NU, HB_OMM, HB_XI, HB_XR, MAX_BLOCKS, N_RC, RC_ENVX,
+                     RC_FTERMS, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_NUMAX, RC_SFACT, RC_XLIP, RC_THRMIN,
                      RC_XM2, RC_XM3, RC_XNOISE)
 
 __all__ = ["harmonic_numbers", "harmonic_columns"]
@@ -60,7 +60,8 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
     """Fill the harmonic columns of one regime-table row ``row`` (its fixed part already
     filled from ``rc``): the summary columns ``RC_NH ... RC_ENVX`` and one block of
     ``HB_N`` columns per harmonic from column ``N_RC``; and widen the scan's step cap
-    and scale check to the highest harmonic."""
+    scale check to the highest harmonic (the scan's step cap stays the single
+    harmonic's: the harmonics' bounds hold on any window)."""
     js = harmonic_numbers(params)
     shear = {j: a * cmath.exp(1j * ph) for j, a, ph in params.harmonics}
     normal = {j: b * cmath.exp(1j * ps) for j, b, ps in params.normal_harmonics}
@@ -84,7 +85,7 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
             X = s * params.mu_k * params.R * normal.get(j, 0j) / I
         Z = complex(q - nu * nu, p * nu)
         dd = rc.kind == UNDER and c != 0 and abs(Z) < RESONANCE_SWITCH * max(q, nu * nu)
-        vals = {HB_J: float(j), HB_NU: nu, HB_KR: c.real, HB_KI: c.imag, HB_XR: X.real,
+        vals = {HB_J: float(j), HB_NU: nu, HB_INU: 1.0 / nu, HB_KR: c.real, HB_KI: c.imag, HB_XR: X.real,
                 HB_XI: X.imag, HB_DD: float(dd), HB_KMAG: abs(c)}
         if dd:
             a1 = complex(hp, nu - rc.Om)
@@ -126,6 +127,10 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
     if s == 0:
         # the lowest friction limit, rounded down (used only as a bound)
         row[RC_THRMIN] = (params.static_limit - xmag) * (1.0 - 1e-12)
+        # the fastest fall of the limit, sum |X_j| nu, rounded up
+        row[RC_XLIP] = sum(abs(complex(row[N_RC + HB_N * b + HB_XR],
+                                       row[N_RC + HB_N * b + HB_XI])) * row[N_RC + HB_N * b + HB_NU]
+                           for b in range(len(js))) * (1.0 + 1e-12)
         row[RC_XNOISE] = rc.k_exit * kmag + xmag
     else:
         row[RC_THRMIN] = 0.0
@@ -133,4 +138,3 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
     row[RC_NUMAX] = nu_max
     row[RC_FTERMS] = rc.force_terms + kmag + params.R * xmag
     row[RC_SFACT] = max(1.0, rc.k_exit) * max(1.0, nu_max, math.sqrt(q), p) ** 3
-    row[RC_CAP] = min(rc.step_cap, 0.15 * 2.0 * math.pi / max(math.sqrt(q), nu_max))

@@ -36,7 +36,7 @@ __all__ = ["N_RC", "N_CF", "COEF_COLUMNS", "COEF_NAMES", "regime_table"]
  RC_FTERMS, RC_SFACT, RC_IR2, RC_INVR, RC_PW0R, RC_PW0I, RC_PW1R, RC_PW1I, RC_PR0R, RC_PR0I,
  RC_PR1R, RC_PR1I, RC_LIP0, RC_LIP1, RC_FMAG0, RC_FMAG1, RC_RMAG0, RC_RMAG1, RC_L,
  RC_NH, RC_HDD, RC_XM2, RC_XM3, RC_THRMIN, RC_XNOISE, RC_HFA, RC_HFB, RC_ENVX, RC_NUMAX,
- N_RC) = range(64)
+ RC_XLIP, N_RC) = range(65)
 
 #: Damping-case codes in ``RC[:, RC_KIND]``.
 KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
@@ -56,7 +56,7 @@ KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
 #: column ``N_RC``, ``RC[r, RC_NH]`` of them, stride ``HB_N``; see :mod:`.harm_constants`).
 (HB_J, HB_NU, HB_KR, HB_KI, HB_XR, HB_XI, HB_DD, HB_IZR, HB_IZI, HB_A1R, HB_A1I, HB_A2R,
  HB_A2I, HB_INVDR, HB_INVDI, HB_OMM, HB_KMAG, HB_DA0, HB_DA1, HB_DB0, HB_DB1, HB_CAP0,
- HB_N) = range(23)
+ HB_INU, HB_N) = range(24)
 #: Columns of one extra harmonic's block in the segment record (from ``CF_HARM``, stride
 #: ``CB_N``): its forcing ``K`` and auxiliary ``X`` amplitudes at the segment start and
 #: its particular coefficient ``W = K / Z``.

@@ -1,0 +1,58 @@
+"""The harmonic kernel's layout and the single-harmonic model's untouched path.
+
+The single-harmonic model never enters the harmonic code (``RC[r, RC_NH] == 0``): its
+segment lists are bit for bit those of the kernel before the harmonics
+(``tests/test_golden.py``, ``tests/test_nojit.py``).  Two statements of the plain kernel
+are written out twice for speed (``_core.core`` / ``core_parts``, ``_bounds.probe`` /
+``_window_bounds``); with zero-amplitude harmonics the harmonic path runs through the
+second copies and must give the first's numbers bit for bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams
+from rollslip_analytic.exact import _bounds, _core, _harm
+from rollslip_analytic.exact.closed_form import ClosedForm
+from rollslip_analytic.exact.layout import (CF_HARM, CB_N, HB_N, MAX_BLOCKS, N_CF, N_RC, RC_NH,
+                                            regime_table)
+from rollslip_analytic.model.regimes import Regime
+
+T = DiskParams.thesis(omega=0.815, mu_s=0.004)
+CASES = {
+    "underdamped": T,
+    "overdamped": T.replace(c=3.0 * 2.0 * np.sqrt(T.k * T.m)),
+    "resonant_dd": T.replace(c=0.0, omega=np.sqrt(T.k / T.m)),
+}
+
+
+def test_layout():
+    assert regime_table(T).shape == (3, N_RC) and not regime_table(T)[:, RC_NH].any()
+    p = T.replace(harmonics=[(2, 0.001, 0.0), (3, 0.001, 0.0)], normal_harmonics=[(2, 1.0, 0.0)])
+    assert regime_table(p).shape == (3, N_RC + 2 * HB_N)
+    assert (regime_table(p)[:, RC_NH] == 2).all()
+    assert N_CF == CF_HARM + CB_N * MAX_BLOCKS
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("regime", list(Regime))
+def test_the_written_out_copies_agree_bit_for_bit(name, regime):
+    plain = CASES[name]
+    zero = plain.replace(harmonics=[(2, 0.0, 0.3)], normal_harmonics=[(3, 0.0, 0.1)])
+    y0 = (plain.L + 0.3, 0.05, 0.2, 0.05 / plain.R if regime is Regime.ROLL else -0.1)
+    a = ClosedForm(plain, regime, 12.25, y0)
+    b = ClosedForm(zero, regime, 12.25, y0)
+    for sig in (0.0, 0.37, 3.1, 25.0, 4.0e3):
+        parts = _core.core_parts(a._row, a._cf, sig, False)
+        assert parts[:5] == _core.core(a._row, a._cf, sig, False)
+        assert _core.core_parts(a._row, a._cf, sig, True)[:5] == _core.core(a._row, a._cf, sig,
+                                                                            True)
+        # the harmonic path with zero amplitudes: the same numbers
+        assert _harm.core_x(b._row, b._cf, sig, False)[:5] == _core.core(a._row, a._cf, sig,
+                                                                         False)
+        pa = _bounds.probe(a._row, a._cf, sig, 0.4)
+        pb = _bounds.probe_x(b._row, b._cf, sig, 0.4)
+        assert pb[:5] == pa and pb[5:] == (0.0, 0.0, 0.0)
+        assert _harm.state_x(b._row, b._cf, sig) == _core.state(a._row, a._cf, sig)
