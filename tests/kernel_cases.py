@@ -1,6 +1,7 @@
 """The cases on which the compiled kernel and the same source run as Python must agree
 bit for bit (``tests/test_nojit.py``): every damping form, resonance, the thesis cases,
-frictionless contact and equal friction coefficients.
+frictionless contact, equal friction coefficients, and extra harmonics with a varying
+normal load.
 
 Run as a script (``python tests/kernel_cases.py OUT.npz``) it writes every case's
 segment arrays to ``OUT.npz``; :func:`segment_arrays` computes them in-process.
@@ -29,6 +30,13 @@ CASES = {
     "near_resonance": (DiskParams.thesis(omega=_T.w_n * (1 + 1e-6), mu_s=0.004, c=1e-7), 40),
     "frictionless": (DiskParams.thesis(omega=0.815, mu_s=0.0, mu_k=0.0), 20),
     "equal_friction": (DiskParams.thesis(omega=0.815, mu_s=0.004, mu_k=0.004), 100),
+    # issue 13: shear harmonics with a preload and a varying normal load (the harmonic
+    # path of the kernel), and a harmonic alone at the rolling resonance 2 omega = w_roll
+    "harmonics_3_3": (DiskParams.thesis(omega=0.815, mu_s=0.004).replace(
+        F_mean=0.0003, harmonics=[(2, 0.001, 0.3), (3, 0.0005, -1.0), (5, 0.0002, 0.1)],
+        N_mean=9.5, normal_harmonics=[(1, 2.0, 0.0), (2, 1.0, 0.5), (4, 0.3, 0.0)]), 20),
+    "harmonic_resonance": (DiskParams.thesis(omega=_T.w_roll / 2, mu_s=0.004, c=0.0).replace(
+        harmonics=[(2, 0.002, 0.4)], normal_harmonics=[(3, 1.5, -0.7)]), 20),
 }
 
 FIELDS = ("t_start", "t_end", "regime", "end_reason", "y_start", "y_end")

@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from ..model.jit import kernel
+from ._inline import inline_kernel
 from ._core import core, higher
 from ._harm import core_x, higher_x, start_x
 from ._harm_bounds import dd_window_bounds, harm_derivative_bound
@@ -154,7 +155,7 @@ def bound_constants(rc: np.ndarray, cf: np.ndarray) -> None:
     cf[CF_BKIND] = BOUND_GENERIC
 
 
-@kernel
+@inline_kernel
 def _window_bounds(rc: np.ndarray, cf: np.ndarray, sig: float, H: float, E: float
                    ) -> tuple[float, float]:
     """Bounds of ``|y^(ka)|`` and ``|y^(kb)|`` (the scan's two orders) on ``[sig, sig +

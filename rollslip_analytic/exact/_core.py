@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from ..model.jit import kernel
+from ._inline import inline_kernel
 from ..model.packed import L as P_L, R as P_R
 from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI, CF_T0, CF_TH0,
                      CF_THD0, CF_U0, CF_U1, CF_V0, CF_VC0, CF_WI, CF_WR, CF_X0, CF_Y0,
@@ -116,7 +117,7 @@ def homogeneous(rc: np.ndarray, sig: float, fix_always: bool
     return phi0, phi1, E, cO, sO, em1
 
 
-@kernel
+@inline_kernel
 def core_parts(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
                ) -> tuple[float, float, float, float, float, float, float, float, float,
                           float, float, float]:

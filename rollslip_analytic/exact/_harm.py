@@ -39,6 +39,7 @@ import math
 import numpy as np
 
 from ..model.jit import kernel
+from ._inline import inline_kernel
 from ._core import cf_init, core_parts, derivatives, evaluate as _evaluate_plain, exit3, state
 from .phases import PHASE_EXACT_ABOVE, product_error
 from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF_HARM, CF_HH0,
@@ -93,7 +94,7 @@ def cf_init_x(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, 
         harm_init(RC[r], cf)
 
 
-@kernel
+@inline_kernel
 def _sums(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float
           ) -> tuple[float, float, float, float, float, float, float, float, float, float]:
     """``(g0..g3, a0..a3, am1, am2)`` at local time ``sig`` from ``e^{i omega sig} =
@@ -132,7 +133,7 @@ def _sums(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float
     return g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
 
 
-@kernel
+@inline_kernel
 def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, phi0: float,
            phi1: float, E: float, cO: float, sO: float, em1: float
            ) -> tuple[float, float, float, float, float, float, float, float, float, float,
@@ -202,16 +203,17 @@ def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, p
 
 
 @kernel
-def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> float:
-    """The rolling friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` at local
-    time ``sig`` (``sum Im(X_j e^{i nu sig})``, the phase compensated as in ``core``)."""
+def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float]:
+    """The rolling friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` and its rate
+    at local time ``sig`` (``sum Im(X_j e^{i nu sig})``, the phase compensated as in
+    ``core``)."""
     w = rc[RC_W]
     xw = w * sig
     cw, sw = math.cos(xw), math.sin(xw)
     if abs(xw) > PHASE_EXACT_ABOVE:
         lo = product_error(w, rc[RC_WH], rc[RC_WL], sig)
         cw, sw = cw - lo * sw, sw + lo * cw
-    tot = 0.0
+    tot = rate = 0.0
     zr, zi = 1.0, 0.0
     jp = 0
     for b in range(int(rc[RC_NH])):
@@ -222,10 +224,11 @@ def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> float:
             zr, zi = zr * cw - zi * sw, zr * sw + zi * cw
             jp += 1
         tot += cf[c + CB_XR] * zi + cf[c + CB_XI] * zr
-    return tot
+        rate += rc[o + HB_NU] * (cf[c + CB_XR] * zr - cf[c + CB_XI] * zi)
+    return tot, rate
 
 
-@kernel
+@inline_kernel
 def core_x(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
            ) -> tuple[float, float, float, float, float, float, float, float, float, float,
                       float, float, float, float, float]:
@@ -238,7 +241,7 @@ def core_x(rc: np.ndarray, cf: np.ndarray, sig: float, fix_always: bool
     return y + hy, yd + hyd, sa, ca, E, g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
 
 
-@kernel
+@inline_kernel
 def start_x(rc: np.ndarray, cf: np.ndarray
             ) -> tuple[float, float, float, float, float, float, float, float, float,
                        float, float, float, float, float, float]:
@@ -248,7 +251,7 @@ def start_x(rc: np.ndarray, cf: np.ndarray
             a3, 0.0, 0.0)
 
 
-@kernel
+@inline_kernel
 def higher_x(rc: np.ndarray, y: float, yd: float, s_abs: float, c_abs: float, g0: float,
              g1: float, g2: float) -> tuple[float, float, float]:
     """:func:`._core.higher` with the extra forcing ``g0, g1, g2`` (its value and rates)."""
@@ -281,7 +284,7 @@ def state_x(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, f
     return y + rc[RC_L], yd, th, thd
 
 
-@kernel
+@inline_kernel
 def exit_level(rc: np.ndarray, cf: np.ndarray, sig: float
                ) -> tuple[float, float, float, float, float, float]:
     """The exit quantity and its first two rates (as ``_core.exit3``) and, rolling, the

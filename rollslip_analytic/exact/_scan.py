@@ -25,7 +25,7 @@ from ._harm_bounds import aux_bound
 from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
                      CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
                      RC_KEXIT, RC_L, RC_NH, RC_NUMAX, RC_P, RC_Q, RC_R, RC_S, RC_SFACT, RC_TAR,
-                     RC_THRMIN, RC_W, RC_XLIP, RC_XNOISE)
+                     RC_THRMIN, RC_W, RC_XM2, RC_XNOISE)
 from .taylor import SAFE, first_root, start_step, steps
 
 __all__ = ["find_exit", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
@@ -39,7 +39,7 @@ NEWTON, BRENT = 0, 1
 _ENV_MARGIN = 1.0 - 1e-9  # envelope must stay this far below the threshold
 #: Under a moving friction limit, envelope skips longer than this fraction of the step
 #: cap are taken too (tuned on the 3 + 3 harmonics benchmark case).
-_MOVING_SKIP = 0.1
+_MOVING_SKIP = 0.25
 _MAX_ITER = 200_000       # scan points per segment before giving up
 _MAX_REFINE = 100         # refinement iterations (bisection at worst halves the bracket)
 #: Halley iterations before the refinement bisects only (a double root whose sign
@@ -360,16 +360,16 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
     cap = rc[RC_CAP]
     env = envelope(rc, cf) if rolling else False
     env_thr = thr * _ENV_MARGIN
-    env_x = env_lipx = l0 = l1 = l2 = 0.0
+    env_x = env_lipx = l0 = l1 = l2 = e_l0 = e_l1 = 0.0
     moving = False
     harm = rc[RC_NH] != 0.0
     if harm:
         # the lowest friction limit (for the global check), how far |P_r| can exceed
-        # the envelope, and how fast a moving limit can fall
+        # the envelope, and how fast a moving limit can turn
         env_thr = rc[RC_THRMIN] * _ENV_MARGIN
         env_x = rc[RC_ENVX]
-        env_lipx = rc[RC_XLIP]
-        moving = env_lipx > 0.0
+        env_lipx = rc[RC_XM2] * (1.0 + 1e-9)     # the limit's second-rate bound (rolling)
+        moving = rolling and env_lipx > 0.0
     ea = eb = complex(0.0, 0.0)
     abs_b = abs_a1 = hp = beat = 0.0
     if env:
@@ -397,13 +397,20 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             dec = math.exp(-hp * sig)
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
             amp = abs(z) + env_x
-            # the limit here (a moving one falls at most at env_lipx: |P_r| - mu_s N(t)
-            # stays below 0 while the amplitude's rise plus the limit's fall do not
-            # close the gap)
-            lim = env_thr if not moving else (thr + limit_at(rc, cf, sig)) * _ENV_MARGIN
+            lim = env_thr
+            if moving:
+                # a moving limit: mu_s N(sig + d) >= l0 + l1 d - M2t d^2 / 2 (its value,
+                # rate and second-rate bound), so |P_r| - mu_s N stays below 0 while
+                # amp + lip d - margin (l0 + l1 d - M2t d^2 / 2) does
+                e_l0, e_l1 = limit_at(rc, cf, sig)
+                lim = (thr + e_l0) * _ENV_MARGIN
             if amp < lim:
-                lip = abs_b * abs_a1 * dec + env_lipx
-                w = math.inf if lip == 0.0 else (lim - amp) / lip
+                lip = abs_b * abs_a1 * dec
+                if moving:
+                    w = first_root(amp - lim, lip - _ENV_MARGIN * e_l1,
+                                   0.5 * _ENV_MARGIN * env_lipx)
+                else:
+                    w = math.inf if lip == 0.0 else (env_thr - amp) / lip
                 if w >= rem:
                     return NONE, sig
                 if w > cap:
