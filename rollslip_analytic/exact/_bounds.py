@@ -40,7 +40,7 @@ from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF
                      RC_INVDI, RC_INVDR, RC_IR2, RC_KAPPA, RC_KEXIT, RC_KIND, RC_LIP0, RC_LIP1,
                      RC_LSLOW, RC_OM, RC_P, RC_PR0I, RC_PR0R, RC_PR1I, RC_PR1R, RC_PW0I,
                      RC_PW0R, RC_PW1I, RC_PW1R, RC_Q, RC_RMAG0, RC_RMAG1, RC_S, RC_TAR, RC_W,
-                     CF_HH0, CF_HH1, RC_ENVX, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_R, RC_XM2,
+                     CF_HH0, CF_HH1, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_R, RC_XM2,
                      RC_XM3)
 
 __all__ = ["BOUND_SAFETY", "bound_constants", "probe", "probe_x", "derivative_bound",

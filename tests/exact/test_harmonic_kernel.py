@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rollslip_analytic import DiskParams
+from rollslip_analytic import DiskParams, solve
 from rollslip_analytic.exact import _bounds, _core, _harm
 from rollslip_analytic.exact.closed_form import ClosedForm
 from rollslip_analytic.exact.layout import (CF_HARM, CB_N, HB_N, MAX_BLOCKS, N_CF, N_RC, RC_NH,
@@ -56,3 +56,17 @@ def test_the_written_out_copies_agree_bit_for_bit(name, regime):
         pb = _bounds.probe_x(b._row, b._cf, sig, 0.4)
         assert pb[:5] == pa and pb[5:] == (0.0, 0.0, 0.0)
         assert _harm.state_x(b._row, b._cf, sig) == _core.state(a._row, a._cf, sig)
+
+
+def test_a_slip_starting_with_vc_vanishing_to_fourth_order():
+    # frictionless, from rest at the equilibrium, with F(t) = A (sin wt - sin 2wt / 2):
+    # F, F', F'' vanish at t = 0, so vc ~ t^4 / 24 F'''(0) / m: the slip's first interval
+    # is proven by the high-order start (_scan._high_order_start, with the harmonics'
+    # forcing rates), not refused as an immediate end
+    from test_harmonics import _check_segments
+    p = DiskParams.thesis(omega=0.815, mu_s=0.0, mu_k=0.0).replace(
+        F=0.0, harmonics=[(1, 0.003, 0.0), (2, -0.0015, 0.0)])
+    sol = solve(p, 3 * p.period)
+    first = sol.segments[0]
+    assert first.regime is Regime.SLIP_POS and first.t_end > 1.0
+    _check_segments(p, sol, n_inner=2)
