@@ -49,7 +49,7 @@ from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF
                      RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH,
                      RC_WL)
 
-__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "higher_x", "theta_x", "state_x",
+__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "full_x", "higher_x", "theta_x", "state_x",
            "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
 
 
@@ -249,6 +249,17 @@ def start_x(rc: np.ndarray, cf: np.ndarray
     g0, g1, g2, g3, a0, a1, a2, a3, am1, am2 = _sums(rc, cf, 0.0, 1.0, 0.0)
     return (cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI], 1.0, g0, g1, g2, g3, a0, a1, a2,
             a3, 0.0, 0.0)
+
+
+@kernel
+def full_x(rc: np.ndarray, cf: np.ndarray, sig: float
+           ) -> tuple[float, float, float, float, float, float, float, float, float, float,
+                      float, float, float, float, float]:
+    """:func:`start_x` at ``sig = 0``, :func:`core_x` elsewhere, as a called function (for
+    the rare paths, so that the inlined bodies are not compiled into them again)."""
+    if sig == 0.0:
+        return start_x(rc, cf)
+    return core_x(rc, cf, sig, False)
 
 
 @inline_kernel

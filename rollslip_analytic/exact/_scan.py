@@ -20,7 +20,7 @@ from ..model.jit import kernel
 from ..model.rules import EPS
 from ._bounds import derivative_bound, envelope, global_exit_bound, probe, probe_x
 from ._core import core, exit3, higher
-from ._harm import core_x, exit_level, higher_x, limit_at, start_x
+from ._harm import exit_level, full_x, higher_x, limit_at
 from ._harm_bounds import aux_bound
 from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
                      CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
@@ -99,12 +99,8 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     g = np.zeros(4)
     ra = np.zeros(4)
     if harm:
-        if sig == 0.0:
-            y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
-                start_x(rc, cf)
-        else:
-            y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
-                core_x(rc, cf, sig, False)
+        y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
+            full_x(rc, cf, sig)
         for i in range(4):
             ra[i] *= rc[RC_R]
     elif sig == 0.0:
