@@ -446,7 +446,8 @@ def _boundary(prob: _Problem, cur: _Point, new: _Point | None, lam_out: float,
     except (ShootingError, FloatingPointError, SolverError, _Fail):
         nxt = None
     if nxt is not None and min(float(np.max(np.abs(nxt.z - w) / prob.s))
-                               for w in (edge.z, _mirror_point(prob, edge))) <= _SAME:
+                               for w in (edge.z, _mirror_point(prob, edge))
+                               if w is not None) <= _SAME:
         rec.event(lam_star, "grazing", what)
         rec.event(lam_star, "end", f"{what}; shooting past it returns to the same orbit family "
                   f"(or its mirror image)")

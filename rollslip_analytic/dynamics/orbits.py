@@ -55,7 +55,8 @@ from ..model.errors import SolverError
 from ..model.inputs import check_params
 from ..model.params import DiskParams, finite_real
 from ..solution import Solution
-from .periodicity import SAME_POINT, minimal_period, mirror_state, state_scales
+from .periodicity import (SAME_POINT, has_mirror_symmetry, minimal_period, mirror_state,
+                          state_scales)
 from .poincare import MapJacobian, PoincareMap, full_state, poincare_map, reduce_state
 
 __all__ = ["ShootingError", "PeriodicOrbit", "find_periodic_orbit"]
@@ -145,9 +146,10 @@ class PeriodicOrbit:
         The exact motion over one orbit period ``[t0, t0 + periods T]``.
     symmetric : bool
         Whether the orbit is its own mirror image (module docstring).
-    mirror : numpy.ndarray
+    mirror : numpy.ndarray or None
         The mirror partner's section point ``sigma z(t0 + T/2)``; one of ``points``
-        when the orbit is symmetric.
+        when the orbit is symmetric; ``None`` when the loading has no mirror symmetry
+        (:func:`~rollslip_analytic.dynamics.periodicity.has_mirror_symmetry`).
     residual : float
         The scaled residual ``|P^periods(z) - z|`` at ``z``.
     residuals : tuple of float
@@ -174,7 +176,7 @@ class PeriodicOrbit:
     regime_sequence: tuple[str, ...]
     solution: Solution
     symmetric: bool
-    mirror: np.ndarray
+    mirror: np.ndarray | None
     residual: float
     residuals: tuple[float, ...]
     iterations: int
@@ -216,6 +218,10 @@ class PeriodicOrbit:
         """
         if self.symmetric:
             return self
+        if self.mirror is None:
+            raise ValueError("this loading has no mirror symmetry (a preload, an even shear "
+                             "harmonic or an odd normal-load one), so the orbit has no mirror "
+                             "partner")
         return find_periodic_orbit(self.params, self.periods, z0=self.mirror,
                                    phase=self.phase, **kwargs)
 
@@ -377,10 +383,13 @@ def _build(params: DiskParams, pm: PoincareMap, z: np.ndarray, mj: MapJacobian, 
     scales = state_scales(params)
     points = _section_points(sol, t0, T, k)
     points[0] = z
-    mirror = mirror_state(params, reduce_state(sol(t0 + 0.5 * T)))
-    symmetric = bool(min(_norm(mirror - pt, scales) for pt in points) <= SAME_POINT)
+    mirror, symmetric = None, False          # no mirror partner without the symmetry
+    if has_mirror_symmetry(params):
+        mirror = mirror_state(params, reduce_state(sol(t0 + 0.5 * T)))
+        symmetric = bool(min(_norm(mirror - pt, scales) for pt in points) <= SAME_POINT)
+        mirror.setflags(write=False)
     mult, structural = _multipliers(mj)
-    for a in (z, points, mirror, mult):
+    for a in (z, points, mult):
         a.setflags(write=False)
     return PeriodicOrbit(
         params=params, z=z, y0=full_state(z), t0=t0, periods=k, requested_periods=requested,

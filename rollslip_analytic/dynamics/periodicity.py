@@ -9,7 +9,9 @@ max-norm ``max_i |dz_i| / s_i`` with the scales ``s = (L, omega L, omega L / R)`
 theta') -> -(x - L, x', theta')`` combined with a half-period shift of the forcing
 (``F sin(omega (t + T/2)) = -F sin(omega t)``, and the friction law is odd in the
 contact velocity): if ``y(t)`` is a motion, so is ``sigma y(t + T/2)``
-(:func:`mirror_state`).
+(:func:`mirror_state`).  That needs a loading that the half-period shift flips
+(:func:`has_mirror_symmetry`): no preload, odd shear harmonics only, and a normal
+load with even harmonics only; the thesis's loading has it.
 """
 
 from __future__ import annotations
@@ -23,8 +25,8 @@ from ..exact.solver import solve
 from ..model.inputs import check_params
 from ..model.params import DiskParams, finite_real
 
-__all__ = ["SAME_POINT", "state_scales", "scaled_distance", "mirror_state", "minimal_period",
-           "detect_period"]
+__all__ = ["SAME_POINT", "state_scales", "scaled_distance", "has_mirror_symmetry",
+           "mirror_state", "minimal_period", "detect_period"]
 
 #: Two section points closer than this (scaled) are the same point, for the minimal
 #: period and for symmetry.  Far above the residual of a converged orbit (~1e-15) and
@@ -63,6 +65,24 @@ def scaled_distance(params: DiskParams, a: Any, b: Any) -> float:
     """
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     return float(np.max(np.abs(d) / state_scales(params)))
+
+
+def has_mirror_symmetry(params: DiskParams) -> bool:
+    """Whether the loading changes sign under the half-period shift, so that the mirror
+    image of a motion is a motion (module docstring): ``F_mean = 0``, shear harmonics
+    of odd ``j`` only (``sin(j omega (t + T/2) + phi) = -sin(j omega t + phi)``), and
+    normal-load harmonics of even ``j`` only (``N(t + T/2) = N(t)``).
+
+    Parameters
+    ----------
+    params : DiskParams
+
+    Returns
+    -------
+    bool
+    """
+    return (params.F_mean == 0.0 and all(j % 2 == 1 for j, _, _ in params.harmonics)
+            and all(j % 2 == 0 for j, _, _ in params.normal_harmonics))
 
 
 def mirror_state(params: DiskParams, z: Any) -> np.ndarray:
