@@ -77,23 +77,33 @@ def main(argv: list[str] | None = None) -> int:
             "periods_found": sorted({int(v) for v in per if np.isfinite(v)}),
             "slipping_points": int(np.count_nonzero(np.asarray(amap.slips_per_period[i]) > 0)),
         }
+    command = "python benchmarks/bench_attractor_map.py " + shlex.join(
+        sys.argv[1:] if argv is None else list(argv))
+    meta = {"commit": git_commit(), "modified": modified_files(), "command": command,
+            "load_before": load0, "load_after": load1}
     doc = {
-        "command": "python " + " ".join(shlex.quote(a) for a in [sys.argv[0], *(argv or sys.argv[1:])]),
-        "commit": git_commit(), "modified_files": modified_files(),
+        "meta": meta,
         "grid": [len(mus), len(omegas)], "transient_periods": run[0], "periods": run[1],
         "workers": args.workers, "wall_time_s": wall, "cpu_time_s": amap.stats["cpu_time"],
-        "errors": len(amap.errors), "loadavg_before": load0, "loadavg_after": load1,
-        "per_mu_s": per_mu,
+        "errors": len(amap.errors), "per_mu_s": per_mu,
     }
     with open(out, "w") as f:
         json.dump(doc, f, indent=2)
-    print(f"{len(mus)} x {len(omegas)} points, {run[0]} + {run[1]} periods, {args.workers} "
-          f"workers: wall {wall:.1f} s, cpu {amap.stats['cpu_time']:.1f} s, "
-          f"{len(amap.errors)} errors (load {load0} -> {load1})")
+    lines = [f"{len(mus)} x {len(omegas)} points, {run[0]} + {run[1]} periods, {args.workers} "
+             f"workers: wall {wall:.1f} s, cpu {amap.stats['cpu_time']:.1f} s, "
+             f"{len(amap.errors)} errors"]
     for mu, d in per_mu.items():
-        print(f"  mu_s={mu}: {d['positive_exponent']} points with exponent > 1e-4, "
-              f"{d['slipping_points']} slipping, periods {d['periods_found']}")
-    print(f"wrote {out}")
+        lines.append(f"  mu_s={mu}: {d['positive_exponent']} points with exponent > 1e-4 "
+                     f"(largest {d['largest_exponent']:.3g} /s), {d['slipping_points']} "
+                     f"slipping, periods {d['periods_found']}")
+    text = "\n".join(lines)
+    print(text)
+    md = os.path.splitext(out)[0] + ".md"
+    with open(md, "w") as fh:
+        fh.write(f"Produced by `{command}` at commit `{meta['commit']}` (load average "
+                 f"{load0} before, {load1} after; pool start-up included).\n\n"
+                 f"```\n{text}\n```\n")
+    print(f"wrote {out} and {md}")
     return 0
 
 

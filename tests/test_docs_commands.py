@@ -111,6 +111,13 @@ def _check_rollslip(args: list[str], tmp_path: Path) -> None:
     if args and (args[0] in RUN):
         env = {**os.environ, "MPLBACKEND": "Agg",
                "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
+        # run in a scratch folder (outputs land there); the repository's own input files
+        # (a --load file of docs/) are copied in at the same relative path
+        for a in args:
+            src = ROOT / a
+            if a.startswith("docs/") and src.is_file():
+                (tmp_path / a).parent.mkdir(parents=True, exist_ok=True)
+                (tmp_path / a).write_bytes(src.read_bytes())
         done = subprocess.run([sys.executable, "-m", "rollslip_analytic", *args], cwd=tmp_path,
                               env=env, capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, (args, done.stderr[-2000:])
