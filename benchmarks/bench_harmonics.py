@@ -9,14 +9,18 @@ Cases (omega = 0.815, mu_s = 0.004, from rest, ``P`` periods, default 1400): the
 case; the same with 3 shear harmonics; with a normal load of 3 harmonics; with both
 (3 + 3, the target of issue 13: within 1.5x per segment of the thesis case).  Each is
 solved once untimed (compile, caches), then ``N`` times (default 7); the best wall time
-per segment is reported with the ratio to the thesis case.  Prints a table; writes
-nothing.
+per segment is reported with the ratio to the thesis case.  Prints a table; with
+``--out DIR`` also writes ``bench_harmonics.json`` and ``.md`` there (commit, command,
+load averages).  The cases alternate in each round (``--rounds``, default 3), so a
+change of the machine's load hits all of them alike.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
+import shlex
 import sys
 import time
 
@@ -26,6 +30,8 @@ except ImportError:   # run from a source checkout without installing
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from rollslip_analytic import DiskParams, solve
+from rollslip_analytic.bench.provenance import check_out_dir, loadavg
+from rollslip_analytic.studies.provenance import git_commit, modified_files
 
 BASE = DiskParams.thesis(omega=0.815, mu_s=0.004)
 SHEAR = [(2, 0.0006, 0.3), (3, 0.0004, -1.0), (5, 0.0002, 0.1)]
@@ -42,26 +48,50 @@ CASES = {
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--periods", type=float, default=1400.0)
+    ap.add_argument("--out", default=None, help="folder for bench_harmonics.json and .md")
     args = ap.parse_args(argv)
+    if args.out is not None:
+        check_out_dir(args.out)
+    command = "python benchmarks/bench_harmonics.py " + shlex.join(
+        sys.argv[1:] if argv is None else list(argv))
+    meta = {"commit": git_commit(), "modified": modified_files(), "command": command,
+            "load_before": loadavg()}
+    sols = {name: solve(p, args.periods * p.period) for name, p in CASES.items()}   # untimed
+    best = {name: float("inf") for name in CASES}
+    for _ in range(args.rounds):
+        for name, p in CASES.items():
+            t_end = args.periods * p.period
+            for _ in range(args.repeats):
+                w = time.perf_counter()
+                solve(p, t_end)
+                best[name] = min(best[name], time.perf_counter() - w)
+    meta["load_after"] = loadavg()
+    first = next(iter(CASES))
+    base = best[first] / sols[first].n_segments
     rows = []
-    for name, p in CASES.items():
-        t_end = args.periods * p.period
-        sol = solve(p, t_end)                       # untimed: compile and caches
-        best = float("inf")
-        for _ in range(args.repeats):
-            w = time.perf_counter()
-            solve(p, t_end)
-            best = min(best, time.perf_counter() - w)
-        rows.append((name, sol.n_segments, sol.stats["n_eval"], best))
-    base = rows[0][3] / rows[0][1]
-    print(f"{'case':28s} {'segments':>9s} {'evals':>8s} {'best [ms]':>10s} "
-          f"{'us/segment':>11s} {'ratio':>6s}")
-    for name, n, ev, best in rows:
-        per = best / n
-        print(f"{name:28s} {n:9d} {ev:8d} {best * 1e3:10.2f} {per * 1e6:11.3f} "
-              f"{per / base:6.2f}")
-    print(f"load average: {os.getloadavg()}")
+    for name in CASES:
+        n = sols[name].n_segments
+        per = best[name] / n
+        rows.append({"case": name, "segments": n, "n_eval": sols[name].stats["n_eval"],
+                     "best_s": best[name], "us_per_segment": per * 1e6, "ratio": per / base})
+    lines = [f"{'case':28s} {'segments':>9s} {'evals':>8s} {'best [ms]':>10s} "
+             f"{'us/segment':>11s} {'ratio':>6s}"]
+    for r in rows:
+        lines.append(f"{r['case']:28s} {r['segments']:9d} {r['n_eval']:8d} "
+                     f"{r['best_s'] * 1e3:10.2f} {r['us_per_segment']:11.3f} {r['ratio']:6.2f}")
+    text = "\n".join(lines)
+    print(text)
+    print(f"load average: {meta['load_before']} -> {meta['load_after']}")
+    if args.out is not None:
+        with open(os.path.join(args.out, "bench_harmonics.json"), "w") as fh:
+            json.dump({"meta": meta, "rows": rows}, fh, indent=1)
+        with open(os.path.join(args.out, "bench_harmonics.md"), "w") as fh:
+            fh.write(f"Produced by `{command}` at commit `{meta['commit']}` (load average "
+                     f"{meta['load_before']} before, {meta['load_after']} after; best of "
+                     f"{args.rounds} x {args.repeats} per case, cases alternating).\n\n"
+                     f"```\n{text}\n```\n")
     return 0
 
 
