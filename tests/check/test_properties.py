@@ -181,6 +181,14 @@ KNOWN_COUNTEREXAMPLES = {
                     mu_s=0.36787944117144233, mu_k=0.36787944117144233, I=0.5, g=9.81),
         t_end=9189.69231658368, y0=(3.6088973178918495, 0.0, 0.0, -0.007304020854503036),
         t0=9181.99701760271, strict=True),
+    # rollslip verify --examples 2000 --seed 2026 at 208c267, `scaling`: frictionless and
+    # undamped, a slip reversal at t = 2 pi, exactly on the horizon; the scaled copy (units
+    # 3.7, 0.29, 1.9) records it as a reversal a rounding before its horizon, the original
+    # ends there.  An event on the horizon is a tie now (the referee's rule 5)
+    "reversal_on_the_horizon": dict(
+        params=dict(m=1.0, R=1.0, k=1.0, c=0.0, L=0.0981, F=0.001982977801830853, omega=1.0,
+                    mu_s=0.0, mu_k=0.0, I=0.5, g=9.81),
+        t_end=6.283185307179586, y0=(0.1962, 0.0, 0.0, 0.0), strict=False),
 }
 
 

@@ -163,8 +163,10 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start: Seq
     entry ``"numeric"``) missed a real crossing whose whole excursion began at the
     segment start with the exit function at 0 and lasted less than one of its scan
     sub-intervals, which its documented arming rule cannot see (module docstring of
-    :mod:`rollslip_analytic.check.numeric`, "No event may fire at the start").
-    Anything else (a missed real crossing or an event that is not a root) fails.
+    :mod:`rollslip_analytic.check.numeric`, "No event may fire at the start"); (5)
+    *horizon-tie*: one end is an event and the other the horizon, within ``tol_t`` of
+    each other (an event that falls on the horizon to rounding is recorded by one run
+    and not by the other; the comparison stops there).  Anything else (a missed real crossing or an event that is not a root) fails.
 
     Parameters
     ----------
@@ -191,6 +193,10 @@ def adjudicate_event(p: DiskParams, regime: Regime, t_start: float, y_start: Seq
     terr = time_err(p, t_a, t_b)
     if terr <= tol_t and a_is_event == b_is_event:
         return EventVerdict(True, "match", time_error=terr)
+    if terr <= tol_t:
+        # (5) an event on the horizon: one run records it as its last switch, the other
+        # ends at the horizon first; within the time tolerance the two are the same end
+        return EventVerdict(True, "horizon-tie", time_error=terr)
     band = TIE_BAND * band_scale(p, regime, S)
     hp = HPSegment(p, regime, t_start, y_start)
     # every reported event must be a root of the exact exit function (to the band)
