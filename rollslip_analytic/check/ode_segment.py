@@ -27,7 +27,6 @@ exit events to ``t_max``.  Everywhere else the rulebook slips.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any, Callable, NamedTuple, cast
 

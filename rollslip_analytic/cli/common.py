@@ -20,7 +20,7 @@ import os
 import sqlite3
 import sys
 import traceback
-from typing import Callable, TypeVar
+from typing import Any, Callable, TypeVar
 
 from ..exact.warmup import kernel_cached
 from ..model.errors import SolverError
@@ -300,7 +300,8 @@ def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
         From :class:`DiskParams`, naming the field and its value; for a bad
         ``--load`` file (:mod:`.loading`).
     """
-    values = {name: getattr(args, name) for name in param_fields() if name not in fixed}
+    values: dict[str, Any] = {name: getattr(args, name) for name in param_fields()
+                              if name not in fixed}
     loading = loading_from_args(args)
     if "F" in values:
         if "F" in loading and values["F"] is not None:
@@ -308,4 +309,5 @@ def params_from_args(args: argparse.Namespace, **fixed: float) -> DiskParams:
         if values["F"] is None:
             values["F"] = loading.pop("F", DiskParams.thesis().F)
     loading.pop("F", None)
-    return DiskParams(**values, **loading, **fixed)
+    values.update(fixed)
+    return DiskParams(**values, **loading)

@@ -19,9 +19,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, cast
+from typing import Any, Mapping, cast
 
-import numpy as np
 
 from . import load_terms as _loading
 from .realnum import checked_scale, finite_real, is_real

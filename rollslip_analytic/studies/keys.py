@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from typing import Mapping
+from typing import Any, Mapping
 
 from ..model.params import LOAD_FIELDS
 from .points_csv import PARAM_NAMES
@@ -28,7 +28,7 @@ def _canonical_params(params: Mapping) -> dict:
     missing = [name for name in PARAM_NAMES if name not in params]
     if missing:
         raise ValueError(f"params is missing {missing}; pass DiskParams.to_dict() (I resolved)")
-    out = {}
+    out: dict[str, Any] = {}
     for name in PARAM_NAMES:
         value = float(params[name])
         if not math.isfinite(value):

@@ -43,12 +43,11 @@ import math
 import os
 import sqlite3
 from dataclasses import dataclass
-from types import TracebackType
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from .store import StoreError
+from .store import StoreError, SweepStore
 
 __all__ = ["StudyStore", "StudyRecord", "STUDY_VERSION", "STUDY_KINDS", "open_study_store",
            "settings_differences"]
@@ -241,23 +240,9 @@ class StudyStore:
             raise StoreError(f"{self.path}: study store schema version {version} is not "
                              f"supported (this code reads and writes version {_SCHEMA_VERSION})")
 
-    class _Tx:
-        def __init__(self, conn: sqlite3.Connection) -> None:
-            self.conn = conn
-
-        def __enter__(self) -> sqlite3.Cursor:
-            self.cur = self.conn.cursor()
-            self.cur.execute("BEGIN IMMEDIATE")
-            return self.cur
-
-        def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                     tb: TracebackType | None) -> Literal[False]:
-            self.cur.execute("COMMIT" if exc_type is None else "ROLLBACK")
-            self.cur.close()
-            return False
-
-    def _transaction(self) -> "StudyStore._Tx":
-        return StudyStore._Tx(self._check_open())
+    def _transaction(self) -> SweepStore._Tx:
+        # the sweep store's transaction (BEGIN IMMEDIATE, COMMIT or ROLLBACK): one writer
+        return SweepStore._Tx(self._check_open())
 
     def _meta(self, name: str) -> str | None:
         row = self._check_open().execute("SELECT value FROM meta WHERE name = ?",
