@@ -467,6 +467,20 @@ def test_frictionless_quartic_slip_start_exact_solver():
     assert a.regimes == b.regimes
 
 
+@pytest.mark.xfail(strict=True, raises=EventSearchError,
+                   reason="frictionless, unforced, a preload: the damped motion settles on its "
+                          "equilibrium x = L + F_mean/k and a slip ends there with x' = -1.6e-16; "
+                          "the frictionless rule reads that rounding residue as motion (dP_r/dt "
+                          "beyond its allowance) and slips again: chatter at t = 57.6 s (found by "
+                          "rollslip verify --loading at 10,000 examples; the same motion with L "
+                          "shifted instead of a preload runs through)")
+def test_frictionless_preload_settling_on_its_equilibrium():
+    p = DiskParams(m=1.0, R=1.0, k=1.0, c=1.16015625, L=0.0981, F=0.0, omega=0.0, mu_s=0.0,
+                   mu_k=0.0, I=0.5, g=9.81, F_mean=0.0014652334220662362)
+    sol = solve(p, 61.562391847769476)
+    assert sol.t_end == 61.562391847769476
+
+
 def _touch_release():
     """c = F = 0, mu_s == mu_k, at rest with |P_r(0)| = mu_s m g: tangential touches of
     the friction limit at every turning point (each one a no-end event, passed over)."""
