@@ -59,7 +59,13 @@ def test_loading_strategy_draws_valid_loadings(case):
 @given(loading_numeric_cases())
 def test_loading_numeric_cases_bound_the_spring_length(case):
     p = case.params
-    y_nat = max(abs(p.F), (p.mu_s if p.mu_s > 0 else 0.01) * p.m * p.g) / p.k
+    mu_ref = p.mu_s if p.mu_s > 0 else 0.01
+    y_nat = max(abs(p.F), mu_ref * p.m * p.g) / p.k
+    limit = case.label.split("/limit:")[1].split("/")[0] if "/limit:" in case.label else ""
+    if "F" in limit.split(","):
+        # the "limit" corner sets F = 0 after L was drawn against the drawn F, at most
+        # 100 times mu_s m g / (1 - gamma) (strategies.disk_params, "strong")
+        y_nat = max(y_nat, 100.0 * mu_ref * p.m * p.g / (p.one_minus_gamma * p.k))
     assert p.L <= 30.0 * y_nat * (1 + 1e-9)          # drawn before the loading
 
 
