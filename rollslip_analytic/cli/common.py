@@ -31,7 +31,8 @@ from .loading import add_loading_options, loading_from_args
 
 __all__ = ["CommandError", "KNOWN_ERRORS", "run_command", "error_line", "positive_int",
            "non_negative_int", "int_at_least", "finite_float", "positive_float",
-           "check_output_path", "param_fields", "add_param_options", "params_from_args"]
+           "check_output_path", "figure_option", "param_fields", "add_param_options",
+           "params_from_args"]
 
 
 class CommandError(Exception):
@@ -227,6 +228,19 @@ def check_output_path(option: str, path: str | None, *, stdout_ok: bool = False,
         _check_output_path(option, path, directory=dir_ok, stdout_ok=stdout_ok)
     except ValueError as err:
         raise CommandError(str(err)) from None
+
+
+def figure_option(ap: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--figure PATH``: write ``what`` as PNG.
+
+    Parameters
+    ----------
+    ap : argparse.ArgumentParser
+    what : str
+        What the figure shows, for the help.
+    """
+    ap.add_argument("--figure", metavar="PATH", default=None,
+                    help=f"write {what} as PNG (needs matplotlib; the directory must exist)")
 
 
 # ---------------------------------------------------------------------- disk parameters

@@ -24,8 +24,9 @@ import numpy as np
 
 from ..model.params import DiskParams
 from ..dynamics import LyapunovResult, PeriodicOrbit, find_periodic_orbit, lyapunov_exponents
-from .common import (CommandError, add_param_options, check_output_path, finite_float,
-                     int_at_least, non_negative_int, params_from_args, positive_int)
+from .common import (CommandError, add_param_options, check_output_path, figure_option,
+                     finite_float, int_at_least, non_negative_int, params_from_args,
+                     positive_int)
 
 __all__ = ["add_orbit_parser", "add_lyapunov_parser", "cmd_orbit", "cmd_lyapunov",
            "orbit_report", "lyapunov_report"]
@@ -40,11 +41,6 @@ def _phase(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a fraction of the period in [0, 1), "
                                          f"got {text!r}")
     return value
-
-
-def _figure_option(ap: argparse.ArgumentParser, what: str) -> None:
-    ap.add_argument("--figure", metavar="PATH", default=None,
-                    help=f"write {what} as PNG (needs matplotlib; the directory must exist)")
 
 
 def add_orbit_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -74,7 +70,7 @@ def add_orbit_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     g.add_argument("--phase", type=_phase, default=0.0,
                    help="the section t = (n + phase) T, a fraction of the period in [0, 1) "
                         "(default 0)")
-    _figure_option(ap, "the orbit in the phase plane (x - L, x'), coloured by regime")
+    figure_option(ap, "the orbit in the phase plane (x - L, x'), coloured by regime")
     ap.set_defaults(func=cmd_orbit)
     return ap
 
@@ -103,7 +99,7 @@ def add_lyapunov_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     g.add_argument("--transient", type=non_negative_int, default=500, metavar="N",
                    help="forcing periods run first (aligning the tangent basis), >= 0 "
                         "(default 500)")
-    _figure_option(ap, "the running estimates against the measured periods")
+    figure_option(ap, "the running estimates against the measured periods")
     ap.set_defaults(func=cmd_lyapunov)
     return ap
 

@@ -36,9 +36,9 @@ from ..studies.attractor import AttractorMap, attractor_map
 from ..studies.bifurcation import BifurcationDiagram, bifurcation_diagram
 from ..studies.pool import process_pool
 from ..studies.study_store import StudyStore
-from .common import (CommandError, add_param_options, check_output_path, finite_float,
-                     int_at_least, non_negative_int, param_fields, params_from_args,
-                     positive_int)
+from .common import (CommandError, add_param_options, check_output_path, figure_option,
+                     finite_float, int_at_least, non_negative_int, param_fields,
+                     params_from_args, positive_int)
 
 __all__ = ["add_bifurcation_parser", "add_map_parser", "add_continue_parser",
            "cmd_bifurcation", "cmd_map", "cmd_continue", "parse_axis", "diagram_report",
@@ -46,11 +46,6 @@ __all__ = ["add_bifurcation_parser", "add_map_parser", "add_continue_parser",
 
 
 # ---------------------------------------------------------------------- shared pieces
-def _figure_option(ap: argparse.ArgumentParser, what: str) -> None:
-    ap.add_argument("--figure", metavar="PATH", default=None,
-                    help=f"write {what} as PNG (needs matplotlib; the directory must exist)")
-
-
 def _workers_option(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--workers", type=positive_int, default=1, metavar="N",
                     help="worker processes, >= 1 (default 1: in this process)")
@@ -186,7 +181,7 @@ def add_bifurcation_parser(subparsers: argparse._SubParsersAction) -> argparse.A
                    help="periods at the end averaged for RMS and slips (default 100)")
     _workers_option(g)
     _store_option(g, "step (resumable; up and down share one file)")
-    _figure_option(ap, "the stroboscopic samples of x - L and the RMS against the parameter")
+    figure_option(ap, "the stroboscopic samples of x - L and the RMS against the parameter")
     ap.set_defaults(func=cmd_bifurcation)
     return ap
 
@@ -306,7 +301,7 @@ def add_map_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
                    help="longest period looked for, < SAMPLES (default 50)")
     _workers_option(g)
     _store_option(g, "point (resumable)")
-    _figure_option(ap, "images of the period, the largest exponent and the slips per period")
+    figure_option(ap, "images of the period, the largest exponent and the slips per period")
     ap.set_defaults(func=cmd_map)
     return ap
 
@@ -423,7 +418,7 @@ def add_continue_parser(subparsers: argparse._SubParsersAction) -> argparse.Argu
     g.add_argument("--no-jump", action="store_true",
                    help="end the branch where the orbit does not persist past a graze "
                         "(default: go on from the orbit the motion settles on)")
-    _figure_option(ap, "the branch's RMS of x - L against the parameter, stable solid, "
+    figure_option(ap, "the branch's RMS of x - L against the parameter, stable solid, "
                    "unstable dashed, events marked")
     ap.set_defaults(func=cmd_continue)
     return ap

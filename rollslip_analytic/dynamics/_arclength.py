@@ -20,8 +20,8 @@ from ..model.forces import normal_load, rolling_force_and_rate
 from ..model.params import DiskParams
 from ..model.switching import END_REASON_CODE, EndReason
 from .orbits import PeriodicOrbit, _multipliers
-from .periodicity import has_mirror_symmetry, mirror_state
-from .poincare import MapJacobian, poincare_map, reduce_state
+from .periodicity import mirror_point
+from .poincare import MapJacobian, poincare_map
 
 __all__ = ["TOL"]
 
@@ -229,10 +229,7 @@ def _mirror_point(prob: "_Problem", pt: _Point) -> np.ndarray | None:
     """The section point of the mirror image of ``pt``'s orbit (``None`` when the loading
     has no mirror symmetry)."""
     p = prob.params(pt.lam)
-    if not has_mirror_symmetry(p):
-        return None
-    t_half = (prob.phase + 0.5) * p.period
-    return mirror_state(p, reduce_state(pt.mj.solution(t_half)))
+    return mirror_point(p, pt.mj.solution, (prob.phase + 0.5) * p.period)
 
 
 

@@ -70,6 +70,7 @@ import numpy as np
 
 from ..exact.solver import solve
 from ..model.errors import SolverError
+from ..model.inputs import check_count
 from ..model.params import PARAM_FIELDS, DiskParams, finite_real
 from ._arclength import (TOL, _bp_test, _Fail, _mirror_point, _pd_test, _Point, _Problem,
                          _refine, _restartable, _same_cycle, _tangent_onset, _torus_test)
@@ -240,11 +241,8 @@ def _check_args(orbit: Any, param: Any, stop: Any, max_step: Any, max_points: An
         step = finite_real("max_step", max_step)
         if not step > 0.0:
             raise ValueError(f"max_step must be > 0, got {max_step!r}")
-    for name, val, least in (("max_points", max_points, 2),
-                             ("transient_periods", transient_periods, 1)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < least:
-            raise ValueError(f"{name} must be an integer >= {least}, got {val!r}")
-    return param, stopf, step, int(max_points), int(transient_periods)
+    return (param, stopf, step, check_count("max_points", max_points, 2),
+            check_count("transient_periods", transient_periods, 1))
 
 
 # ---------------------------------------------------------------------- the driver

@@ -44,7 +44,6 @@ velocity and an angular velocity of the model; ``docs/model.md`` section 4;
 
 from __future__ import annotations
 
-import numbers
 from dataclasses import dataclass
 from typing import Any, Sequence
 
@@ -52,11 +51,10 @@ import numpy as np
 
 from ..exact.solver import solve
 from ..model.errors import SolverError
-from ..model.inputs import check_params
+from ..model.inputs import check_count, check_params
 from ..model.params import DiskParams, finite_real
 from ..solution import Solution
-from .periodicity import (SAME_POINT, has_mirror_symmetry, minimal_period, mirror_state,
-                          state_scales)
+from .periodicity import SAME_POINT, minimal_period, mirror_point, state_scales
 from .poincare import MapJacobian, PoincareMap, full_state, poincare_map, reduce_state
 
 __all__ = ["ShootingError", "PeriodicOrbit", "find_periodic_orbit"]
@@ -231,13 +229,6 @@ def _norm(dz: np.ndarray, scales: np.ndarray) -> float:
     return float(np.max(np.abs(dz) / scales))
 
 
-def _positive_int(name: str, value: Any, minimum: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
-            or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
 def _check_z0(z0: Any) -> np.ndarray | None:
     if z0 is None:
         return None
@@ -383,13 +374,11 @@ def _build(params: DiskParams, pm: PoincareMap, z: np.ndarray, mj: MapJacobian, 
     scales = state_scales(params)
     points = _section_points(sol, t0, T, k)
     points[0] = z
-    mirror, symmetric = None, False          # no mirror partner without the symmetry
-    if has_mirror_symmetry(params):
-        mirror = mirror_state(params, reduce_state(sol(t0 + 0.5 * T)))
-        symmetric = bool(min(_norm(mirror - pt, scales) for pt in points) <= SAME_POINT)
-        mirror.setflags(write=False)
+    mirror = mirror_point(params, sol, t0 + 0.5 * T)      # None without the symmetry
+    symmetric = mirror is not None and \
+        bool(min(_norm(mirror - pt, scales) for pt in points) <= SAME_POINT)
     mult, structural = _multipliers(mj)
-    for a in (z, points, mult):
+    for a in (z, points, mult) + (() if mirror is None else (mirror,)):
         a.setflags(write=False)
     return PeriodicOrbit(
         params=params, z=z, y0=full_state(z), t0=t0, periods=k, requested_periods=requested,
@@ -468,16 +457,16 @@ def find_periodic_orbit(params: DiskParams, periods: int = 1, z0: Any = None,
     if not params.omega > 0.0:
         raise ValueError(f"params.omega must be > 0 for a stroboscopic map, got "
                          f"{params.omega!r}")
-    k = _positive_int("periods", periods, 1)
+    k = check_count("periods", periods, 1)
     start = _check_z0(z0)
-    n_tr = _positive_int("transient_periods", transient_periods, 0)
+    n_tr = check_count("transient_periods", transient_periods, 0)
     ph = finite_real("phase", phase)
     if not 0.0 <= ph < 1.0:
         raise ValueError(f"phase must be in [0, 1), got {phase!r}")
     tolf = finite_real("tol", tol)
     if not tolf > 0.0:
         raise ValueError(f"tol must be > 0, got {tol!r}")
-    n_it = _positive_int("max_iter", max_iter, 1)
+    n_it = check_count("max_iter", max_iter, 1)
 
     z = start if start is not None else _from_rest(params, n_tr, ph)
     return _shoot(params, k, z, ph, tolf, n_it)

@@ -16,17 +16,17 @@ load with even harmonics only; the thesis's loading has it.
 
 from __future__ import annotations
 
-import numbers
 from typing import Any
 
 import numpy as np
 
 from ..exact.solver import solve
-from ..model.inputs import check_params
+from ..model.inputs import check_count, check_params
 from ..model.params import DiskParams, finite_real
+from .poincare import reduce_state
 
 __all__ = ["SAME_POINT", "state_scales", "scaled_distance", "has_mirror_symmetry",
-           "mirror_state", "minimal_period", "detect_period"]
+           "mirror_state", "mirror_point", "minimal_period", "detect_period"]
 
 #: Two section points closer than this (scaled) are the same point, for the minimal
 #: period and for symmetry.  Far above the residual of a converged orbit (~1e-15) and
@@ -103,6 +103,29 @@ def mirror_state(params: DiskParams, z: Any) -> np.ndarray:
     return np.array([2.0 * params.L - z[0], -z[1], -z[2]])
 
 
+def mirror_point(params: DiskParams, solution: Any, t_half: float) -> np.ndarray | None:
+    """The section point of the mirror partner of a motion: ``sigma z(t_half)`` from its
+    solution at half a period past the section, or ``None`` when the loading has no
+    mirror symmetry (:func:`has_mirror_symmetry`).
+
+    Parameters
+    ----------
+    params : DiskParams
+    solution : Solution
+        The motion, evaluable at ``t_half``.
+    t_half : float
+        The section time plus half a forcing period.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        Shape ``(3,)``.
+    """
+    if not has_mirror_symmetry(params):
+        return None
+    return mirror_state(params, reduce_state(solution(t_half)))
+
+
 def minimal_period(params: DiskParams, points: np.ndarray, tol: float = SAME_POINT) -> int:
     """The least ``j`` dividing ``k = len(points)`` with ``points[j]`` the same as
     ``points[0]`` (``k`` if there is none).
@@ -124,13 +147,6 @@ def minimal_period(params: DiskParams, points: np.ndarray, tol: float = SAME_POI
         if k % j == 0 and scaled_distance(params, points[j], points[0]) <= tol:
             return j
     return k
-
-
-def _count(name: str, value: Any, least: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
-            or value < least:
-        raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
-    return int(value)
 
 
 def detect_period(params: DiskParams, periods: int = 4000, window: int = 200,
@@ -178,9 +194,9 @@ def detect_period(params: DiskParams, periods: int = 4000, window: int = 200,
     check_params(params)
     if not params.omega > 0.0:
         raise ValueError(f"params.omega must be > 0, got {params.omega!r}")
-    n = _count("periods", periods, 2)
-    kmax = _count("max_period", max_period, 1)
-    w = _count("window", window, kmax + 1)
+    n = check_count("periods", periods, 2)
+    kmax = check_count("max_period", max_period, 1)
+    w = check_count("window", window, kmax + 1)
     if w >= n:
         raise ValueError(f"window must be < periods={n}, got {window!r}")
     ph = finite_real("phase", phase)

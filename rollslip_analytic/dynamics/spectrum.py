@@ -29,14 +29,13 @@ frequency content is continuous).
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..exact.solver import solve
-from ..model.inputs import check_params, check_state
+from ..model.inputs import check_count, check_params, check_state
 from ..model.params import DiskParams, finite_real
 from .orbits import PeriodicOrbit
 
@@ -45,13 +44,6 @@ __all__ = ["FourierCoefficients", "fourier_coefficients", "Spectrum", "response_
 
 #: The accepted ``window`` values of :func:`response_spectrum`.
 WINDOWS = ("hann", "none")
-
-
-def _count(name: str, value: Any, least: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
-            or value < least:
-        raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
-    return int(value)
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -132,8 +124,8 @@ def fourier_coefficients(orbit: PeriodicOrbit, harmonics: int = 10, *, nodes: in
     """
     if not isinstance(orbit, PeriodicOrbit):
         raise ValueError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
-    J = _count("harmonics", harmonics, 0)
-    n = _count("nodes", nodes, 2)
+    J = check_count("harmonics", harmonics, 0)
+    n = check_count("nodes", nodes, 2)
     mp = finite_real("max_piece", max_piece)
     if not 0.0 < mp <= 1.0:
         raise ValueError(f"max_piece must be in (0, 1], got {max_piece!r}")
@@ -237,9 +229,9 @@ def response_spectrum(params: DiskParams, periods: int = 4096, transient_periods
     check_params(params)
     if not params.omega > 0.0:
         raise ValueError(f"params.omega must be > 0, got {params.omega!r}")
-    n_per = _count("periods", periods, 2)
-    n_tr = _count("transient_periods", transient_periods, 0)
-    sps = _count("samples_per_period", samples_per_period, 4)
+    n_per = check_count("periods", periods, 2)
+    n_tr = check_count("transient_periods", transient_periods, 0)
+    sps = check_count("samples_per_period", samples_per_period, 4)
     y0 = check_state(params, y0)
     if not isinstance(window, str) or window not in WINDOWS:
         raise ValueError(f"window must be one of {WINDOWS}, got {window!r}")

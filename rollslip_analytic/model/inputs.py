@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import enum
 import math
+import numbers
 import sys
 from collections.abc import Mapping, Set
 from typing import Any, TypeVar
@@ -23,7 +24,7 @@ import numpy as np
 
 from .params import DiskParams, finite_real, is_real
 
-__all__ = ["check_params", "check_time_span", "check_state", "state_tuple", "check_times",
+__all__ = ["check_params", "check_count", "check_time_span", "check_state", "state_tuple", "check_times",
            "check_max_segments", "default_max_segments", "check_member"]
 
 
@@ -42,6 +43,26 @@ def check_params(params: Any) -> DiskParams:
     if not isinstance(params, DiskParams):
         raise ValueError(f"params must be a DiskParams, got {type(params).__name__}")
     return params
+
+
+def check_count(name: str, value: Any, least: int) -> int:
+    """``value`` as an ``int >= least``, or ``ValueError`` naming ``name``: any integer
+    (Python or NumPy), never a boolean.
+
+    Parameters
+    ----------
+    name : str
+    value : object
+    least : int
+
+    Returns
+    -------
+    int
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
+            or value < least:
+        raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
+    return int(value)
 
 
 def check_time_span(t0: Any, t_end: Any) -> tuple[float, float]:

@@ -25,11 +25,11 @@ import numpy as np
 
 from .forces import applied_accel_from, applied_from, applied_rate_from, harmonic_from
 from .jit import kernel
-from .packed import (C, F, F_MEAN, FK, HARM, K, L, M_EFF, MU_K, MU_S, N_FH, N_MEAN, N_NH, NO_END,
-                     OMG, R, REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, THR, W)
+from .packed import (C, F, F_MEAN, HARM, K, L, M_EFF, MU_S, N_FH, N_MEAN, N_NH, NO_END, OMG, R,
+                     REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, THR, W)
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "shear_rates", "threshold_rates",
-           "kinetic_at", "forcing_size", "rolling_rates", "vc_is_zero",
+           "forcing_size", "rolling_rates", "vc_is_zero",
            "slip_code", "tie_decision", "p_noise", "frictionless_decision", "frictionless_rest",
            "contact_decision", "touch", "onset", "slip_onset_regime", "forced_end",
            "next_regime", "initial_regime"]
@@ -86,21 +86,6 @@ def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
         N, Nd, Ndd = N + a, Nd + a1, Ndd + a2
     mu = P[MU_S]
     return mu * N, mu * Nd, mu * Ndd
-
-
-@kernel
-def kinetic_at(P: np.ndarray, t: float) -> float:
-    """``mu_k N(t)``, the friction force's size while slipping (``P[FK]`` when constant)."""
-    n = int(P[N_NH])
-    if n == 0:
-        return P[FK]
-    wt = P[W] * t
-    N = P[N_MEAN]
-    o0 = HARM + 3 * int(P[N_FH])
-    for i in range(n):
-        o = o0 + 3 * i
-        N += P[o + 1] * math.sin(P[o] * wt + P[o + 2])
-    return P[MU_K] * N
 
 
 @kernel

@@ -54,7 +54,7 @@ def _theta_accel(p: Any, slip: np.ndarray, s: np.ndarray, t: np.ndarray, y: np.n
     """``theta''`` at states ``y`` at times ``t``: ``Q / (m_eff R)`` rolling, ``s mu_k N(t)
     R / I`` slipping in direction ``s``."""
     roll = forces.applied_force_array(p, t, y[0], y[1]) / (p.m_eff * p.R)
-    return np.where(slip, s * _kinetic(p, t) * p.R / p.I, roll)
+    return np.where(slip, s * forces.kinetic_friction(p, t, np) * p.R / p.I, roll)
 
 
 def theta_variation(solution: Solution, seg: np.ndarray, sign: np.ndarray, ends: SegmentEnds,
@@ -128,11 +128,6 @@ def _contact_abs(p: Any, slip: np.ndarray, t: np.ndarray, y: np.ndarray, fk: Any
     return np.where(slip, fk, roll)
 
 
-def _kinetic(p: Any, t: np.ndarray) -> Any:
-    n = normal_at(p, t)
-    return p.kinetic_force if n is None else p.mu_k * n
-
-
 def peak_contact_force(solution: Solution, seg: np.ndarray, sign: np.ndarray,
                        ends: SegmentEnds, piece_seg: np.ndarray, starts: np.ndarray,
                        hp: np.ndarray, nodes: int, tt: np.ndarray, y: np.ndarray,
@@ -148,7 +143,8 @@ def peak_contact_force(solution: Solution, seg: np.ndarray, sign: np.ndarray,
     slip_s = sign != 0
     best = float(mag.max())
     for t_end, y_end in ((ends.lo, ends.y_lo), (ends.hi, ends.y_hi)):
-        best = max(best, float(_contact_abs(p, slip_s, t_end, y_end, _kinetic(p, t_end)).max()))
+        fk_end = forces.kinetic_friction(p, t_end, np)
+        best = max(best, float(_contact_abs(p, slip_s, t_end, y_end, fk_end).max()))
     piece = int(np.argmax(mag)) // nodes
     k_seg = int(piece_seg[piece])
     a0 = float(starts[piece])
@@ -159,7 +155,7 @@ def peak_contact_force(solution: Solution, seg: np.ndarray, sign: np.ndarray,
     def neg(t: float) -> float:
         tv = np.array([t])
         ys = solution.states_in(i_seg, tv)
-        return -float(_contact_abs(p, slip_k, tv, ys, _kinetic(p, tv))[0])
+        return -float(_contact_abs(p, slip_k, tv, ys, forces.kinetic_friction(p, tv, np))[0])
 
     if b0 > a0:
         T = p.period if math.isfinite(p.period) else (b0 - a0)

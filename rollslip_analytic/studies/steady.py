@@ -57,7 +57,6 @@ over exactly one orbit period would count both of its pieces.
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from dataclasses import dataclass
 from typing import Any
 
@@ -67,6 +66,7 @@ from ..dynamics import PeriodicOrbit, ShootingError, find_periodic_orbit, reduce
 from ..dynamics.periodicity import scaled_distance
 from ..exact.solver import solve
 from ..model.errors import SolverError
+from ..model.inputs import check_count
 from ..model.params import DiskParams
 from ..model.regimes import REGIME_BY_CODE
 from ..solution import Solution
@@ -132,12 +132,6 @@ class SteadyState:
                 "orbit_periods": self.orbit_periods}
 
 
-def _count(name: str, value: Any, least: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < least:
-        raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
-    return int(value)
-
-
 def check_shooting_options(max_period: Any, transient_periods: Any) -> tuple[int, int]:
     """``(max_period, transient_periods)`` checked: integers ``>= 1`` and ``>= 0``.
 
@@ -154,7 +148,7 @@ def check_shooting_options(max_period: Any, transient_periods: Any) -> tuple[int
     ValueError
         Naming the argument and its value.
     """
-    return _count("max_period", max_period, 1), _count("transient_periods",
+    return check_count("max_period", max_period, 1), check_count("transient_periods",
                                                        transient_periods, 0)
 
 

@@ -12,7 +12,6 @@ Stroboscopic samples are the reduced states ``z = (x, x', theta')`` at the secti
 
 from __future__ import annotations
 
-import numbers
 from typing import Any, Sequence
 
 import numpy as np
@@ -20,6 +19,7 @@ import numpy as np
 from ..dynamics.periodicity import state_scales
 from ..dynamics.poincare import full_state, reduce_state
 from ..exact.solver import solve
+from ..model.inputs import check_count
 from ..model.params import PARAM_FIELDS, DiskParams, finite_real
 from .metrics import steady_state_metrics
 
@@ -56,25 +56,6 @@ def check_param_name(name: Any, argname: str = "param") -> str:
         raise ValueError(f"{argname} must be one of the DiskParams fields {PARAM_FIELDS}, "
                          f"got {name!r}")
     return name
-
-
-def check_count(name: str, value: Any, least: int) -> int:
-    """``value`` as an ``int >= least``, or ``ValueError`` naming ``name``.
-
-    Parameters
-    ----------
-    name : str
-    value : object
-    least : int
-
-    Returns
-    -------
-    int
-    """
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
-            or value < least:
-        raise ValueError(f"{name} must be an integer >= {least}, got {value!r}")
-    return int(value)
 
 
 def check_values(name: str, values: Any) -> np.ndarray:

@@ -133,7 +133,7 @@ def test_compiled_loading_equals_the_interpreted_one_bit_for_bit():
         fs = BASE.F * math.sin(w * tt)
         assert rules.shear_rates(P0, tt)[:3] == (fs, BASE.F * w * math.cos(w * tt), -fs * (w * w))
         assert rules.threshold_rates(P0, tt) == (BASE.static_limit, 0.0, 0.0)
-        assert rules.kinetic_at(P0, tt) == BASE.kinetic_force
+        assert forces.kinetic_friction(BASE, tt) == BASE.kinetic_force
 
 
 # ------------------------------------------------------------------ the moving friction limit
