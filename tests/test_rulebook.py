@@ -467,18 +467,45 @@ def test_frictionless_quartic_slip_start_exact_solver():
     assert a.regimes == b.regimes
 
 
-@pytest.mark.xfail(strict=True, raises=EventSearchError,
-                   reason="frictionless, unforced, a preload: the damped motion settles on its "
-                          "equilibrium x = L + F_mean/k and a slip ends there with x' = -1.6e-16; "
-                          "the frictionless rule reads that rounding residue as motion (dP_r/dt "
-                          "beyond its allowance) and slips again: chatter at t = 57.6 s (found by "
-                          "rollslip verify --loading at 10,000 examples; the same motion with L "
-                          "shifted instead of a preload runs through)")
-def test_frictionless_preload_settling_on_its_equilibrium():
-    p = DiskParams(m=1.0, R=1.0, k=1.0, c=1.16015625, L=0.0981, F=0.0, omega=0.0, mu_s=0.0,
-                   mu_k=0.0, I=0.5, g=9.81, F_mean=0.0014652334220662362)
-    sol = solve(p, 61.562391847769476)
-    assert sol.t_end == 61.562391847769476
+@pytest.mark.parametrize("c,L,omega,F_mean", [
+    (1.16015625, 0.0981, 0.0, 0.0014652334220662362),
+    (1.15859382716239, 0.7248664033050969, 0.816496580927726, 0.01082669195367555),
+    (1.5, 5.35607851825145, 0.0, 0.0014652334220662362),
+], ids=["omega0", "F0", "large_L"])
+def test_frictionless_preload_settling_on_its_equilibrium(c, L, omega, F_mean):
+    """Found by ``rollslip verify --loading --examples 10000`` (benchmarks/results/
+    verify_loading at 2ccad2b): frictionless, unforced, with a preload, the damped motion
+    settles on its equilibrium x = L + F_mean/k and a slip ends there with x' ~ -1e-16.
+    The frictionless rule read that residue as motion (dP_r/dt beyond an allowance that
+    knew only the rate's own terms) and chattered.  It now compares dP_r/dt with what a
+    rounding-level disturbance of the rest produces (P_r's error times the rolling
+    motion's fastest rate), so the disk rests, and the run equals the one with the
+    spring's rest length shifted by F_mean/k instead (same regimes and switch times
+    while the motion is well above rounding)."""
+    p = DiskParams(m=1.0, R=1.0, k=1.0, c=c, L=L, F=0.0, omega=omega, mu_s=0.0, mu_k=0.0,
+                   I=0.5, g=9.81, F_mean=F_mean)
+    t_end = 61.562391847769476
+    sol = solve(p, t_end)
+    assert sol.t_end == t_end
+    last = sol.segments[-1]
+    assert last.regime is Regime.ROLL and last.end_reason is EndReason.T_END
+    # at rest on the equilibrium to rounding: 16 ulps of x, and a velocity below that
+    x_eq = p.L + p.F_mean / p.k
+    y = sol(t_end)
+    assert abs(y[0] - x_eq) <= 16 * np.spacing(x_eq) + 1e-12 * abs(F_mean / p.k)
+    assert abs(y[1]) <= 1e-14
+    shifted = solve(DiskParams(m=1.0, R=1.0, k=1.0, c=c, L=x_eq, F=0.0, omega=omega, mu_s=0.0,
+                               mu_k=0.0, I=0.5, g=9.81),
+                    t_end, y0=(p.L, 0.0, 0.0, 0.0))
+    # the slips decay like exp(-c t / 2m); a switch time is a zero of vc, resolved to
+    # (rounding / velocity amplitude) of the period: compare the switches while the
+    # amplitude is above 1e-6 of its start (1e-10 relative timing, 1e-9 s asserted)
+    t_cmp = 2.0 * p.m * math.log(1e6) / c
+    a = [t for t in sol.switch_times if t < t_cmp]
+    b = [t for t in shifted.switch_times if t < t_cmp]
+    assert len(a) == len(b) >= 3
+    assert sol.regimes[:len(a) + 1] == shifted.regimes[:len(a) + 1]
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-9)
 
 
 def _touch_release():

@@ -29,7 +29,7 @@ from .packed import (C, F, F_MEAN, HARM, K, L, M_EFF, MU_S, N_FH, N_MEAN, N_NH, 
                      REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, THR, W)
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "shear_rates", "threshold_rates",
-           "forcing_size", "rolling_rates", "vc_is_zero",
+           "forcing_bounds", "load_bounds", "rolling_rates", "vc_is_zero",
            "slip_code", "tie_decision", "p_noise", "frictionless_decision", "frictionless_rest",
            "contact_decision", "touch", "onset", "slip_onset_regime", "forced_end",
            "next_regime", "initial_regime"]
@@ -89,15 +89,34 @@ def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
 
 
 @kernel
-def forcing_size(P: np.ndarray) -> float:
-    """A bound on ``|F(t)|``: ``|F| + |F_mean| + sum |A_j|`` (``|F|`` alone by default)."""
-    size = abs(P[F])
+def forcing_bounds(P: np.ndarray) -> tuple[float, float, float]:
+    """Bounds on ``|F(t)|``, ``|F'(t)|`` and ``|F''(t)|``: ``|F| + |F_mean| + sum |A_j|``,
+    ``|F| omega + sum |A_j| j omega`` and ``|F| omega^2 + sum |A_j| (j omega)^2``."""
+    w = P[W]
+    a = abs(P[F])
+    s0, s1, s2 = a, a * w, a * w * w
     n = int(P[N_FH])
     if n > 0 or P[F_MEAN] != 0.0:
-        size += abs(P[F_MEAN])
+        s0 += abs(P[F_MEAN])
         for i in range(n):
-            size += abs(P[HARM + 3 * i + 1])
-    return size
+            o = HARM + 3 * i
+            aj = abs(P[o + 1])
+            jw = P[o] * w
+            s0, s1, s2 = s0 + aj, s1 + aj * jw, s2 + aj * jw * jw
+    return s0, s1, s2
+
+
+@kernel
+def load_bounds(P: np.ndarray) -> tuple[float, float]:
+    """Bounds on ``|N(t)|`` and ``|N'(t)|`` of a varying normal load: ``N_mean + sum
+    |B_j|`` and ``sum |B_j| j omega``."""
+    s0, s1 = P[N_MEAN], 0.0
+    o0 = HARM + 3 * int(P[N_FH])
+    for i in range(int(P[N_NH])):
+        o = o0 + 3 * i
+        b = abs(P[o + 1])
+        s0, s1 = s0 + b, s1 + b * P[o] * P[W]
+    return s0, s1
 
 
 @kernel
@@ -140,22 +159,38 @@ def tie_decision(Pr: float, dP: float, dthr: float) -> int:
 
 
 @kernel
-def p_noise(P: np.ndarray, x: float, x_dot: float, rel: float) -> float:
+def p_noise(P: np.ndarray, t: float, x: float, x_dot: float, rel: float) -> float:
     """The evaluation error of ``P_r`` at a state: ``rel (1 - gamma)`` times the sizes
-    of its terms, ``|F(t)| + |c x'| + k (|x| + |L|)`` (``|F(t)|`` bounded by
-    :func:`forcing_size`)."""
-    return rel * P[OMG] * (forcing_size(P) + abs(P[C] * x_dot) + P[K] * (abs(x) + abs(P[L])))
+    of its terms, ``|F(t)| + |F'(t)| |t| + |c x'| + k (|x| + |L|)`` (bounds of
+    :func:`forcing_bounds`; the second term is the rounding of the phases ``j omega t``,
+    which grows with the time)."""
+    s0, s1, _ = forcing_bounds(P)
+    return rel * P[OMG] * (s0 + s1 * abs(t) + abs(P[C] * x_dot)
+                           + P[K] * (abs(x) + abs(P[L])))
 
 
 @kernel
 def frictionless_decision(P: np.ndarray, t: float, x: float, x_dot: float) -> int:
-    """The regime at ``vc = 0`` of a frictionless contact (see :mod:`.switching`)."""
+    """The regime at ``vc = 0`` of a frictionless contact (see :mod:`.switching`).
+
+    ``P_r`` within its evaluation error ``e`` (:func:`p_noise`) counts as zero; then
+    ``dP_r/dt`` is compared with what a state within rounding of a rest produces,
+    ``e`` times the fastest rate of the rolling motion, ``sqrt(k/m_eff) + c/m_eff``
+    (a rest disturbed by rounding: a velocity ``|x'| <= e sqrt(k/m_eff) / k``), plus
+    the evaluation error of the rate's own terms.  A disk on its equilibrium with a
+    rounding-level velocity left by a decayed slip therefore rests, as it does
+    exactly."""
     Pr, dP, d2P = rolling_rates(P, t, x, x_dot)
-    rel = TOUCH_ULPS * EPS * P[OMG]
-    if abs(Pr) > p_noise(P, x, x_dot, TOUCH_ULPS * EPS):
+    rel = TOUCH_ULPS * EPS
+    noise = p_noise(P, t, x, x_dot, rel)
+    if abs(Pr) > noise:
         return SLIP_POS if Pr > 0.0 else SLIP_NEG
+    me = P[M_EFF]
+    _, s1, s2 = forcing_bounds(P)
     Q = Pr / P[OMG]
-    if abs(dP) > rel * (abs(P[F] * P[W]) + abs(P[C] * Q) / P[M_EFF] + P[K] * abs(x_dot)):
+    rate_noise = noise * (math.sqrt(P[K] / me) + P[C] / me) + rel * P[OMG] * (
+        s1 + s2 * abs(t) + abs(P[C] * Q) / me + P[K] * abs(x_dot))
+    if abs(dP) > rate_noise:
         return SLIP_POS if dP > 0.0 else SLIP_NEG
     single = int(P[N_FH]) == 0
     if P[W] == 0.0 or (P[F] == 0.0 and single):
@@ -198,21 +233,19 @@ def touch(P: np.ndarray, t: float, Pr: float, dP: float, d2P: float, x: float, x
     """Whether ``|P_r|`` reaching ``mu_s N(t)`` with these rates is a tangential touch:
     the gap ``g = |P_r| - mu_s N(t)`` curving inward and its excursion ``g'^2 / (2 |g''|)``
     within the evaluation error of ``P_r`` (plus that of the limit when it moves, ``rel``
-    times ``mu_s (N_mean + sum |B_j|)``; see :mod:`.switching`).  For a constant load
+    times ``mu_s`` times the bounds of :func:`load_bounds`, ``|N| + |N'| |t|``; see
+    :mod:`.switching`).  For a constant load
     ``g' = sign(P_r) dP``, ``g'' = sign(P_r) d2P``: the tests are sign comparisons."""
     if Pr == 0.0:
         return False
-    noise = p_noise(P, x, x_dot, rel)
+    noise = p_noise(P, t, x, x_dot, rel)
     if int(P[N_NH]) == 0:
         gd, gdd = (dP, d2P) if Pr > 0.0 else (-dP, -d2P)
     else:
         _, dthr, d2thr = threshold_rates(P, t)
         gd, gdd = (dP - dthr, d2P - d2thr) if Pr > 0.0 else (-dP - dthr, -d2P - d2thr)
-        size = P[N_MEAN]
-        o0 = HARM + 3 * int(P[N_FH])
-        for i in range(int(P[N_NH])):
-            size += abs(P[o0 + 3 * i + 1])
-        noise += rel * P[MU_S] * size
+        n0, n1 = load_bounds(P)
+        noise += rel * P[MU_S] * (n0 + n1 * abs(t))
     if not gdd < 0.0:
         return False
     if gd <= 0.0:

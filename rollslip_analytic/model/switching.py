@@ -12,8 +12,12 @@ differ in how they integrate and locate events, never in the rules.  The rules
   where ``P_r`` vanishes identically: no forcing (``F sin(omega t) = 0`` for
   all ``t``: ``F = 0`` or ``omega = 0``) and ``P_r = dP_r/dt = 0`` (for the
   unforced linear rolling dynamics these two pin the state at the equilibrium
-  ``x = L``, ``x' = 0``; each counts as zero within its evaluation error,
-  :data:`TOUCH_ULPS` ulps of its terms).  There the disk rolls (rests) for
+  ``x = L + F_mean/k``, ``x' = 0``; ``P_r`` counts as zero within its evaluation
+  error, :data:`TOUCH_ULPS` ulps of its terms, the phase rounding ``|F'| |t|``
+  among them, and ``dP_r/dt`` within what a rest disturbed by that error gives,
+  the error times the rolling motion's fastest rate ``sqrt(k/m_eff) + c/m_eff``,
+  so a slip that decays onto the equilibrium with a rounding-level velocity
+  rests).  There the disk rolls (rests) for
   ever, and a rolling segment from there has no exit (:func:`frictionless_rest`).
   Everywhere else a contact at rest slips, in direction ``sign(P_r)``, or the
   sign of the first non-zero of ``dP_r/dt``, ``d2P_r/dt2``, ``d3P_r/dt3`` when
@@ -219,10 +223,11 @@ def is_tangential_touch(params: DiskParams, t: float, x: float, x_dot: float,
     constant load ``sign(P_r) d2P_r/dt2 < 0``) and the excursion beyond the event
     point that its rate allows, ``g'^2 / (2 |g''|)`` (zero when the gap is already
     closing), is at most the evaluation error of ``P_r``, ``rel * (1 - gamma)
-    (|F(t)| + |c x'| + k (|x| + |L|))`` (the terms of ``P_r`` as computed from the
-    state: ``x - L`` carries the rounding of ``x``; ``|F(t)|`` bounded by the sum of
-    the forcing's amplitudes), plus ``rel mu_s (N_mean + sum |B_j|)`` when the limit
-    moves.
+    (|F(t)| + |F'(t)| |t| + |c x'| + k (|x| + |L|))`` (the terms of ``P_r`` as computed
+    from the state: ``x - L`` carries the rounding of ``x``, the phases ``j omega t``
+    the rounding of ``t``; ``|F(t)|`` and ``|F'(t)|`` bounded by sums over the
+    forcing's amplitudes), plus ``rel mu_s (|N| + |N'| |t|)`` (bounds likewise) when
+    the limit moves.
 
     Parameters
     ----------

@@ -206,14 +206,13 @@ def test_known_counterexamples(key, name):
                        for k in out.notes), out.notes
 
 
-@pytest.mark.xfail(strict=True, reason="the evaluation error of P_r that the rulebook allows omits "
-                   "the rounding of the phase omega t (|F| omega |t| eps); at t0 = 403 s a start "
-                   "with P_r at rounding level is zero in one frame and not in a scaled one")
 def test_frictionless_start_with_a_rounding_level_force_at_a_late_time():
     """rollslip verify --examples 2000 --seed 2026 at 89ac4e2, `scaling`: frictionless, from
-    rest at t0 = 403 s with ``P_r`` = 1e-18 (noise 2.4e-16): slip+ by the sign of dP_r/dt;
-    in the frame scaled by (0.41, 5.3, 0.23) ``P_r`` = -1.01e-14 against an allowance of
-    9.9e-15, so it slips the other way."""
+    rest at t0 = 403 s with ``P_r`` = 1e-18: slip+ by the sign of dP_r/dt; in the frame
+    scaled by (0.41, 5.3, 0.23) ``P_r`` = -1.01e-14 against an allowance of 9.9e-15, so it
+    slipped the other way.  The allowance omitted the rounding of the phase ``omega t``
+    (``|F'| |t| eps``, 1.7e-14 here); with it both frames read ``P_r`` as zero and take
+    the direction from its rate."""
     from rollslip_analytic import DiskParams
     case = P.Case(DiskParams(m=1.0, R=1.0, k=1.0, c=5.43656365691809, L=0.0981,
                              F=-0.01465233422066236, omega=0.816496580927726, mu_s=0.0,

@@ -16,14 +16,15 @@ from ...model.params import DiskParams
 from ...model.regimes import Regime
 from ...solution import Segment
 from .cases import Case, Method
-from .measures import acc, energy, panels, theta_acc
+from ...model.switching import EPS
+from .measures import ULP_DISCOUNT, acc, energy, panels, sol_scales, theta_acc
 from .outcomes import Outcome, fail
 from .tolerances import TOL_ENERGY
 
 __all__ = ["ledger", "check_energy_segment", "check_energy_run"]
 
 
-def ledger(p: DiskParams, seg: Segment
+def ledger(p: DiskParams, seg: Segment, scale: np.ndarray | None = None
            ) -> tuple[float, float, float, float, float, float, float]:
     """Energy ledger of one segment by Gauss-Legendre quadrature of its dense output.
 
@@ -34,14 +35,21 @@ def ledger(p: DiskParams, seg: Segment
     dissipation ``int c x'^2``, the contact dissipation ``int P vc`` (while slipping
     ``P = s mu_k N(t)``, so ``int mu_k N(t) |vc|`` under a varying normal load), the
     gross size ``max(E_start, E_end, int|F(t) x'|, int c x'^2, int|P vc|)``, the
-    time-resolution allowance ``tres`` and ``int|F(t) x'|``.
+    resolution allowance ``tres`` and ``int|F(t) x'|``.
 
     The quadrature nodes are absolute times, each rounded to float64 (half an ulp of
     ``t``), so every integrand is sampled up to that far from its node: ``tres`` is
     the quadrature of the integrands' rates times one ulp of the node times.  It
     matters for short segments late in a run (a 7e-4 s slip at t = 9e3 s: 2.7e-9 of
     its friction work, with ``vc'`` ~ 11 m/s^2); no dense output evaluated at float64
-    absolute times can resolve the integrals better."""
+    absolute times can resolve the integrals better.
+
+    With ``scale``, the run's state scales (:func:`.measures.sol_scales`), ``tres`` also
+    holds the ledger's error from states known to ``ULP_DISCOUNT`` ulps of those scales
+    (a closed form's terms have the size of the run's motion, not of the segment's:
+    a slip of 1.5e-4 s with a velocity of 1.6e-9 m/s in a run moving at 0.5 m/s has
+    its velocity to ~1e-7 relative): the integrals of ``|F(t)|``, ``2 c |x'|`` and
+    ``|P|`` times those errors, and the end energies' error."""
     nodes, w, _ = panels(p, seg.t_start, seg.t_end)
     E0 = float(energy(p, np.array(seg.y_start)))
     E1 = float(energy(p, np.array(seg.y_end)))
@@ -52,7 +60,8 @@ def ledger(p: DiskParams, seg: Segment
     if p.single_harmonic:
         wt = p.omega * nodes
         sn = np.sin(wt)
-        fw = p.F * sn * Y[1]
+        fs = p.F * sn
+        fw = fs * Y[1]
         f_rate = np.abs(p.F * (p.omega * np.cos(wt) * Y[1] + sn * xdd))
     else:
         # the work of the whole shear forcing F(t) = F_mean + F sin + sum A_j sin(...)
@@ -77,6 +86,12 @@ def ledger(p: DiskParams, seg: Segment
     pv = P * vc
     rates = (f_rate + np.abs(2.0 * p.c * Y[1] * xdd) + np.abs(Pd * vc + P * vcd))
     tres = float(w @ (rates * np.spacing(np.abs(nodes))))
+    if scale is not None:
+        ex, ev, eth = (ULP_DISCOUNT * EPS * float(scale[i]) for i in (0, 1, 3))
+        tres += float(w @ (np.abs(fs) * ev + 2.0 * p.c * np.abs(Y[1]) * ev
+                           + np.abs(P) * (ev + p.R * eth)))
+        for y in (seg.y_start, seg.y_end):
+            tres += (p.m * abs(y[1]) * ev + p.I * abs(y[3]) * eth + p.k * abs(y[0] - p.L) * ex)
     work, visc, fric = float(w @ fw), float(w @ cv), float(w @ pv)
     abs_work = float(w @ np.abs(fw))
     gross = max(E0, E1, abs_work, visc, float(w @ np.abs(pv)))
@@ -109,8 +124,9 @@ def check_energy_segment(case: Case, method: Method) -> Outcome:
     p = case.params
     sol = method.run(case)
     worst = 0.0
+    S = sol_scales(sol)
     for i, seg in enumerate(sol.segments):
-        dE, W, Dc, Df, gross, tres, _ = ledger(p, seg)
+        dE, W, Dc, Df, gross, tres, _ = ledger(p, seg, S)
         if gross == 0.0:
             continue
         e = max(abs(dE - (W - Dc - Df)) - tres, 0.0) / gross
@@ -118,7 +134,7 @@ def check_energy_segment(case: Case, method: Method) -> Outcome:
         if e > TOL_ENERGY:
             fail(prop, f"segment {i} ({seg.regime.value}, t={seg.t_start!r}..{seg.t_end!r}): "
                         f"dE={dE:.12g} but W_F - D_c - D_f = {W:.12g} - {Dc:.12g} - {Df:.12g} = "
-                        f"{W - Dc - Df:.12g} (relative {e:.3e}, beyond the time-resolution "
+                        f"{W - Dc - Df:.12g} (relative {e:.3e}, beyond the resolution "
                         f"allowance {tres:.3e})", e, TOL_ENERGY)
     return Outcome(worst, TOL_ENERGY, {"segments": len(sol.segments)})
 
@@ -152,8 +168,9 @@ def check_energy_run(case: Case, method: Method) -> Outcome:
     gross = 0.0
     gw = 0.0
     tres = 0.0
+    S = sol_scales(sol)
     for seg in sol.segments:
-        _dE, w, dc, df, g, tr, aw = ledger(p, seg)
+        _dE, w, dc, df, g, tr, aw = ledger(p, seg, S)
         tres += tr
         W += w
         Dc += dc
@@ -168,6 +185,6 @@ def check_energy_run(case: Case, method: Method) -> Outcome:
     e = max(abs((E1 - E0) - (W - Dc - Df)) - tres, 0.0) / gross
     if e > TOL_ENERGY:
         fail(prop, f"E(t_end) - E(t0) = {E1 - E0:.12g} but W_F - D_c - D_f = {W - Dc - Df:.12g} "
-                    f"(relative {e:.3e}, beyond the time-resolution allowance {tres:.3e}) over "
+                    f"(relative {e:.3e}, beyond the resolution allowance {tres:.3e}) over "
                     f"{len(sol.segments)} segments", e, TOL_ENERGY)
     return Outcome(e, TOL_ENERGY, {"segments": len(sol.segments)})

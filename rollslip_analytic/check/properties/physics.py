@@ -227,7 +227,14 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
             t = np.concatenate([t, te])
         lim_t = lim if not p.varying_load else p.mu_s * forces.normal_load(p, t, np)[0]
         S_P = lim_top + omg * (forcing_size(p) + p.c * S[1] + p.k * S[0])
-        excess = np.abs(Pr) - lim_t * (1.0 + TIE_BAND) - (TOL_PHYSICS + t_allow(p, seg.t_end)) * S_P
+        # P_r = (1 - gamma) (F(t) - c x' - k (x - L)) is evaluated from numbers of size
+        # |x| and |L| (not |x - L|): ULP_DISCOUNT ulps of its terms, which is what is left
+        # of P_r on a disk resting on its equilibrium with a frictionless (zero) limit
+        Yd = seg.dense(t)
+        ulps = ULP_DISCOUNT * EPS * omg * (forcing_size(p) + p.c * np.abs(Yd[1])
+                                           + p.k * (np.abs(Yd[0]) + abs(p.L)))
+        excess = (np.abs(Pr) - lim_t * (1.0 + TIE_BAND) - ulps
+                  - (TOL_PHYSICS + t_allow(p, seg.t_end)) * S_P)
         ratio = np.abs(Pr) / lim_t if lim > 0 else np.zeros(1)
         j = int(np.argmax(ratio))
         rel = max(0.0, float(ratio[j]) - 1.0) if lim > 0 else 0.0
@@ -235,10 +242,11 @@ def check_friction_bound(case: Case, method: Method) -> Outcome:
         if np.max(excess) > 0.0:
             k = int(np.argmax(excess))
             lk = float(np.broadcast_to(lim_t, t.shape)[k])
+            how = (f"relative excess {abs(Pr[k]) / lk - 1:.3e}" if lk > 0.0
+                   else f"allowance {float(np.broadcast_to(ulps, t.shape)[k]):.3e}")
             fail(prop, f"rolling segment {i} (t={seg.t_start!r}..{seg.t_end!r}): |P_r| = "
-                        f"{abs(Pr[k]):.12g} > mu_s N(t) = {lk:.12g} at t={t[k]!r} (relative "
-                        f"excess {abs(Pr[k]) / lk - 1:.3e}): a slip onset was skipped", rel,
-                 TIE_BAND)
+                        f"{abs(Pr[k]):.12g} > mu_s N(t) = {lk:.12g} at t={float(t[k])!r} "
+                        f"({how}): a slip onset was skipped", rel, TIE_BAND)
     return Outcome(worst, TIE_BAND, {})
 
 
