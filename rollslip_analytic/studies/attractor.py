@@ -1,4 +1,5 @@
-"""Attractor maps: period, largest Lyapunov exponent, slips and response over two parameters.
+"""Attractor maps: period, largest Lyapunov exponent, slips, response and knee metrics over
+two parameters.
 
 :func:`attractor_map` runs one independent point per pair of values of two
 :class:`~rollslip_analytic.model.params.DiskParams` fields.  Each point is a run from rest
@@ -15,7 +16,9 @@ of ``transient_periods + periods`` forcing periods; over the last ``periods`` it
     attractor, ``log|mu| / (k T)`` on a period-``k`` orbit;
 ``slips_per_period``, ``rms_displacement``
     from :func:`~rollslip_analytic.studies.metrics.steady_state_metrics` over the
-    measured window.
+    measured window;
+``sliding_rolling_ratio``, ``frictional_work``, ``wear_index``, ``peak_contact_force``
+    the knee metrics of the same call (the work and the wear index per forcing period).
 
 The per-point worker :func:`attractor_point` is a top-level function of plain data, so
 the points run on any executor: a process pool, a Dask ``client.get_executor()``.
@@ -37,14 +40,17 @@ import numpy as np
 from ..dynamics.lyapunov import lyapunov_exponents
 from ..model.params import DiskParams, finite_real
 from .pool import is_executor, is_serial
-from .steps import (PERIOD_TOL, check_count, check_param_name, check_values, run_step,
-                    step_params)
+from .steps import (KNEE_METRICS, PERIOD_TOL, check_count, check_param_name, check_values,
+                    run_step, step_params)
 from .study_store import STUDY_VERSION, StoreError, StudyStore, open_study_store
 
 __all__ = ["AttractorMap", "attractor_map", "attractor_point", "MAP_FIELDS"]
 
 #: The arrays of an :class:`AttractorMap`.
-MAP_FIELDS = ("period", "lyapunov", "slips_per_period", "rms_displacement")
+MAP_FIELDS = ("period", "lyapunov", "slips_per_period", "rms_displacement") + KNEE_METRICS
+
+#: The float fields of a point, in the order of :data:`_LAYOUT`.
+_FLOATS = MAP_FIELDS[1:]
 
 #: Tasks per executor worker the points are cut into (balance against round trips).
 _CHUNKS_PER_WORKER = 8
@@ -68,6 +74,10 @@ class AttractorMap:
         Largest Lyapunov exponent [1/s] (NaN on error).
     slips_per_period, rms_displacement : numpy.ndarray
         Over the measured window (NaN on error).
+    sliding_rolling_ratio, frictional_work, wear_index, peak_contact_force : numpy.ndarray
+        The knee metrics of
+        :func:`~rollslip_analytic.studies.metrics.steady_state_metrics` over the same
+        window (work and wear index per forcing period; NaN on error).
     transient_periods, periods, samples, max_period : int
     errors : dict
         ``{(i, j): "ExceptionType: message"}`` for points whose computation raised.
@@ -83,6 +93,10 @@ class AttractorMap:
     lyapunov: np.ndarray
     slips_per_period: np.ndarray
     rms_displacement: np.ndarray
+    sliding_rolling_ratio: np.ndarray
+    frictional_work: np.ndarray
+    wear_index: np.ndarray
+    peak_contact_force: np.ndarray
     transient_periods: int
     periods: int
     samples: int
@@ -117,8 +131,7 @@ def attractor_point(base: dict, changes: dict, transient_periods: int, periods: 
     lyap = lyapunov_exponents(step_params(base, changes), periods=periods,
                               transient_periods=transient_periods)
     return {"period": int(step["period"]), "lyapunov": float(lyap.exponents[0]),
-            "slips_per_period": float(step["slips_per_period"]),
-            "rms_displacement": float(step["rms_displacement"])}
+            **{name: float(step[name]) for name in _FLOATS[1:]}}
 
 
 def _guarded_chunk(base: dict, chunk: list, args: tuple) -> list:
@@ -145,7 +158,7 @@ def _workers(ex: object) -> int:
 
 #: The layout of a stored point's floats (in a
 #: :class:`~rollslip_analytic.studies.study_store.StudyStore`).
-_LAYOUT = "lyapunov, slips_per_period, rms_displacement"
+_LAYOUT = ", ".join(_FLOATS)
 
 
 def _key(idx: tuple) -> str:
@@ -164,12 +177,11 @@ def _stored_outcomes(store: StudyStore, indices: list) -> dict:
             text = (rec.error or "") + ("\n" + rec.traceback if rec.traceback else "")
             out[idx] = (idx, False, text, rec.elapsed)
             continue
-        if rec.floats.size != 3:
+        if rec.floats.size != len(_FLOATS):
             raise StoreError(f"stored point {rec.key} holds {rec.floats.size} floats, "
-                             f"expected 3: the store is damaged")
-        lyap, slips, rms = (float(x) for x in rec.floats)
-        out[idx] = (idx, True, {"period": rec.period, "lyapunov": lyap,
-                                "slips_per_period": slips, "rms_displacement": rms},
+                             f"expected {len(_FLOATS)}: the store is damaged")
+        out[idx] = (idx, True, {"period": rec.period,
+                                **{name: float(x) for name, x in zip(_FLOATS, rec.floats)}},
                     rec.elapsed)
     return out
 
@@ -180,9 +192,8 @@ def _commit(store: StudyStore | None, outcome: tuple) -> None:
         return
     idx, ok, payload, elapsed = outcome
     if ok:
-        store.put_result(_key(idx), payload["period"],
-                         [payload["lyapunov"], payload["slips_per_period"],
-                          payload["rms_displacement"]], elapsed)
+        store.put_result(_key(idx), payload["period"], [payload[name] for name in _FLOATS],
+                         elapsed)
     else:
         text, _, tb = payload.partition("\n")
         store.put_error(_key(idx), text, tb or None, elapsed)
@@ -238,8 +249,8 @@ def attractor_map(base_params: DiskParams, axes: dict, transient_periods: int = 
                   periods: int = 10000, executor: Any = None, *, samples: int = 200,
                   max_period: int = 50, tol: float = PERIOD_TOL,
                   store: StudyStore | str | os.PathLike | None = None) -> AttractorMap:
-    """Period, largest Lyapunov exponent, slips per period and RMS response over two
-    parameters.
+    """Period, largest Lyapunov exponent, slips per period, RMS response and knee metrics
+    over two parameters.
 
     Parameters
     ----------

@@ -3,8 +3,9 @@
 :func:`bifurcation_diagram` steps one :class:`~rollslip_analytic.model.params.DiskParams`
 field through a list of values.  At each value a run of ``periods`` forcing periods
 keeps the last ``samples`` stroboscopic states ``z = (x, x', theta')`` at ``t = n T``
-(``T = 2 pi / omega``), the RMS of ``x - L`` and the slips per period over the last
-``window`` periods
+(``T = 2 pi / omega``), the RMS of ``x - L``, the slips per period and the knee metrics
+(sliding-rolling ratio, frictional work and Archard wear index per forcing period, peak
+contact force) over the last ``window`` periods
 (:func:`~rollslip_analytic.studies.metrics.steady_state_metrics`), and the least period
 of the samples (:func:`~rollslip_analytic.studies.steps.sample_period`).
 
@@ -39,8 +40,8 @@ import numpy as np
 
 from ..model.params import DiskParams, finite_real
 from .pool import is_executor, is_serial
-from .steps import (PERIOD_TOL, check_count, check_param_name, check_values, run_step,
-                    step_params)
+from .steps import (KNEE_METRICS, PERIOD_TOL, check_count, check_param_name, check_values,
+                    run_step, step_params)
 from .study_store import STUDY_VERSION, StoreError, StudyRecord, StudyStore, open_study_store
 
 __all__ = ["BifurcationDiagram", "bifurcation_diagram", "MODES"]
@@ -69,6 +70,10 @@ class BifurcationDiagram:
         Shape ``(n,)``: RMS of ``x - L`` over the last ``window`` periods [m].
     slips_per_period : numpy.ndarray
         Shape ``(n,)``: slip segments starting in that window per forcing period.
+    sliding_rolling_ratio, frictional_work, wear_index, peak_contact_force : numpy.ndarray
+        Shape ``(n,)``: the knee metrics of
+        :func:`~rollslip_analytic.studies.metrics.steady_state_metrics` over the same
+        window (work and wear index per forcing period).
     period : numpy.ndarray
         Shape ``(n,)``, int: the least period of the samples, 0 if none up to
         ``max_period``.
@@ -88,6 +93,10 @@ class BifurcationDiagram:
     samples: np.ndarray
     rms_displacement: np.ndarray
     slips_per_period: np.ndarray
+    sliding_rolling_ratio: np.ndarray
+    frictional_work: np.ndarray
+    wear_index: np.ndarray
+    peak_contact_force: np.ndarray
     period: np.ndarray
     final_states: np.ndarray
     periods: int
@@ -147,12 +156,17 @@ def diagram_chain(base: dict, param: str, values: list, z0: list | None, periods
 
 #: The layout of a stored step's floats (in a
 #: :class:`~rollslip_analytic.studies.study_store.StudyStore`).
-_LAYOUT = "rms_displacement, slips_per_period, z_end[3], samples[samples, 3] (row major)"
+_LAYOUT = ("rms_displacement, slips_per_period, " + ", ".join(KNEE_METRICS)
+           + ", z_end[3], samples[samples, 3] (row major)")
+
+#: The step's metrics, in the order of :data:`_LAYOUT`.
+_METRICS = ("rms_displacement", "slips_per_period") + KNEE_METRICS
+_NM = len(_METRICS)
 
 
 def _encode(res: dict) -> np.ndarray:
     """A :func:`~rollslip_analytic.studies.steps.run_step` result's floats, for the store."""
-    return np.concatenate([[res["rms_displacement"], res["slips_per_period"]], res["z_end"],
+    return np.concatenate([[res[name] for name in _METRICS], res["z_end"],
                            np.ravel(res["samples"])]).astype(np.float64)
 
 
@@ -161,12 +175,12 @@ def _decode(rec: StudyRecord, samples: int) -> dict | None:
     if not rec.ok:
         return None
     f = rec.floats
-    if f.size != 5 + 3 * samples:
+    if f.size != _NM + 3 + 3 * samples:
         raise StoreError(f"stored step {rec.key} holds {f.size} floats, expected "
-                         f"{5 + 3 * samples}: the store is damaged")
-    return {"samples": f[5:].reshape(samples, 3).tolist(), "z_end": f[2:5].tolist(),
-            "rms_displacement": float(f[0]), "slips_per_period": float(f[1]),
-            "period": rec.period}
+                         f"{_NM + 3 + 3 * samples}: the store is damaged")
+    return {"samples": f[_NM + 3:].reshape(samples, 3).tolist(),
+            "z_end": f[_NM:_NM + 3].tolist(),
+            **{name: float(x) for name, x in zip(_METRICS, f[:_NM])}, "period": rec.period}
 
 
 def _timed_step(base: dict, changes: dict, z0: list | None, args: tuple) -> tuple:
@@ -265,7 +279,8 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
                         executor: Any = None, *, max_period: int | None = None,
                         tol: float = PERIOD_TOL,
                         store: StudyStore | str | os.PathLike | None = None) -> BifurcationDiagram:
-    """Stroboscopic samples, RMS displacement, slips and period against one parameter.
+    """Stroboscopic samples, RMS displacement, slips, knee metrics and period against one
+    parameter.
 
     Parameters
     ----------
@@ -284,8 +299,8 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
     samples : int
         Stroboscopic states kept per step, ``2 <= samples <= periods``.
     window : int
-        Periods at the end of each step averaged for the RMS displacement and the slips
-        per period, ``1 <= window <= periods``.
+        Periods at the end of each step averaged for the RMS displacement, the slips
+        per period and the knee metrics, ``1 <= window <= periods``.
     executor : concurrent.futures.Executor, None, False or "serial"
         ``None``, ``False`` or ``"serial"``: in this process.  Any ``Executor`` (a
         process pool, a Dask ``client.get_executor()``): the values of ``"rest"`` are
@@ -405,8 +420,7 @@ def bifurcation_diagram(base_params: DiskParams, param: str, values: Any, mode: 
     S = np.array([r["samples"] for r in res], dtype=float)
     return BifurcationDiagram(
         base_params=base_params, param=param, mode=mode, values=_frozen(vals),
-        samples=_frozen(S), rms_displacement=_frozen([r["rms_displacement"] for r in res]),
-        slips_per_period=_frozen([r["slips_per_period"] for r in res]),
+        samples=_frozen(S), **{name: _frozen([r[name] for r in res]) for name in _METRICS},
         period=_frozen([r["period"] for r in res], int),
         final_states=_frozen([r["z_end"] for r in res]), periods=n, window=nw,
         max_period=kmax, stats={"n_steps": len(res), "n_computed": len(res) - n_reused,

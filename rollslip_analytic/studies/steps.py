@@ -23,8 +23,13 @@ from ..model.inputs import check_count
 from ..model.params import PARAM_FIELDS, DiskParams, finite_real
 from .metrics import steady_state_metrics
 
-__all__ = ["PERIOD_TOL", "check_param_name", "check_count", "check_values", "sample_period",
-           "run_step"]
+__all__ = ["PERIOD_TOL", "KNEE_METRICS", "check_param_name", "check_count", "check_values",
+           "sample_period", "run_step"]
+
+#: The knee metrics of :func:`~rollslip_analytic.studies.metrics.steady_state_metrics`
+#: that a step reports besides ``rms_displacement`` and ``slips_per_period``.
+KNEE_METRICS = ("sliding_rolling_ratio", "frictional_work", "wear_index",
+                "peak_contact_force")
 
 #: Largest scaled distance (max-norm with the scales of
 #: :func:`~rollslip_analytic.dynamics.periodicity.state_scales`) between samples ``k``
@@ -146,8 +151,10 @@ def run_step(base: dict, changes: dict, z0: Sequence[float] | None, periods: int
     -------
     dict
         ``samples`` (list of ``samples`` lists of 3 floats), ``z_end`` (the final
-        state, 3 floats), ``rms_displacement``, ``slips_per_period``, ``period``
-        (int, 0 if none found).
+        state, 3 floats), ``rms_displacement``, ``slips_per_period``, the
+        :data:`KNEE_METRICS` (floats: the
+        :func:`~rollslip_analytic.studies.metrics.steady_state_metrics` of the run over
+        the last ``window`` periods) and ``period`` (int, 0 if none found).
     """
     p = step_params(base, changes)
     T = p.period
@@ -161,4 +168,5 @@ def run_step(base: dict, changes: dict, z0: Sequence[float] | None, periods: int
     return {"samples": Z.tolist(), "z_end": Z[-1].tolist(),
             "rms_displacement": met.rms_displacement,
             "slips_per_period": met.slips_per_period,
+            **{name: float(getattr(met, name)) for name in KNEE_METRICS},
             "period": sample_period(p, Z, max_period, tol)}

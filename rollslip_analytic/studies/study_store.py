@@ -54,7 +54,9 @@ __all__ = ["StudyStore", "StudyRecord", "STUDY_VERSION", "STUDY_KINDS", "open_st
 
 #: Part of every study's settings: bump it when the computation of a study's points
 #: changes, so that points computed by older code are refused rather than mixed in.
-STUDY_VERSION = 1
+#: Version 2 adds the knee metrics (``sliding_rolling_ratio``, ``frictional_work``,
+#: ``wear_index``, ``peak_contact_force``) to every point's floats.
+STUDY_VERSION = 2
 
 #: The kinds of study a store can hold, with the wording of its messages.
 STUDY_KINDS = {"bifurcation": "a bifurcation diagram", "attractor": "an attractor map"}
@@ -295,6 +297,12 @@ class StudyStore:
         if stored_kind != kind:
             raise StoreError(f"{self.path}: holds {STUDY_KINDS.get(stored_kind, stored_kind)}, "
                              f"not {STUDY_KINDS[kind]}; use another store file")
+        old, new = stored.get("study_version"), given.get("study_version")
+        if _text(old) != _text(new):
+            raise StoreError(f"{self.path}: holds {STUDY_KINDS[kind]} computed by another "
+                             f"version of the code (study_version: {old!r} in the store, "
+                             f"{new!r} now), whose points cannot be mixed with this code's; "
+                             f"use another store file")
         diffs = settings_differences(stored, given)
         if diffs:
             raise StoreError(f"{self.path}: holds {STUDY_KINDS[kind]} of other settings "

@@ -13,7 +13,7 @@ import pytest
 
 from rollslip_analytic import DiskParams
 from rollslip_analytic.dynamics import find_periodic_orbit
-from rollslip_analytic.studies.attractor import attractor_map, attractor_point
+from rollslip_analytic.studies.attractor import MAP_FIELDS, attractor_map, attractor_point
 from rollslip_analytic.studies.sweep import sweep
 
 BASE = DiskParams.thesis()
@@ -29,7 +29,7 @@ def small_map():
 def test_orientation_and_kinds():
     m = small_map()
     assert m.names == ("omega", "mu_s")
-    for name in ("period", "lyapunov", "slips_per_period", "rms_displacement"):
+    for name in MAP_FIELDS:
         assert getattr(m, name).shape == (2, 2)      # (len(mu_s), len(omega))
     assert not m.errors
     # mu_s = 10 never slips; at (0.815, 0.004) the thesis's periodic roll-slip orbit
@@ -77,7 +77,7 @@ def test_any_two_fields_on_a_thread_pool():
     assert serial.period.tolist() == [[1, 1], [1, 1]]
     rate = np.array([0.2, 0.3])[:, None] / (2 * base.m_eff)
     np.testing.assert_allclose(serial.lyapunov, -rate * np.ones((1, 2)), rtol=0.02)
-    for name in ("period", "lyapunov", "slips_per_period", "rms_displacement"):
+    for name in MAP_FIELDS:
         np.testing.assert_array_equal(getattr(serial, name), getattr(par, name))
 
 
@@ -85,7 +85,7 @@ def test_worker_is_plain_data():
     # what a process pool or a Dask executor needs
     assert pickle.loads(pickle.dumps(attractor_point)) is attractor_point
     out = attractor_point(BASE.to_dict(), {"omega": 0.815, "mu_s": 0.004}, 100, 20, 10, 5)
-    assert set(out) == {"period", "lyapunov", "slips_per_period", "rms_displacement"}
+    assert set(out) == set(MAP_FIELDS)
     assert all(isinstance(v, (int, float)) for v in out.values())
 
 
@@ -94,7 +94,7 @@ def test_on_a_process_pool():
         par = attractor_map(BASE, AXES, executor=ex, **RUN)
     ref = small_map()
     # the same computation in another process: bit-identical (no BLAS in the path)
-    for name in ("period", "lyapunov", "slips_per_period", "rms_displacement"):
+    for name in MAP_FIELDS:
         np.testing.assert_array_equal(getattr(ref, name), getattr(par, name))
 
 

@@ -26,6 +26,7 @@ import rollslip_analytic.studies.bifurcation as bif_mod
 from rollslip_analytic import DiskParams
 from rollslip_analytic.studies.attractor import MAP_FIELDS, attractor_map
 from rollslip_analytic.studies.bifurcation import bifurcation_diagram
+from rollslip_analytic.studies.steps import KNEE_METRICS
 from rollslip_analytic.studies.store import StoreError, SweepStore
 from rollslip_analytic.studies.study_store import StudyStore, open_study_store
 
@@ -47,7 +48,7 @@ def _assert_same_diagram(a, b) -> None:
     # identical, bit for bit: each step is a deterministic computation from the same
     # start and the store keeps every float64 exactly
     for name in ("values", "samples", "rms_displacement", "slips_per_period", "period",
-                 "final_states"):
+                 "final_states") + KNEE_METRICS:
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
     assert a.mode == b.mode
 
