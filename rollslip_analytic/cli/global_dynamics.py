@@ -14,17 +14,18 @@ Examples
     rollslip bifurcation --param omega --values 0.80 0.84 81 --mode both --figure bif.png
     rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --workers 2 --figure map.png
     rollslip map --x omega 0.78 0.86 41 --y mu_s 0.004 0.01 4 --store map.sqlite  # resumable
+    rollslip continue --omega 0.86 --mu-s 0.01 --param omega --stop 0.78 --figure br.png
 
 ``--store PATH`` (bifurcation, map: a :class:`~rollslip_analytic.studies.study_store.StudyStore`)
 makes a run resumable: run the same command again to compute only what is missing.
-    rollslip continue --omega 0.86 --mu-s 0.01 --param omega --stop 0.78 --figure br.png
+``--csv PATH`` (bifurcation, map) writes every step or point with its knee metrics
+(:mod:`rollslip_analytic.cli.study_output`); the printed tables leave them out.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-import sys
 import time
 from typing import Any, Iterator
 
@@ -35,10 +36,11 @@ from ..dynamics.orbits import find_periodic_orbit
 from ..studies.attractor import AttractorMap, attractor_map
 from ..studies.bifurcation import BifurcationDiagram, bifurcation_diagram
 from ..studies.pool import process_pool
-from ..studies.study_store import StudyStore
 from .common import (CommandError, add_param_options, check_output_path, figure_option,
                      finite_float, int_at_least, non_negative_int, param_fields,
                      params_from_args, positive_int)
+from .study_output import (csv_option, interrupted, store_option, write_diagram_csv,
+                           write_map_csv)
 
 __all__ = ["add_bifurcation_parser", "add_map_parser", "add_continue_parser",
            "cmd_bifurcation", "cmd_map", "cmd_continue", "parse_axis", "diagram_report",
@@ -94,19 +96,13 @@ def parse_axis(option: str, words: list[str], named: bool) -> tuple[str | None, 
     return name, np.linspace(lo, hi, n)
 
 
-def _store_option(ap: argparse.ArgumentParser, what: str) -> None:
-    ap.add_argument("--store", metavar="PATH", default=None,
-                    help=f"SQLite file recording every finished {what}; run the same command "
-                         f"again with it to resume (its directory must exist; a file made "
-                         f"with other settings is refused)")
-
-
 def _before_work(args: argparse.Namespace, fields: tuple[str, ...] = ()) -> Any:
     """The base parameters, the figure and store paths, checked (and matplotlib found)
     before any work; every value of the varied ``fields`` is checked by the library itself
     (the store's settings too, before it computes anything)."""
     check_output_path("--figure", args.figure)
     check_output_path("--store", getattr(args, "store", None))
+    check_output_path("--csv", getattr(args, "csv", None))
     if args.figure:
         from ..studies.figures import require_matplotlib
         require_matplotlib()
@@ -123,18 +119,6 @@ def _executor(workers: int) -> Iterator[Any]:
         yield pool
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _interrupted(command: str, path: str | None, what: str) -> int:
-    """Say what an interruption saved (on stderr); the exit code of an interruption."""
-    if path is None:
-        saved = "nothing was saved (no --store was given)"
-    else:
-        with StudyStore(path) as st:
-            saved = (f"{len(st)} {what} are saved in {path}; run the same command again to "
-                     f"resume")
-    print(f"\nrollslip {command}: interrupted; {saved}", file=sys.stderr)
-    return 130
 
 
 def _range(values: np.ndarray) -> str:
@@ -178,9 +162,10 @@ def add_bifurcation_parser(subparsers: argparse._SubParsersAction) -> argparse.A
     g.add_argument("--samples", type=int_at_least(2), default=50, metavar="N",
                    help="stroboscopic states kept per value, 2..PERIODS (default 50)")
     g.add_argument("--window", type=positive_int, default=100, metavar="N",
-                   help="periods at the end averaged for RMS and slips (default 100)")
+                   help="periods at the end averaged for RMS, slips, knee metrics (default 100)")
     _workers_option(g)
-    _store_option(g, "step (resumable; up and down share one file)")
+    store_option(g, "step (resumable; up and down share one file)")
+    csv_option(g, "mode and value")
     figure_option(ap, "the stroboscopic samples of x - L and the RMS against the parameter")
     ap.set_defaults(func=cmd_bifurcation)
     return ap
@@ -249,7 +234,7 @@ def cmd_bifurcation(args: argparse.Namespace) -> int:
                                             args.samples, args.window, ex, store=args.store)
                         for m in modes]
     except KeyboardInterrupt:
-        return _interrupted("bifurcation", args.store, "steps")
+        return interrupted("bifurcation", args.store, "steps")
     wall = time.perf_counter() - wall
     print(diagram_report(diagrams))
     print(f"wall time {wall:.2f} s")
@@ -258,6 +243,8 @@ def cmd_bifurcation(args: argparse.Namespace) -> int:
         total = sum(d.stats["n_steps"] for d in diagrams)
         print(f"store {args.store}: {reused} of {total} steps read from it, "
               f"{total - reused} computed")
+    if args.csv:
+        print(f"wrote {write_diagram_csv(diagrams, args.csv)}")
     if args.figure:
         from ..studies.global_figures import plot_bifurcation
         print(f"wrote {plot_bifurcation(diagrams, args.figure)}")
@@ -300,7 +287,8 @@ def add_map_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentP
     g.add_argument("--max-period", type=positive_int, default=50, metavar="K",
                    help="longest period looked for, < SAMPLES (default 50)")
     _workers_option(g)
-    _store_option(g, "point (resumable)")
+    store_option(g, "point (resumable)")
+    csv_option(g, "point")
     figure_option(ap, "images of the period, the largest exponent and the slips per period")
     ap.set_defaults(func=cmd_map)
     return ap
@@ -370,11 +358,13 @@ def cmd_map(args: argparse.Namespace) -> int:
                                  samples=args.samples, max_period=args.max_period,
                                  store=args.store)
     except KeyboardInterrupt:
-        return _interrupted("map", args.store, "points")
+        return interrupted("map", args.store, "points")
     print(map_report(amap))
     if args.store:
         print(f"store {args.store}: {amap.stats['n_reused']} of {amap.stats['n_points']} "
               f"points read from it, {amap.stats['n_computed']} computed")
+    if args.csv:
+        print(f"wrote {write_map_csv(amap, args.csv)}")
     if args.figure:
         from ..studies.global_figures import plot_attractor_map
         print(f"wrote {plot_attractor_map(amap, args.figure)}")
