@@ -141,7 +141,8 @@ class PeriodicOrbit:
     regime_sequence : tuple of str
         The regimes of the segments over one orbit period, from the section on.
     solution : Solution
-        The exact motion over one orbit period ``[t0, t0 + periods T]``.
+        The exact motion over one orbit period ``[t0, t0 + periods T]``: the orbit's knee
+        metrics per forcing period are ``steady_state_metrics(solution, periods=(0, periods))``.
     symmetric : bool
         Whether the orbit is its own mirror image (module docstring).
     mirror : numpy.ndarray or None
@@ -153,9 +154,8 @@ class PeriodicOrbit:
     residuals : tuple of float
         The residual at every Newton iterate, the start first.
     iterations : int
-        Newton steps taken (each one Jacobian evaluation), including at most
-        two polishing steps after the tolerance was met, kept when they halved the
-        residual.
+        Newton steps taken (each one Jacobian evaluation), including at most two polishing
+        steps after the tolerance was met, kept when they halved the residual.
     """
 
     params: DiskParams

@@ -105,6 +105,24 @@ def test_thesis_004_run_from_the_orbit_returns_to_it(orbit_004):
     assert scaled_distance(THESIS_004, reduce_state(end), o.z) < 1e-10
 
 
+def test_thesis_004_orbit_metrics_are_the_long_run_metrics(orbit_004):
+    # the knee metrics (and the others) of one orbit period are those of the long run
+    # from rest over the thesis's window, 400 orbit periods after a transient of 1000
+    o = orbit_004
+    assert o.periods == 1 and o.stable
+    on_orbit = steady_state_metrics(o.solution, periods=(0, o.periods)).to_dict()
+    run = steady_state_metrics(solve(THESIS_004, 1400 * THESIS_004.period),
+                               periods=(1000, 1400)).to_dict()
+    assert on_orbit.keys() == run.keys() and all(v != 0.0 for v in on_orbit.values())
+    # 1e-10 relative: the transient is gone (0.9026^1000), the run's states agree with
+    # the orbit to < 1e-10 scaled (test above; the section point is converged to
+    # DEFAULT_TOL), the metrics move with the state by O(1) relative factors, and each
+    # is converged to rounding (quadrature, switch times, Brent's peak to 1e-12 T);
+    # measured 1.5e-13 at most (theta_drift; the knee metrics 1.1e-13 to 1.2e-13)
+    for name, value in on_orbit.items():
+        assert run[name] == pytest.approx(value, rel=1e-10), name
+
+
 def test_thesis_004_leading_multiplier_is_the_decay_rate_of_a_run(orbit_004):
     """An estimate of the leading multiplier that does not use the Jacobian: the ratio
     of successive distances to the orbit of a run started close to it."""
