@@ -30,6 +30,7 @@ from ._inline import inline_kernel
 from ._core import core, higher
 from ._harm import core_x, higher_x, start_x
 from ._harm_bounds import dd_window_bounds, harm_derivative_bound
+from ._variants import plain_instances
 from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF_BAI, CF_BAR,
                      CF_BBI, CF_BBR, CF_BKIND, CF_CAP0, CF_CPHI, CF_DDA0, CF_DDA1, CF_DDB0,
                      CF_DDB1, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_ENV, CF_FA,
@@ -44,7 +45,9 @@ from .layout import (BOUND_GENERIC, BOUND_NONE, BOUND_SIGNAL, CF_AL0, CF_AL1, CF
                      RC_XM3)
 
 __all__ = ["BOUND_SAFETY", "bound_constants", "probe", "probe_x", "derivative_bound",
-           "global_exit_bound", "envelope"]
+           "global_exit_bound", "envelope", "PLAIN"]
+
+HARM = True     # the extra harmonics' branches compiled in (False: plain, :mod:`._variants`)
 
 #: Relative safety factor applied to every rigorous bound, covering the rounding
 #: of the bound's own arithmetic (a few ulps) with a wide margin.
@@ -323,7 +326,7 @@ def derivative_bound(rc: np.ndarray, cf: np.ndarray, k: int, s1: float, s2: floa
                 b2 = math.pow(n2, float(j - 1)) * E1
             tot += _comb(k, j) * math.pow(w, float(k - j)) * (b1 + b2)
         b += A * abs(complex(rc[RC_INVDR], rc[RC_INVDI])) * tot
-    if rc[RC_NH] != 0.0:
+    if HARM and rc[RC_NH] != 0.0:
         b += harm_derivative_bound(rc, k, s1, s2)
     return b * BOUND_SAFETY
 
@@ -361,3 +364,7 @@ def envelope(rc: np.ndarray, cf: np.ndarray) -> bool:
     cf[CF_EA1R], cf[CF_EA1I] = hp, w - Om
     cf[CF_ENV] = 1.0
     return True
+
+
+#: The plain instances (no extra harmonics compiled in, :mod:`._variants`).
+PLAIN = plain_instances(globals(), ("derivative_bound", "global_exit_bound"))

@@ -22,17 +22,19 @@ from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_
 from ..model.switching import MAX_ZERO_RUN
 from ._core import cf_init, exit3, state
 from ._harm import cf_init_x, exit3_x, state_x
-from ._scan import NONE, find_exit
+from ._scan import NONE, find_exit, find_exit_plain
+from ._variants import plain_instances
 from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
 
-__all__ = ["advance", "run_chunk", "OK", "DONE", "FULL", "E_STATE_NAN", "E_RESUME",
-           "E_SEGLIMIT", "E_CHATTER", "N_ERR", "N_RUNSTATE"]
+__all__ = ["advance", "run_chunk", "advance_plain", "run_chunk_plain", "OK", "DONE", "FULL",
+           "E_STATE_NAN", "E_RESUME", "E_SEGLIMIT", "E_CHATTER", "N_ERR", "N_RUNSTATE"]
 
 OK, DONE, FULL = 0, 3, 4
 E_STATE_NAN, E_RESUME, E_SEGLIMIT, E_CHATTER = 20, 21, 22, 23
 #: Length of the ``err`` array and of the run state of :func:`run_chunk`.
 N_ERR = 16
 N_RUNSTATE = 10
+HARM = True     # the extra harmonics' branches compiled in (False: plain, :mod:`._variants`)
 
 
 @kernel
@@ -47,7 +49,10 @@ def _rising_through_zero(rc: np.ndarray, cf: np.ndarray, sig: float, x: float,
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the end
     of the slip: ``s vc`` must be decreasing there, but its exact derivative says it
     is increasing by more than the derivative's own rounding error."""
-    dv = exit3(rc, cf, sig)[1] if rc[RC_NH] == 0.0 else exit3_x(rc, cf, sig)[1]
+    if HARM and rc[RC_NH] != 0.0:
+        dv = exit3_x(rc, cf, sig)[1]
+    else:
+        dv = exit3(rc, cf, sig)[1]
     if dv <= 0.0:
         return False
     y = x - rc[RC_L]
@@ -72,7 +77,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
     rc = RC[r]
     # (the plain closed forms called directly without harmonics: a call through the
     # harmonic wrappers costs ~10 % of the single-harmonic run)
-    harm = rc[RC_NH] != 0.0
+    harm = HARM and rc[RC_NH] != 0.0
     if harm:
         cf_init_x(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
     else:
@@ -188,3 +193,10 @@ def run_chunk(P: np.ndarray, RC: np.ndarray, method: int, t_final: float, max_se
         run[6] = 1.0 if new != ROLL else 0.0
         run[7] = new
     return FULL, n_out
+
+
+#: The plain instances (no extra harmonics compiled in, :mod:`._variants`): the run loop of
+#: the single-harmonic, constant-load model.
+PLAIN = plain_instances(globals(), ("_rising_through_zero", "advance", "run_chunk"),
+                         find_exit=find_exit_plain)
+advance_plain, run_chunk_plain = PLAIN["advance"], PLAIN["run_chunk"]

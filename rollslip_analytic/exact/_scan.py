@@ -18,7 +18,8 @@ import numpy as np
 
 from ..model.jit import kernel
 from ..model.rules import EPS
-from ._bounds import derivative_bound, envelope, global_exit_bound, probe, probe_x
+from ._bounds import PLAIN as BOUNDS_PLAIN, derivative_bound, envelope, global_exit_bound, probe
+from ._bounds import probe_x
 from ._core import core, exit3, higher
 from ._harm import exit_level, full_x, higher_x, limit_at
 from ._harm_bounds import aux_bound
@@ -26,9 +27,12 @@ from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, 
                      CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
                      RC_KEXIT, RC_L, RC_NH, RC_NUMAX, RC_P, RC_Q, RC_R, RC_S, RC_SFACT, RC_TAR,
                      RC_THRMIN, RC_W, RC_XM2, RC_XNOISE)
+from ._variants import plain_instances
 from .taylor import SAFE, first_root, start_step, steps
 
-__all__ = ["find_exit", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
+__all__ = ["find_exit", "find_exit_plain", "NONE", "EVENT", "SCALE_LIMIT", "NEWTON", "BRENT"]
+
+HARM = True     # the extra harmonics' branches compiled in (False: plain, :mod:`._variants`)
 
 # statuses (CONTINUE only between the functions of this module)
 NONE, EVENT, CONTINUE = 0, 1, 2
@@ -94,7 +98,7 @@ def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     below the exit function's evaluation error ``noise`` (a crossing that small is a tie,
     as in ``start_step``): ``h`` is shortened until they do."""
     A, p, q, w, C = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W], rc[RC_C]
-    harm = rc[RC_NH] != 0.0
+    harm = HARM and rc[RC_NH] != 0.0
     # the extra harmonics' forcing g, and R times theta's extra acceleration ra (k-th rates)
     g = np.zeros(4)
     ra = np.zeros(4)
@@ -154,7 +158,7 @@ def _fun(rc: np.ndarray, cf: np.ndarray, side: float, level: float, x: float
     """``side * v - level`` and its first two rates at local time ``x``, ``v`` the exit
     quantity; with extra harmonics ``level`` is the mean of the moving friction limit
     (rolling) and its harmonic part is added here."""
-    if rc[RC_NH] != 0.0:
+    if HARM and rc[RC_NH] != 0.0:
         a, b, c, l0, l1, l2 = exit_level(rc, cf, x)
         return side * a - (level + l0), side * b - l1, side * c - l2
     a, b, c = exit3(rc, cf, x)
@@ -358,7 +362,7 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
     env_thr = thr * _ENV_MARGIN
     env_x = env_lipx = l0 = l1 = l2 = e_l0 = e_l1 = 0.0
     moving = False
-    harm = rc[RC_NH] != 0.0
+    harm = HARM and rc[RC_NH] != 0.0
     if harm:
         # the lowest friction limit (for the global check), how far |P_r| can exceed
         # the envelope, and how fast a moving limit can turn
@@ -394,7 +398,7 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
             amp = abs(z) + env_x
             lim = env_thr
-            if moving:
+            if HARM and moving:
                 # a moving limit: mu_s N(sig + d) >= l0 + l1 d - M2t d^2 / 2 (its value,
                 # rate and second-rate bound), so |P_r| - mu_s N stays below 0 while
                 # amp + lip d - margin (l0 + l1 d - M2t d^2 / 2) does
@@ -490,3 +494,9 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             return _stall(err, 0, sig, safe, f, d1, M2, M3)
     err[0], err[1] = sig, smax - sig
     return E_MAX_ITER, sig
+
+
+#: The plain instances (no extra harmonics compiled in, :mod:`._variants`).
+PLAIN = plain_instances(globals(), ("_high_order_start", "_fun", "_brent", "_refine",
+                                     "_both_sides", "find_exit"), **BOUNDS_PLAIN)
+find_exit_plain = PLAIN["find_exit"]

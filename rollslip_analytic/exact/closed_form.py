@@ -134,9 +134,10 @@ class ClosedForm:
         regime = Regime(regime)
         x0, v0, th0, thd0 = (float(v) for v in y_start)
         self._setup(params, regime, float(t_start), (x0, v0, th0, thd0))
-        _harm.cf_init_x(self._P, self._RC, _CODE[regime], self.t_start, x0, v0, th0, thd0,
-                      0.0 if vc_start is None else float(vc_start), vc_start is not None,
-                      self._cf)
+        # (the harmonic closed forms only where there are harmonics: compiled on first use)
+        init = _harm.cf_init_x if self._row[_L.RC_NH] != 0.0 else _core.cf_init
+        init(self._P, self._RC, _CODE[regime], self.t_start, x0, v0, th0, thd0,
+             0.0 if vc_start is None else float(vc_start), vc_start is not None, self._cf)
 
     def _setup(self, params: DiskParams, regime: Regime, t_start: float,
                y_start: tuple[float, float, float, float]) -> None:
@@ -213,24 +214,27 @@ class ClosedForm:
     def state_scalar(self, sig: float) -> tuple[float, float, float, float]:
         """The state ``(x, x_dot, theta, theta_dot)`` at one local time
         ``sig = t - t_start`` [s]."""
-        return _harm.state_x(self._row, self._cf, float(sig))
+        state = _harm.state_x if self._row[_L.RC_NH] != 0.0 else _core.state
+        return state(self._row, self._cf, float(sig))
 
     def derivatives_scalar(self, sig: float) -> tuple[float, float, float, float, float]:
         """``y = x - L`` and its first four derivatives at local time ``sig`` [s] (the
         higher ones from the regime's ODE, ``docs/model.md`` section 5)."""
-        return _harm.derivatives_x(self._row, self._cf, float(sig))
+        der = _harm.derivatives_x if self._row[_L.RC_NH] != 0.0 else _core.derivatives
+        return der(self._row, self._cf, float(sig))
 
     def exit_scalar(self, sig: float) -> tuple[float, float]:
         """The regime's exit quantity and its time derivative (``docs/model.md``,
         section 6): rolling ``(P_r, dP_r/dt)`` [N, N/s]; slip ``s``:
         ``(s vc, s dvc/dt)``, positive during the slip."""
-        v, v1, _ = _harm.exit3_x(self._row, self._cf, float(sig))
+        v, v1, _ = self.exit3(sig)
         return v, v1
 
     def exit3(self, sig: float) -> tuple[float, float, float]:
         """The exit quantity of :meth:`exit_scalar` with its first and second time
         derivatives at local time ``sig`` [s]."""
-        return _harm.exit3_x(self._row, self._cf, float(sig))
+        exit3 = _harm.exit3_x if self._row[_L.RC_NH] != 0.0 else _core.exit3
+        return exit3(self._row, self._cf, float(sig))
 
     def transition_matrix(self, sig: float) -> np.ndarray:
         """The state-transition matrix of ``(x - L, x')`` over local time ``sig`` [s]:
@@ -260,6 +264,8 @@ class ClosedForm:
         """The friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` [N] and its
         first two time derivatives at local time ``sig`` (rolling; zeros in slip and for
         a constant normal load)."""
+        if self._row[_L.RC_NH] == 0.0:
+            return 0.0, 0.0, 0.0
         _, _, _, l0, l1, l2 = _harm.exit_level(self._row, self._cf, float(sig))
         return l0, l1, l2
 

@@ -100,6 +100,7 @@ from ..model.switching import MAX_RESUME
 from . import _run, _scan
 from .closed_form import ClosedForm
 from ._scan import SCALE_LIMIT
+from .layout import RC_NH
 
 __all__ = ["find_exit", "EventSearchError", "ScanStats", "SCALE_LIMIT", "fault",
            "REFINE_METHODS"]
@@ -234,8 +235,9 @@ def find_exit(cf: ClosedForm, sigma_max: float, threshold: float, *, refine: str
         raise ValueError(f"refine must be 'newton' or 'brentq', got {refine!r}")
     counts = (stats or ScanStats()).counts
     err = np.zeros(_run.N_ERR)
-    status, sig = _scan.find_exit(cf._row, cf._cf, float(sigma_max), float(threshold), method,
-                                  float(sigma_from), counts, err)
+    scan = _scan.find_exit if cf._row[RC_NH] != 0.0 else _scan.find_exit_plain
+    status, sig = scan(cf._row, cf._cf, float(sigma_max), float(threshold), method,
+                       float(sigma_from), counts, err)
     if status == _scan.EVENT:
         return float(sig)
     if status == _scan.NONE:

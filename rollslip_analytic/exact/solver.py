@@ -57,6 +57,7 @@ from typing import Any, Callable
 import numpy as np
 
 from . import _run
+from ._variants import has_harmonics
 from .closed_form import ClosedForm
 from .events import REFINE_METHODS, ScanStats, fault
 from .layout import COEF_COLUMNS, N_CF, regime_table
@@ -111,8 +112,10 @@ def advance_segment(params: DiskParams, regime: Regime, t_start: float, y_start:
     cf = np.empty(N_CF)
     y_end = np.empty(4)
     counts = (stats or ScanStats()).counts
-    status, t_end, reason, _ = _run.advance(
-        params_vector(params), regime_table(params), _CODE[regime], float(t_start), x0, v0,
+    RC = regime_table(params)
+    advance = _run.advance if has_harmonics(RC) else _run.advance_plain
+    status, t_end, reason, _ = advance(
+        params_vector(params), RC, _CODE[regime], float(t_start), x0, v0,
         th0, thd0, float(t_max), 0.0 if vc_start is None else float(vc_start),
         vc_start is not None, method, _MAX_RESUME, counts, err, cf, y_end)
     if status != _run.OK:
@@ -226,6 +229,8 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
 
     wall = time.perf_counter()
     P, RC = params_vector(params), regime_table(params)
+    # the harmonic-capable run loop is compiled only for a model with extra harmonics
+    run_chunk = _run.run_chunk if has_harmonics(RC) else _run.run_chunk_plain
     regime, ys, vc_zero = run_start(params, t0f, y)
     run = np.zeros(_run.N_RUNSTATE)
     run[0], run[1:5] = t0f, ys
@@ -239,10 +244,10 @@ def solve(params: DiskParams, t_end: float, y0: State | None = None, t0: float =
     n_total = 0
     while True:
         chunk = _new_chunk(size)
-        status, n = _run.run_chunk(P, RC, method, tef, max_segments, _MAX_RESUME, run,
-                                   chunk["t_start"], chunk["t_end"], chunk["regime"],
-                                   chunk["end_reason"], chunk["y_start"], chunk["y_end"],
-                                   chunk["coef"], counts, err, cf)
+        status, n = run_chunk(P, RC, method, tef, max_segments, _MAX_RESUME, run,
+                              chunk["t_start"], chunk["t_end"], chunk["regime"],
+                              chunk["end_reason"], chunk["y_start"], chunk["y_end"],
+                              chunk["coef"], counts, err, cf)
         part = _trim(chunk, n)
         n_total += n
         if status not in (_run.DONE, _run.FULL):

@@ -11,7 +11,15 @@ def test_compile_kernel_leaves_it_compiled():
     assert warmup.kernel_cached()
     if JIT_ENABLED:
         from rollslip_analytic.exact import _core, _run
-        assert _run.run_chunk.signatures and _core.evaluate.signatures
+        assert _run.run_chunk_plain.signatures and _core.evaluate.signatures
+
+
+def test_compile_kernel_with_harmonics_compiles_the_harmonic_run_loop():
+    assert warmup.compile_kernel(harmonics=True) >= 0.0
+    assert warmup.kernel_cached(harmonics=True)
+    if JIT_ENABLED:
+        from rollslip_analytic.exact import _harm, _run
+        assert _run.run_chunk.signatures and _harm.evaluate_x.signatures
 
 
 def test_a_numba_surprise_counts_as_not_cached(monkeypatch):
@@ -26,5 +34,8 @@ def test_a_numba_surprise_counts_as_not_cached(monkeypatch):
         def _cache(self):
             raise AttributeError("numba internals changed")
 
-    monkeypatch.setattr(_run, "run_chunk", Broken())
+    monkeypatch.setattr(_run, "run_chunk_plain", Broken())
     assert warmup.kernel_cached() is False
+    monkeypatch.undo()
+    monkeypatch.setattr(_run, "run_chunk", Broken())
+    assert warmup.kernel_cached(harmonics=True) is False
