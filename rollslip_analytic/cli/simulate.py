@@ -128,7 +128,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         if params.omega == 0.0:
             raise CommandError("omega = 0 has no forcing period: give --t-end in seconds")
         t_end = args.t0 + periods * params.period
-    compile_kernel()        # loaded (or compiled) first: the wall time below is the solve's
+    # loaded (or compiled) first: the wall time below is the solve's
+    compile_kernel(harmonics=bool(params.harmonics or params.normal_harmonics))
     wall = time.perf_counter()
     progress = _progress_line() if sys.stderr.isatty() else None
     sol = solve(params, t_end, y0=args.y0, t0=args.t0, progress=progress)
