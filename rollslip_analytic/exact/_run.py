@@ -7,6 +7,11 @@ to its first real exit event (passing the no-end events the rulebook names);
 until the end of the span, a full buffer, or a fault.  Faults are status codes
 with their numbers in ``err`` (``err[8:14]`` the segment's regime, start time
 and start state, for the message).
+
+Both are compiled twice from this one source (:mod:`._variants`): :func:`run_chunk` and
+:func:`advance` with the extra harmonics' branches, and :data:`run_chunk_plain`,
+:data:`advance_plain` without them, for a model with neither shear harmonics nor a
+varying normal load (bit for bit the same results there).
 """
 
 from __future__ import annotations
