@@ -24,8 +24,8 @@ from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI,
                      RC_P, RC_Q, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH, RC_WL, RC_YC)
 from .phases import PHASE_EXACT_ABOVE, product_error, reduced_phase_parts
 
-__all__ = ["cf_init", "homogeneous", "core_parts", "core", "higher", "theta_of", "state", "exit3", "derivatives",
-           "evaluate"]
+__all__ = ["cf_init", "homogeneous", "core_parts", "core", "higher", "theta_of", "state",
+           "exit_rates", "exit3", "state_rate", "derivatives", "evaluate"]
 
 _product_error = product_error          # (compiled: exact.phases is part of the kernel)
 _reduced_phase = reduced_phase_parts
@@ -240,12 +240,11 @@ def higher(rc: np.ndarray, y: float, yd: float, s_abs: float, c_abs: float
     return ydd, yddd, -A * w * w * s_abs - p * yddd - q * ydd
 
 
-@kernel
-def exit3(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, float]:
-    """The exit quantity and its first two time derivatives at local time ``sig``:
-    rolling ``P_r`` (from ``y''``), slip ``s`` ``s vc`` (carried from its start value,
-    so a slip started at a switch has exactly ``vc = 0`` at ``sig = 0``)."""
-    y, yd, s_abs, c_abs, _ = core(rc, cf, sig, False)
+@inline_kernel
+def exit_rates(rc: np.ndarray, cf: np.ndarray, sig: float, y: float, yd: float, s_abs: float,
+               c_abs: float) -> tuple[float, float, float]:
+    """The exit quantity and its first two time derivatives at local time ``sig`` from
+    ``y``, ``y'`` and ``sin``, ``cos`` of ``omega t`` there (:func:`exit3`'s statements)."""
     ydd, yddd, y4 = higher(rc, y, yd, s_abs, c_abs)
     s = rc[RC_S]
     if s == 0.0:
@@ -254,6 +253,27 @@ def exit3(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, flo
     taR = rc[RC_TAR]
     vc = cf[CF_VC0] + (yd - cf[CF_V0]) - taR * sig
     return s * vc, s * (ydd - taR), s * yddd
+
+
+@kernel
+def exit3(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, float]:
+    """The exit quantity and its first two time derivatives at local time ``sig``:
+    rolling ``P_r`` (from ``y''``), slip ``s`` ``s vc`` (carried from its start value,
+    so a slip started at a switch has exactly ``vc = 0`` at ``sig = 0``)."""
+    y, yd, s_abs, c_abs, _ = core(rc, cf, sig, False)
+    return exit_rates(rc, cf, sig, y, yd, s_abs, c_abs)
+
+
+@kernel
+def state_rate(rc: np.ndarray, cf: np.ndarray, sig: float
+               ) -> tuple[float, float, float, float, float]:
+    """:func:`state` and the exit quantity's rate (:func:`exit3`'s second value) at local
+    time ``sig``, from one evaluation (the segment end: its state, and whether a located
+    slip end is one)."""
+    y, yd, s_abs, c_abs, _ = core(rc, cf, sig, False)
+    th, thd = theta_of(rc, cf, sig, y, yd)
+    v1 = exit_rates(rc, cf, sig, y, yd, s_abs, c_abs)[1]
+    return y + rc[RC_L], yd, th, thd, v1
 
 
 @kernel

@@ -40,7 +40,8 @@ import numpy as np
 
 from ..model.jit import kernel
 from ._inline import inline_kernel
-from ._core import cf_init, core_parts, derivatives, evaluate as _evaluate_plain, exit3, state
+from ._core import (cf_init, core_parts, derivatives, evaluate as _evaluate_plain, exit3, state,
+                    state_rate)
 from .phases import PHASE_EXACT_ABOVE, product_error
 from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF_HARM, CF_HH0,
                      CF_HH1, CF_SPHI, CF_TH0, CF_THD0, CF_V0, CF_VC0, CF_Y0, HB_A1I, HB_A1R,
@@ -49,8 +50,8 @@ from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF
                      RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH,
                      RC_WL)
 
-__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "full_x", "higher_x", "theta_x", "state_x",
-           "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
+__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "full_x", "higher_x", "theta_x",
+           "state_x", "state_rate_x", "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
 
 
 @kernel
@@ -296,6 +297,21 @@ def state_x(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float, f
 
 
 @inline_kernel
+def _exit_parts(rc: np.ndarray, cf: np.ndarray, sig: float, y: float, yd: float, sa: float,
+                ca: float, g0: float, g1: float, g2: float, a0: float, a1: float, a2: float,
+                am1: float) -> tuple[float, float, float, float, float, float]:
+    """:func:`exit_level` from the values of :func:`core_x` at local time ``sig``."""
+    ydd, yddd, y4 = higher_x(rc, y, yd, sa, ca, g0, g1, g2)
+    s = rc[RC_S]
+    if s == 0.0:
+        k = rc[RC_KEXIT]
+        return k * ydd, k * yddd, k * y4, a0, a1, a2
+    R = rc[RC_R]
+    vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig - R * am1
+    return s * vc, s * (ydd - rc[RC_TAR] - R * a0), s * (yddd - R * a1), 0.0, 0.0, 0.0
+
+
+@inline_kernel
 def exit_level(rc: np.ndarray, cf: np.ndarray, sig: float
                ) -> tuple[float, float, float, float, float, float]:
     """The exit quantity and its first two rates (as ``_core.exit3``) and, rolling, the
@@ -305,14 +321,20 @@ def exit_level(rc: np.ndarray, cf: np.ndarray, sig: float
         v, v1, v2 = exit3(rc, cf, sig)
         return v, v1, v2, 0.0, 0.0, 0.0
     y, yd, sa, ca, _, g0, g1, g2, _, a0, a1, a2, _, am1, _ = core_x(rc, cf, sig, False)
-    ydd, yddd, y4 = higher_x(rc, y, yd, sa, ca, g0, g1, g2)
-    s = rc[RC_S]
-    if s == 0.0:
-        k = rc[RC_KEXIT]
-        return k * ydd, k * yddd, k * y4, a0, a1, a2
-    R = rc[RC_R]
-    vc = cf[CF_VC0] + (yd - cf[CF_V0]) - rc[RC_TAR] * sig - R * am1
-    return s * vc, s * (ydd - rc[RC_TAR] - R * a0), s * (yddd - R * a1), 0.0, 0.0, 0.0
+    return _exit_parts(rc, cf, sig, y, yd, sa, ca, g0, g1, g2, a0, a1, a2, am1)
+
+
+@kernel
+def state_rate_x(rc: np.ndarray, cf: np.ndarray, sig: float
+                 ) -> tuple[float, float, float, float, float]:
+    """``_core.state_rate`` with the extra harmonics: :func:`state_x` and the exit
+    quantity's rate (:func:`exit3_x`'s second value), from one evaluation."""
+    if rc[RC_NH] == 0.0:
+        return state_rate(rc, cf, sig)
+    y, yd, sa, ca, _, g0, g1, g2, _, a0, a1, a2, _, am1, am2 = core_x(rc, cf, sig, False)
+    th, thd = theta_x(rc, cf, sig, y, yd, am1, am2)
+    v1 = _exit_parts(rc, cf, sig, y, yd, sa, ca, g0, g1, g2, a0, a1, a2, am1)[1]
+    return y + rc[RC_L], yd, th, thd, v1
 
 
 @kernel

@@ -25,8 +25,8 @@ from ..model.packed import N_NH, NO_END, R as P_R, RESUME, ROLL, T_END, THR
 from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_regime,
                            rolling_rates, threshold_rates)
 from ..model.switching import MAX_ZERO_RUN
-from ._core import cf_init, exit3, state
-from ._harm import cf_init_x, exit3_x, state_x
+from ._core import cf_init, state_rate
+from ._harm import cf_init_x, state_rate_x
 from ._scan import NONE, find_exit, find_exit_plain
 from ._variants import plain_instances
 from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
@@ -49,15 +49,10 @@ def _context(err: np.ndarray, r: int, t: float, x: float, v: float, th: float,
 
 
 @kernel
-def _rising_through_zero(rc: np.ndarray, cf: np.ndarray, sig: float, x: float,
-                         xd: float) -> bool:
+def _rising_through_zero(rc: np.ndarray, x: float, xd: float, dv: float) -> bool:
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the end
-    of the slip: ``s vc`` must be decreasing there, but its exact derivative says it
-    is increasing by more than the derivative's own rounding error."""
-    if HARM and rc[RC_NH] != 0.0:
-        dv = exit3_x(rc, cf, sig)[1]
-    else:
-        dv = exit3(rc, cf, sig)[1]
+    of the slip: ``s vc`` must be decreasing there, but its exact derivative ``dv`` says
+    it is increasing by more than the derivative's own rounding error."""
     if dv <= 0.0:
         return False
     y = x - rc[RC_L]
@@ -106,10 +101,11 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         else:
             t_end = t_start + sig        # rounded to nearest, then the local time it stands for
             sig = t_end - t_start
+        # the end state, and the exit quantity's rate there (for a located slip end)
         if harm:
-            x, xd, th, thd = state_x(rc, cf, sig)
+            x, xd, th, thd, dv = state_rate_x(rc, cf, sig)
         else:
-            x, xd, th, thd = state(rc, cf, sig)
+            x, xd, th, thd, dv = state_rate(rc, cf, sig)
         y_end[0], y_end[1], y_end[2], y_end[3] = x, xd, th, thd
         if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th)
                 and math.isfinite(thd)):
@@ -120,7 +116,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         # the scan moved on from where it started (or resumed): a zero of vc that is no
         # slip end may be passed over; a no-end event it cannot leave at once ends it
         moved = sig > sig_from
-        if not (r != ROLL and moved and _rising_through_zero(rc, cf, sig, x, xd)):
+        if not (r != ROLL and moved and _rising_through_zero(rc, x, xd, dv)):
             new, why = next_regime(P, r, t_end, x, xd, rel)
             if why != NO_END:
                 return OK, t_end, why, new
@@ -202,6 +198,6 @@ def run_chunk(P: np.ndarray, RC: np.ndarray, method: int, t_final: float, max_se
 
 #: The plain instances (no extra harmonics compiled in, :mod:`._variants`): the run loop of
 #: the single-harmonic, constant-load model.
-PLAIN = plain_instances(globals(), ("_rising_through_zero", "advance", "run_chunk"),
+PLAIN = plain_instances(globals(), ("advance", "run_chunk"),
                          find_exit=find_exit_plain)
 advance_plain, run_chunk_plain = PLAIN["advance"], PLAIN["run_chunk"]

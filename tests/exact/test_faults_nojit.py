@@ -129,13 +129,13 @@ def test_chatter_guard_raises_with_time_and_regime(monkeypatch):
 
 
 def test_non_finite_state_raises_floating_point_error(monkeypatch):
-    real = _run.state
+    real = _run.state_rate
 
     def broken(rc, cf, sig):
         y = real(rc, cf, sig)
-        return (y[0], math.nan, y[2], y[3])
+        return (y[0], math.nan, y[2], y[3], y[4])
 
-    monkeypatch.setattr(_run, "state", broken)
+    monkeypatch.setattr(_run, "state_rate", broken)
     with pytest.raises(FloatingPointError,
                        match=r"^non-finite state \(.*nan.*\) at t=10\.0 at the end of a roll "
                              r"segment that started at t=0\.0 from \("):
