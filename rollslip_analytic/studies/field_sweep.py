@@ -217,7 +217,8 @@ def sweep_fields(base_params: DiskParams, axes: dict, periods: int = THESIS_PERI
                 else:
                     errors[idx] = rec.error
             n_reused = len(points) - len(todo)
-        ex, owned_ex, desc = make_executor(executor, len(todo))
+        harm = bool(base_params.harmonics or base_params.normal_harmonics)
+        ex, owned_ex, desc = make_executor(executor, len(todo), harmonics=harm)
         changes_of = dict(points)
         try:
             if ex is None:

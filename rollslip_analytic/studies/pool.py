@@ -144,7 +144,8 @@ def is_executor(executor: object) -> bool:
             or (not isinstance(executor, str) and hasattr(executor, "submit")))
 
 
-def make_executor(executor: object, n_todo: int) -> tuple[cf.Executor | None, bool, str]:
+def make_executor(executor: object, n_todo: int, harmonics: bool = False
+                  ) -> tuple[cf.Executor | None, bool, str]:
     """Resolve the ``executor`` argument of :func:`rollslip_analytic.sweep`.
 
     Parameters
@@ -154,6 +155,9 @@ def make_executor(executor: object, n_todo: int) -> tuple[cf.Executor | None, bo
         workers (in-process when at most one point is to be computed).
     n_todo : int
         Points still to be computed.
+    harmonics : bool
+        Whether the points have shear harmonics or a varying normal load: the pool's
+        kernel compile (before the workers fork) then includes the harmonic run loop.
 
     Returns
     -------
@@ -177,7 +181,7 @@ def make_executor(executor: object, n_todo: int) -> tuple[cf.Executor | None, bo
         workers = max(1, min(os.cpu_count() or 1, n_todo))
         # compiled (or loaded from the cache) once here: forked workers inherit it, and a
         # fresh cache is on disk for any other start method
-        compile_kernel()
+        compile_kernel(harmonics=harmonics)
         return process_pool(workers), True, f"ProcessPoolExecutor({workers})"
     # is_executor accepted it: a cf.Executor or a duck-typed one with submit (e.g. Dask's).
     return cast(cf.Executor, executor), False, type(executor).__name__

@@ -316,7 +316,8 @@ def sweep(base_params: DiskParams, omegas: ArrayLike, mu_s_values: ArrayLike,
                                    else ("error", rec.error))
             n_reused = len(results)
         todo = [pt for pt in points if pt not in results]
-        ex, owned_ex, ex_desc = make_executor(executor, len(todo))
+        harm = bool(base_params.harmonics or base_params.normal_harmonics)
+        ex, owned_ex, ex_desc = make_executor(executor, len(todo), harmonics=harm)
         bar = _Progress(progress, len(points), n_reused, len(todo))
 
         def record(pt: tuple[float, float], outcome: tuple) -> None:
