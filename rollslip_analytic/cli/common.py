@@ -91,7 +91,7 @@ def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argp
     try:
         if not kernel_cached():
             print(f"rollslip {name}: compiling the exact kernel (the first run in this "
-                  f"environment; ~20 s, and about as long again the first time shear harmonics "
+                  f"environment; ~20 s, and ~30 s more the first time shear harmonics "
                   f"or a varying normal load are solved; cached for later runs)",
                   file=sys.stderr, flush=True)
         code = func(args)

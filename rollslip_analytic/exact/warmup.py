@@ -4,10 +4,9 @@ numba compiles the kernel the first time it runs in an environment and caches th
 machine code next to the sources (``__pycache__``, or ``NUMBA_CACHE_DIR``); later
 processes load it in well under a second.  The kernel is two compiled run loops from
 one source (:mod:`._variants`): the single-harmonic, constant-load model's (a first
-compile of about 15-25 s on a 2-core machine, import included), and the
-harmonic-capable one, compiled only when a model with shear harmonics or a varying
-normal load is first solved (about as long again;
-``benchmarks/results/kernel``).  :func:`kernel_cached` says which case a run is in
+compile of about 15-25 s on a 2-core machine, import included;
+``benchmarks/results/kernel``), and the harmonic-capable one, compiled only when a model
+with shear harmonics or a varying normal load is first solved (about 30 s more).  :func:`kernel_cached` says which case a run is in
 (so a command line can say once that it is compiling), :func:`compile_kernel` does
 the compiling up front (e.g. before a process pool forks its workers, which then
 inherit it).
