@@ -6,10 +6,10 @@ processes load it in well under a second.  The kernel is two compiled run loops 
 one source (:mod:`._variants`): the single-harmonic, constant-load model's (a first
 compile of about 15-25 s on a 2-core machine, import included;
 ``benchmarks/results/kernel``), and the harmonic-capable one, compiled only when a model
-with shear harmonics or a varying normal load is first solved (about 30 s more).  :func:`kernel_cached` says which case a run is in
-(so a command line can say once that it is compiling), :func:`compile_kernel` does
-the compiling up front (e.g. before a process pool forks its workers, which then
-inherit it).
+with shear harmonics or a varying normal load is first solved (about 30 s more).
+:func:`kernel_cached` says which case a run is in (so a command line can say once that
+it is compiling), :func:`compile_kernel` does the compiling up front (e.g. before a
+process pool forks its workers, which then inherit it).
 """
 
 from __future__ import annotations
