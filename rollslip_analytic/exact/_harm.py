@@ -203,7 +203,7 @@ def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, p
     return y, yd, g0, g1, g2, g3, a0, a1, a2, a3, am1, am2
 
 
-@kernel
+@inline_kernel
 def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float]:
     """The rolling friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` and its rate
     at local time ``sig`` (``sum Im(X_j e^{i nu sig})``, the phase compensated as in
