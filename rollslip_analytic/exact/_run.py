@@ -7,6 +7,11 @@ to its first real exit event (passing the no-end events the rulebook names);
 until the end of the span, a full buffer, or a fault.  Faults are status codes
 with their numbers in ``err`` (``err[8:14]`` the segment's regime, start time
 and start state, for the message).
+
+Both are compiled twice from this one source (:mod:`._variants`): :func:`run_chunk` and
+:func:`advance` with the extra harmonics' branches, and :data:`run_chunk_plain`,
+:data:`advance_plain` without them, for a model with neither shear harmonics nor a
+varying normal load (bit for bit the same results there).
 """
 
 from __future__ import annotations
@@ -20,19 +25,21 @@ from ..model.packed import N_NH, NO_END, R as P_R, RESUME, ROLL, T_END, THR
 from ..model.rules import (EPS, TOUCH_ULPS, forced_end, frictionless_rest, next_regime,
                            rolling_rates, threshold_rates)
 from ..model.switching import MAX_ZERO_RUN
-from ._core import cf_init, exit3, state
-from ._harm import cf_init_x, exit3_x, state_x
-from ._scan import NONE, find_exit
+from ._core import cf_init, state_rate
+from ._harm import cf_init_x, state_rate_x
+from ._scan import NONE, find_exit, find_exit_plain
+from ._variants import plain_instances
 from .layout import COEF_COLUMNS, RC_A, RC_C, RC_L, RC_NH, RC_P, RC_Q, RC_TAR, RC_XNOISE
 
-__all__ = ["advance", "run_chunk", "OK", "DONE", "FULL", "E_STATE_NAN", "E_RESUME",
-           "E_SEGLIMIT", "E_CHATTER", "N_ERR", "N_RUNSTATE"]
+__all__ = ["advance", "run_chunk", "advance_plain", "run_chunk_plain", "OK", "DONE", "FULL",
+           "E_STATE_NAN", "E_RESUME", "E_SEGLIMIT", "E_CHATTER", "N_ERR", "N_RUNSTATE"]
 
 OK, DONE, FULL = 0, 3, 4
 E_STATE_NAN, E_RESUME, E_SEGLIMIT, E_CHATTER = 20, 21, 22, 23
 #: Length of the ``err`` array and of the run state of :func:`run_chunk`.
 N_ERR = 16
 N_RUNSTATE = 10
+HARM = True     # the extra harmonics' branches compiled in (False: plain, :mod:`._variants`)
 
 
 @kernel
@@ -42,12 +49,10 @@ def _context(err: np.ndarray, r: int, t: float, x: float, v: float, th: float,
 
 
 @kernel
-def _rising_through_zero(rc: np.ndarray, cf: np.ndarray, sig: float, x: float,
-                         xd: float) -> bool:
+def _rising_through_zero(rc: np.ndarray, x: float, xd: float, dv: float) -> bool:
     """Whether a located slip end is a rounding-level zero of ``vc`` rather than the end
-    of the slip: ``s vc`` must be decreasing there, but its exact derivative says it
-    is increasing by more than the derivative's own rounding error."""
-    dv = exit3(rc, cf, sig)[1] if rc[RC_NH] == 0.0 else exit3_x(rc, cf, sig)[1]
+    of the slip: ``s vc`` must be decreasing there, but its exact derivative ``dv`` says
+    it is increasing by more than the derivative's own rounding error."""
     if dv <= 0.0:
         return False
     y = x - rc[RC_L]
@@ -72,7 +77,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
     rc = RC[r]
     # (the plain closed forms called directly without harmonics: a call through the
     # harmonic wrappers costs ~10 % of the single-harmonic run)
-    harm = rc[RC_NH] != 0.0
+    harm = HARM and rc[RC_NH] != 0.0
     if harm:
         cf_init_x(P, RC, r, t_start, x0, v0, th0, thd0, vc_start, use_vc, cf)
     else:
@@ -96,10 +101,11 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         else:
             t_end = t_start + sig        # rounded to nearest, then the local time it stands for
             sig = t_end - t_start
+        # the end state, and the exit quantity's rate there (for a located slip end)
         if harm:
-            x, xd, th, thd = state_x(rc, cf, sig)
+            x, xd, th, thd, dv = state_rate_x(rc, cf, sig)
         else:
-            x, xd, th, thd = state(rc, cf, sig)
+            x, xd, th, thd, dv = state_rate(rc, cf, sig)
         y_end[0], y_end[1], y_end[2], y_end[3] = x, xd, th, thd
         if not (math.isfinite(x) and math.isfinite(xd) and math.isfinite(th)
                 and math.isfinite(thd)):
@@ -110,7 +116,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
         # the scan moved on from where it started (or resumed): a zero of vc that is no
         # slip end may be passed over; a no-end event it cannot leave at once ends it
         moved = sig > sig_from
-        if not (r != ROLL and moved and _rising_through_zero(rc, cf, sig, x, xd)):
+        if not (r != ROLL and moved and _rising_through_zero(rc, x, xd, dv)):
             new, why = next_regime(P, r, t_end, x, xd, rel)
             if why != NO_END:
                 return OK, t_end, why, new
@@ -188,3 +194,10 @@ def run_chunk(P: np.ndarray, RC: np.ndarray, method: int, t_final: float, max_se
         run[6] = 1.0 if new != ROLL else 0.0
         run[7] = new
     return FULL, n_out
+
+
+#: The plain instances (no extra harmonics compiled in, :mod:`._variants`): the run loop of
+#: the single-harmonic, constant-load model.
+PLAIN = plain_instances(globals(), ("advance", "run_chunk"),
+                         find_exit=find_exit_plain)
+advance_plain, run_chunk_plain = PLAIN["advance"], PLAIN["run_chunk"]
