@@ -258,7 +258,9 @@ class ClosedForm:
         derivatives' magnitudes on ``[sig, sig + H]`` (``docs/model.md``, section 7).
         With a varying normal load, rolling, ``M2`` and ``M3`` bound the exit functions
         ``+-P_r - mu_s N(t)`` (:meth:`moving_limit` gives the limit's harmonic part)."""
-        return _bounds.probe(self._row, self._cf, float(sig), float(H))
+        if self._row[_L.RC_NH] == 0.0:
+            return _bounds.probe(self._row, self._cf, float(sig), float(H))
+        return _bounds.probe_x(self._row, self._cf, float(sig), float(H))[:5]
 
     def moving_limit(self, sig: float) -> tuple[float, float, float]:
         """The friction limit's harmonic part ``mu_s N(t) - mu_s N_mean`` [N] and its

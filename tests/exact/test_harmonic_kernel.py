@@ -70,3 +70,29 @@ def test_a_slip_starting_with_vc_vanishing_to_fourth_order():
     first = sol.segments[0]
     assert first.regime is Regime.SLIP_POS and first.t_end > 1.0
     _check_segments(p, sol, n_inner=2)
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+@pytest.mark.parametrize("regime", list(Regime))
+def test_closed_form_probe_bounds_the_harmonic_exit_functions(name, regime):
+    """``ClosedForm.probe`` of a segment with shear harmonics and a varying normal load
+    is the harmonic probe (``_bounds.probe_x``; it used to call the single-harmonic
+    ``probe``, whose bounds leave the harmonics out), and its ``M2``, ``M3`` bound the
+    second and third rates of every exit function on the window: rolling, both
+    ``+-P_r - mu_s N(t)``; slipping, ``s vc``.  Checked densely, the third rate by
+    differencing the second (mean-value points: each difference is a value of it)."""
+    p = CASES[name].replace(harmonics=[(2, 0.0006, 0.3), (3, 0.0004, -1.0)],
+                            normal_harmonics=[(2, 0.8, 0.5), (4, 0.3, 0.0)])
+    y0 = (p.L + 0.01, 0.02, 0.0, 0.02 / p.R if regime is Regime.ROLL else -0.05)
+    cf = ClosedForm(p, regime, 17.0, y0)
+    H = 1.7
+    for s0 in (0.0, 0.9, 13.0):
+        probe = cf.probe(s0, H)
+        assert probe == _bounds.probe_x(cf._row, cf._cf, s0, H)[:5]
+        M2, M3 = probe[3:]
+        ss = np.linspace(s0, s0 + H, 4001)
+        d2 = np.array([cf.exit3(s)[2] for s in ss])
+        l2 = np.array([cf.moving_limit(s)[2] for s in ss])
+        for f2 in ((d2 - l2, -d2 - l2) if regime is Regime.ROLL else (d2,)):
+            assert np.max(np.abs(f2)) <= M2
+            assert np.max(np.abs(np.diff(f2) / np.diff(ss))) <= M3
