@@ -197,7 +197,9 @@ class ClosedForm:
     def coefficients(self) -> dict[str, Any]:
         """The closed-form coefficients of this segment, for inspection and export
         (names as in ``docs/model.md``, section 5): regime, damping case, ODE
-        coefficients, the start phase, the representation used and its coefficients."""
+        coefficients, the start phase, the representation used and its coefficients;
+        with extra harmonics, ``"harmonics"``: one dict per distinct ``j``
+        (:meth:`_harmonic_block`)."""
         rc = self._rc
         d: dict[str, Any] = {
             "regime": self.regime.value, "t_start": self.t_start, "damping": rc.kind,
@@ -209,7 +211,33 @@ class ClosedForm:
         if not rc.dd:
             d["particular_W"] = (self.Wr, self.Wi)
             d["homogeneous_alpha"] = (self.al0, self.al1)
+        nh = int(self._row[_L.RC_NH])
+        if nh:
+            d["harmonics"] = tuple(self._harmonic_block(b) for b in range(nh))
         return d
+
+    def _harmonic_block(self, b: int) -> dict[str, Any]:
+        """One extra harmonic's coefficients: its number ``j``, the regime's complex
+        amplitude ``c_j`` (``y''`` forcing ``Im(c_j e^{i j omega t})``) and response
+        ``Z_j``, the form used, and at the segment start the phased amplitudes ``K``
+        (``c_j e^{i j omega t0}``), ``X`` (the friction limit's or theta's harmonic) and,
+        outside the divided-difference form, the particular coefficient ``W = K / Z_j``."""
+        o = _L.N_RC + _L.HB_N * b
+        c = _L.CF_HARM + _L.CB_N * b
+        row, cf = self._row, self._cf
+        nu = float(row[o + _L.HB_NU])
+        dd = bool(row[o + _L.HB_DD])
+        out: dict[str, Any] = {
+            "j": int(row[o + _L.HB_J]),
+            "c": complex(row[o + _L.HB_KR], row[o + _L.HB_KI]),
+            "Z": complex(self._rc.q - nu * nu, self._rc.p * nu),
+            "form": "divided-difference" if dd else "particular+homogeneous",
+            "K": complex(cf[c + _L.CB_KR], cf[c + _L.CB_KI]),
+            "X": complex(cf[c + _L.CB_XR], cf[c + _L.CB_XI]),
+        }
+        if not dd:
+            out["particular_W"] = complex(cf[c + _L.CB_WR], cf[c + _L.CB_WI])
+        return out
 
     def state_scalar(self, sig: float) -> tuple[float, float, float, float]:
         """The state ``(x, x_dot, theta, theta_dot)`` at one local time

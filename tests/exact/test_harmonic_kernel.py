@@ -96,3 +96,29 @@ def test_closed_form_probe_bounds_the_harmonic_exit_functions(name, regime):
         for f2 in ((d2 - l2, -d2 - l2) if regime is Regime.ROLL else (d2,)):
             assert np.max(np.abs(f2)) <= M2
             assert np.max(np.abs(np.diff(f2) / np.diff(ss))) <= M3
+
+
+def test_coefficients_list_each_harmonic():
+    """``ClosedForm.coefficients`` lists one entry per distinct ``j`` (shear and normal
+    load merged), with the regime's amplitude ``c_j``, its response ``Z_j``, the phased
+    amplitude at the start ``K = c_j e^{i j omega t0}`` and ``W = K / Z_j``; rounding:
+    a few ulps of the products (1e-14 relative asserted)."""
+    p = T.replace(harmonics=[(2, 0.0006, 0.3), (3, 0.0004, -1.0)],
+                  normal_harmonics=[(2, 0.8, 0.5), (4, 0.3, 0.0)])
+    t0 = 12.25
+    assert "harmonics" not in ClosedForm(T, Regime.ROLL, t0, (T.L, 0.0, 0.0, 0.0)).coefficients
+    roll = ClosedForm(p, Regime.ROLL, t0, (p.L, 0.0, 0.0, 0.0)).coefficients
+    slip = ClosedForm(p, Regime.SLIP_POS, t0, (p.L, 0.1, 0.0, 0.0)).coefficients
+    assert [h["j"] for h in roll["harmonics"]] == [2, 3, 4]
+    shear = {j: a * np.exp(1j * ph) for j, a, ph in p.harmonics}
+    normal = {j: b * np.exp(1j * ps) for j, b, ps in p.normal_harmonics}
+    for h, g in zip(roll["harmonics"], slip["harmonics"]):
+        j = h["j"]
+        assert h["c"] == pytest.approx(shear.get(j, 0) / p.m_eff, rel=1e-14, abs=0)
+        assert g["c"] == pytest.approx((shear.get(j, 0) - p.mu_k * normal.get(j, 0)) / p.m,
+                                       rel=1e-14, abs=0)
+        for e in (h, g):
+            assert e["K"] == pytest.approx(e["c"] * np.exp(1j * j * p.omega * t0), rel=1e-14,
+                                           abs=1e-300)
+            if e["form"] == "particular+homogeneous" and e["c"] != 0:
+                assert e["particular_W"] == pytest.approx(e["K"] / e["Z"], rel=1e-14)
