@@ -69,6 +69,28 @@ def error_line(exc: BaseException) -> str:
     return " ".join(text.split())
 
 
+def _compile_notice(name: str, args: argparse.Namespace) -> None:
+    """Say once on stderr that the kernel is being compiled: the single-harmonic run
+    loop (~20 s), and the harmonic-capable one (~30 s more) when the command's options
+    ask for shear harmonics, a varying normal load, a load file or the loading
+    strategies (a load file may hold neither: the notice then errs on the side of
+    saying so)."""
+    harm = any(getattr(args, a, None) for a in ("harmonics", "normal_harmonics", "load_file",
+                                                  "loading"))
+    if kernel_cached(harmonics=harm):
+        return
+    if kernel_cached():
+        what = "the harmonic kernel (shear harmonics or a varying normal load; ~30 s"
+    elif harm:
+        what = ("the exact kernel and its harmonic run loop (the first run in this "
+                "environment; ~50 s")
+    else:
+        what = ("the exact kernel (the first run in this environment; ~20 s, and ~30 s "
+                "more the first time shear harmonics or a varying normal load are solved")
+    print(f"rollslip {name}: compiling {what}; cached for later runs)", file=sys.stderr,
+          flush=True)
+
+
 def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argparse.Namespace,
                 debug: bool = False) -> int:
     """Run one subcommand under the common fault handling.
@@ -89,11 +111,7 @@ def run_command(name: str, func: Callable[[argparse.Namespace], int], args: argp
         ``func``'s exit code; 2 after any fault, 130 after Ctrl-C.
     """
     try:
-        if not kernel_cached():
-            print(f"rollslip {name}: compiling the exact kernel (the first run in this "
-                  f"environment; ~20 s, and ~30 s more the first time shear harmonics "
-                  f"or a varying normal load are solved; cached for later runs)",
-                  file=sys.stderr, flush=True)
+        _compile_notice(name, args)
         code = func(args)
     except KeyboardInterrupt:
         if debug:

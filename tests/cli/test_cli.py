@@ -289,10 +289,22 @@ def test_debug_traceback_from_the_command_line(tmp_path):
 
 def test_the_first_run_says_once_that_it_compiles(capsys, monkeypatch):
     # a fresh environment: the kernel is neither compiled in this process nor cached
-    monkeypatch.setattr(common, "kernel_cached", lambda: False)
+    monkeypatch.setattr(common, "kernel_cached", lambda harmonics=False: False)
     assert main(["simulate", "--periods", "3", "--show", "0"]) == 0
     err = capsys.readouterr().err
     assert err.count("compiling the exact kernel") == 1 and err.startswith("rollslip simulate:")
-    monkeypatch.setattr(common, "kernel_cached", lambda: True)
+    monkeypatch.setattr(common, "kernel_cached", lambda harmonics=False: True)
+    assert main(["simulate", "--periods", "3", "--show", "0"]) == 0
+    assert "compiling" not in capsys.readouterr().err
+
+
+def test_a_harmonic_run_says_when_only_the_harmonic_loop_compiles(capsys, monkeypatch):
+    # the single-harmonic kernel cached, the harmonic run loop not: a run with a shear
+    # harmonic says it compiles that one; a run without harmonics says nothing
+    monkeypatch.setattr(common, "kernel_cached", lambda harmonics=False: not harmonics)
+    harm = ["simulate", "--periods", "3", "--show", "0", "--harmonic", "2", "0.0005", "0"]
+    assert main(harm) == 0
+    err = capsys.readouterr().err
+    assert err.count("compiling the harmonic kernel") == 1, err
     assert main(["simulate", "--periods", "3", "--show", "0"]) == 0
     assert "compiling" not in capsys.readouterr().err
