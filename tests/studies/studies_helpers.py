@@ -3,6 +3,7 @@ environment of a subprocess that must import the package under test."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 
@@ -31,3 +32,18 @@ def subprocess_env() -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = _PKG_ROOT + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     return env
+
+
+@contextlib.contextmanager
+def planted_failure(monkeypatch, module, name, changes, message="planted"):
+    """Within the block ``module.name(base, changes, *args)`` raises
+    ``ArithmeticError(message)`` for the point ``changes`` and is itself elsewhere."""
+    real = getattr(module, name)
+
+    def flaky(base, point, *args):
+        if point == changes:
+            raise ArithmeticError(message)
+        return real(base, point, *args)
+    with monkeypatch.context() as m:
+        m.setattr(module, name, flaky)
+        yield

@@ -21,6 +21,8 @@ from rollslip_analytic.studies.steps import KNEE_METRICS
 from rollslip_analytic.studies.store import StoreError
 from rollslip_analytic.studies.study_store import STUDY_VERSION, StudyStore
 
+from studies_helpers import planted_failure
+
 #: A normal load varying over the cycle (the knee's case: the wear index is then not the
 #: frictional work over mu_k); the thesis otherwise.
 M_G = DiskParams.thesis().m * DiskParams.thesis().g
@@ -70,14 +72,7 @@ def test_map_reports_the_knee_metrics_of_its_window(knee_map):
 
 def test_a_failed_point_has_nan_knee_metrics_and_resumes(tmp_path, monkeypatch):
     path = tmp_path / "map.sqlite"
-    real = attractor_mod.run_step
-
-    def flaky(base, changes, *args):
-        if changes == {"omega": 0.815, "mu_s": 0.004}:
-            raise ArithmeticError("planted")
-        return real(base, changes, *args)
-    with monkeypatch.context() as mp:
-        mp.setattr(attractor_mod, "run_step", flaky)
+    with planted_failure(monkeypatch, attractor_mod, "run_step", {"omega": 0.815, "mu_s": 0.004}):
         first = attractor_map(KNEE, AXES, store=path, **MAP)
     assert first.errors == {(0, 1): "ArithmeticError: planted"}
     for name in MAP_FIELDS[1:]:

@@ -30,7 +30,7 @@ from rollslip_analytic.studies.steps import KNEE_METRICS
 from rollslip_analytic.studies.store import StoreError, SweepStore
 from rollslip_analytic.studies.study_store import StudyStore, open_study_store
 
-from studies_helpers import subprocess_env
+from studies_helpers import planted_failure, subprocess_env
 
 BASE = DiskParams.thesis(mu_s=0.01)
 #: Across the upper edge of the slipping band (slipping, coexistence, rolling).
@@ -220,14 +220,8 @@ def test_map_on_a_failing_executor_resumes_on_a_pool(tmp_path):
 
 def test_failed_points_are_kept_until_cleared(tmp_path, monkeypatch):
     path = tmp_path / "map.sqlite"
-    real = attractor_mod.attractor_point
-
-    def flaky(base, changes, *args):
-        if changes == {"omega": 0.815, "mu_s": 0.01}:
-            raise ArithmeticError("planted\nsecond line")
-        return real(base, changes, *args)
-    with monkeypatch.context() as m:
-        m.setattr(attractor_mod, "attractor_point", flaky)
+    with planted_failure(monkeypatch, attractor_mod, "attractor_point",
+                         {"omega": 0.815, "mu_s": 0.01}, "planted\nsecond line"):
         first = attractor_map(BASE, AXES, store=path, **MAP)
     assert first.errors == {(1, 1): "ArithmeticError: planted"}
     resumed = attractor_map(BASE, AXES, store=path, **MAP)      # the error is reused
