@@ -142,7 +142,8 @@ class PeriodicOrbit:
         The regimes of the segments over one orbit period, from the section on.
     solution : Solution
         The exact motion over one orbit period ``[t0, t0 + periods T]``: the orbit's knee
-        metrics per forcing period are ``steady_state_metrics(solution, periods=(0, periods))``.
+        metrics per forcing period are ``steady_state_metrics(solution, periods=(0, periods))``
+        (its slip count is ``slips_per_period``: that one counts a slip cut by t0 twice).
     symmetric : bool
         Whether the orbit is its own mirror image (module docstring).
     mirror : numpy.ndarray or None

@@ -123,6 +123,25 @@ def test_thesis_004_orbit_metrics_are_the_long_run_metrics(orbit_004):
         assert run[name] == pytest.approx(value, rel=1e-10), name
 
 
+def test_knee_metrics_of_an_orbit_under_a_varying_load_and_a_slip_cut_by_the_section():
+    """With a normal load at 2 omega (0.3 m g) the stable period-1 orbit at 0.815 / 0.004
+    starts on a slip: the section cuts it.  The knee metrics of one orbit period are
+    the long run's (same tolerance and reasons as above), but the slip count of
+    ``steady_state_metrics`` counts segments starting in the window, so over the orbit's
+    own solution the cut slip counts twice (3 against the orbit's 2)."""
+    mg = THESIS_004.m * THESIS_004.g
+    p = THESIS_004.replace(normal_harmonics=((2, 0.3 * mg, 0.5),))
+    o = find_periodic_orbit(p)
+    assert o.periods == 1 and o.stable and o.regime_sequence[0] == o.regime_sequence[-1] != "roll"
+    on_orbit = steady_state_metrics(o.solution, periods=(0, o.periods))
+    run = steady_state_metrics(solve(p, 1400 * p.period), periods=(1000, 1400))
+    for name in ("sliding_rolling_ratio", "frictional_work", "wear_index", "peak_contact_force",
+                 "rms_displacement", "mean_power", "slip_fraction"):
+        assert getattr(run, name) == pytest.approx(getattr(on_orbit, name), rel=1e-10), name
+    assert o.slips_per_period == 2.0 and run.slips_per_period == pytest.approx(2.0, rel=1e-12)
+    assert on_orbit.slips_per_period == 3.0
+
+
 def test_thesis_004_leading_multiplier_is_the_decay_rate_of_a_run(orbit_004):
     """An estimate of the leading multiplier that does not use the Jacobian: the ratio
     of successive distances to the orbit of a run started close to it."""
