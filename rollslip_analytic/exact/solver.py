@@ -33,6 +33,8 @@ the events:
   constant equilibrium) and lasts to ``t_end``.  Everywhere else it slips, in
   direction ``sign(P_r)`` or that of its first non-zero derivative, so no roll
   has zero length.
+* an event located exactly at ``t_end`` is taken: the run ends with a zero-length
+  segment (``T_END``) in the regime that follows it.
 * ``mu_s == mu_k`` is allowed; ``mu_s < mu_k`` is rejected by :class:`DiskParams`.
 * Guards: more than ``max_segments`` segments raise :class:`SegmentLimitError`;
   more than :data:`_MAX_RESUME` no-end events in one segment, or more than

@@ -189,6 +189,15 @@ KNOWN_COUNTEREXAMPLES = {
         params=dict(m=1.0, R=1.0, k=1.0, c=0.0, L=0.0981, F=0.001982977801830853, omega=1.0,
                     mu_s=0.0, mu_k=0.0, I=0.5, g=9.81),
         t_end=6.283185307179586, y0=(0.1962, 0.0, 0.0, 0.0), strict=False),
+    # rollslip verify --examples 2000 --seed 2026 at 1bce579, `segment_agreement`
+    # (ValueError from integrate_segment): undamped, mu_k = 0, reversals at multiples of
+    # 2 pi; the one at 6 pi falls on the horizon to the last bit, so the run ends with a
+    # zero-length slip+ segment at t_end, which the property tried to integrate
+    "zero_length_segment_on_the_horizon": dict(
+        params=dict(m=1.0, R=1.0, k=1.0, c=0.0, L=0.02943, F=0.02943, omega=1.0,
+                    mu_s=0.001, mu_k=0.0, I=0.5, g=9.81),
+        t_end=18.84955592153876, y0=(0.08829000000000001, 0.0073575, 0.0, 0.0073575),
+        strict=False),
 }
 
 

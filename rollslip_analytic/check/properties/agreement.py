@@ -65,6 +65,14 @@ def check_segment_agreement(case: Case, method: Method) -> Outcome:
     notes = {"segments": 0}
     maxima = {"time": 0.0, "state": 0.0}
     for i, a in enumerate(sol.segments):
+        if not a.t_start < case.t_end:
+            # an event exactly on the horizon: the run ends with a zero-length segment in
+            # the regime that follows (nothing to integrate; its state is the last end's)
+            if a.t_end != a.t_start or a.end_reason is not EndReason.T_END:
+                fail(prop, f"segment {i} ({a.regime.value}) starts at the horizon "
+                            f"t={a.t_start!r} but ends at {a.t_end!r} ({a.end_reason.value})")
+            notes["horizon-switch"] = notes.get("horizon-switch", 0) + 1
+            continue
         b = integrate_segment(p, a.regime, a.t_start, a.y_start, case.t_end, rtol=1e-12,
                               max_step=numeric_max_step(p))
         S = segment_scales(p, a)
