@@ -20,6 +20,7 @@ import numpy as np
 
 from rollslip_analytic import (DiskParams, attractor_map, bifurcation_diagram,
                                find_periodic_orbit, sweep_fields)
+from rollslip_analytic.cli.study_output import write_map_csv
 from rollslip_analytic.dynamics.continuation import continue_orbit
 from rollslip_analytic.dynamics.orbits import ShootingError
 from rollslip_analytic.studies.global_figures import (branch_rms, plot_attractor_map,
@@ -55,16 +56,8 @@ def the_map(pool) -> object:
     plot_attractor_map(amap, os.path.join(OUT, "attractor_map.png"),
                        title=f"omega x mu_s, {MAP_RUN['transient_periods']} periods of "
                              f"transient from rest, {MAP_RUN['periods']} measured")
-    with open(os.path.join(OUT, "attractor_map.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["# made by docs/figures/global/make_global.py"])
-        w.writerow(["omega", "mu_s", "period", "lyapunov", "slips_per_period",
-                    "rms_displacement"])
-        for i, mu in enumerate(MU_MAP):
-            for j, om in enumerate(OMEGA_MAP):
-                w.writerow([f"{om:.6g}", f"{mu:.6g}", int(amap.period[i, j]),
-                            f"{amap.lyapunov[i, j]:.6e}", f"{amap.slips_per_period[i, j]:.6g}",
-                            f"{amap.rms_displacement[i, j]:.8g}"])
+    # every field of the map, the knee metrics included, as `rollslip map --csv` writes it
+    write_map_csv(amap, os.path.join(OUT, "attractor_map.csv"))
     for i, mu in enumerate(MU_MAP):
         per, ly, sl = amap.period[i], amap.lyapunov[i], amap.slips_per_period[i]
         slip = OMEGA_MAP[sl > 0]
