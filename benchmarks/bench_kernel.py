@@ -14,7 +14,9 @@ Usage::
 * **compile / load**: a subprocess with an empty ``NUMBA_CACHE_DIR`` imports the
   package and runs :func:`rollslip_analytic.exact.warmup.compile_kernel` (the first
   compile of every kernel function it uses), then a second subprocess with the same
-  cache does it again (the cached load); import time included in both.
+  cache does it again (the cached load); import time included in both.  Then the same
+  two for the harmonic run loop (``compile_kernel(harmonics=True)``) on top of that
+  cache: its first compile and the load of both loops.
 
 Targets (issue 10): <= 2 us per segment (best) on the three cases and >= 20x the
 interpreted path; first compile <= 15 s, cached load <= 1 s.  Writes
@@ -68,8 +70,8 @@ _COMPILE = textwrap.dedent("""
     import rollslip_analytic
     from rollslip_analytic.exact.warmup import compile_kernel, kernel_cached
     t1 = time.perf_counter()
-    cached = kernel_cached()
-    run = compile_kernel()
+    cached = kernel_cached(harmonics=%r)
+    run = compile_kernel(harmonics=%r)
     print(json.dumps({"import_s": t1 - t0, "compile_s": run, "total_s": time.perf_counter() - t0,
                       "cached_before": cached}))
 """)
@@ -122,8 +124,12 @@ def main(argv: list[str] | None = None) -> int:
     prov = provenance(command_line())
     load0 = loadavg()
     with tempfile.TemporaryDirectory() as cache:
-        first = _subprocess(_COMPILE, NUMBA_CACHE_DIR=cache)
-        again = _subprocess(_COMPILE, NUMBA_CACHE_DIR=cache)
+        plain, harm = _COMPILE % (False, False), _COMPILE % (True, True)
+        first = _subprocess(plain, NUMBA_CACHE_DIR=cache)
+        again = _subprocess(plain, NUMBA_CACHE_DIR=cache)
+        # then the harmonic run loop, on top of the cached single-harmonic kernel
+        harm_first = _subprocess(harm, NUMBA_CACHE_DIR=cache)
+        harm_again = _subprocess(harm, NUMBA_CACHE_DIR=cache)
     compiled = per_segment(args.repeats)
     interp = _subprocess(_TIMING % (CASES, THESIS_PERIODS, 3), NUMBA_DISABLE_JIT="1")
     for row, other in zip(compiled, interp):
@@ -132,7 +138,9 @@ def main(argv: list[str] | None = None) -> int:
         assert other["segments"] == row["segments"]
     doc = {"meta": {**prov, "machine": machine_info(), "load_before": load0,
                     "load_after": loadavg(), "repeats": args.repeats},
-           "compile_first": first, "compile_cached": again, "per_segment": compiled}
+           "compile_first": first, "compile_cached": again,
+           "compile_harmonic_first": harm_first, "compile_harmonic_cached": harm_again,
+           "per_segment": compiled}
     with open(os.path.join(args.out, "bench_kernel.json"), "w", encoding="utf-8") as fh:
         json.dump(doc, fh, indent=1)
     lines = [f"Produced by `{prov['command']}` at commit `{prov['commit']}` on {prov['date']}; "
@@ -147,7 +155,12 @@ def main(argv: list[str] | None = None) -> int:
                      f"{r['speedup_vs_interpreted']:.0f}x |")
     lines += ["", f"First compile (empty cache, import included): {first['total_s']:.1f} s "
               f"(import {first['import_s']:.2f} s); cached load: {again['total_s']:.2f} s "
-              f"(import {again['import_s']:.2f} s; cached before: {again['cached_before']})."]
+              f"(import {again['import_s']:.2f} s; cached before: {again['cached_before']}).",
+              "", f"The harmonic run loop (shear harmonics, a varying normal load), compiled on "
+              f"top of the cached single-harmonic kernel: {harm_first['total_s']:.1f} s "
+              f"(cached before: {harm_first['cached_before']}); then loaded with both from the "
+              f"cache: {harm_again['total_s']:.2f} s (cached before: "
+              f"{harm_again['cached_before']})."]
     with open(os.path.join(args.out, "bench_kernel.md"), "w", encoding="utf-8") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))
