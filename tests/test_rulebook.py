@@ -460,21 +460,31 @@ def test_frictionless_quartic_slip_start_is_proven_from_the_fourth_derivative():
                           "(fourth derivative of vc), but at its reversals vc vanishes to high "
                           "order again and the scan meets more than MAX_RESUME rounding-level "
                           "zeros of vc (t = 12.57 s)")
-@pytest.mark.parametrize("p,t_end,thd0", [
-    (_FREE, 30.0, None),
-    # rollslip verify --examples 2000 --seed 2026 at 1bce579 (every property after 1412
-    # examples): the same start (x' = F omega / k) but vc0 = 4.4e-16, one rounding of
-    # theta'; vc then stays at rounding level for ~2e-3 s (its next term is F t^5 / 120)
-    # and the scan gives up at t = 4.5e-4 s (with vc0 = 0 exactly the run succeeds)
-    (DiskParams(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
-                mu_k=0.0, I=0.5), 6.283185307179586, 0.19619999999999957),
-], ids=["free", "verify_2026"])
-def test_frictionless_quartic_slip_start_exact_solver(p, t_end, thd0):
-    v = p.F * p.omega / p.k
-    y0 = (p.L, v, 0.0, v / p.R if thd0 is None else thd0)
-    a = solve(p, t_end, y0=y0)
-    b = solve_ode(p, t_end, y0=y0)
+def test_frictionless_quartic_slip_start_exact_solver():
+    p, v = _FREE, _FREE.F * _FREE.omega / _FREE.k
+    a = solve(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
+    b = solve_ode(p, 30.0, y0=(p.L, v, 0.0, v / p.R))
     assert a.regimes == b.regimes
+
+
+def test_frictionless_slow_reversal_clears_the_rounding_of_vc():
+    """rollslip verify --examples 2000 --seed 2026 at 1bce579 (every property after 1412
+    examples): undamped, frictionless, ``x' = F omega / k`` and ``vc0 = 4.4e-16`` (one
+    rounding of ``theta'``).  ``vc`` falls like ``F t^4 / 24`` and reverses at 4.4e-4 s;
+    after the reversal ``g = -s vc`` has a significant rate (1.4e-11) but the interval the
+    start step proves from it ends while ``g`` is still inside its rounding, and the scan
+    met more than MAX_RESUME rounding-level zeros of ``vc``.  The Taylor start
+    (``exact/_start.taylor_start``) proves an interval past the rounding."""
+    p = DiskParams(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
+                   mu_k=0.0, I=0.5)
+    y0 = (0.1962, 0.1962, 0.0, 0.19619999999999957)
+    a = solve(p, 6.283185307179586, y0=y0)
+    b = solve_ode(p, 6.283185307179586, y0=y0)
+    assert a.regimes == b.regimes == (Regime.SLIP_POS, Regime.SLIP_NEG, Regime.SLIP_POS)
+    # the slow reversal is ill-conditioned (vc ~ F t^4 / 24 against a 4.4e-16 offset: a
+    # rounding of vc moves it by ~1e-5 s), the late one is not (vc' = O(F) there):
+    # agreement to the numerical solver's event accuracy, 1e-8 s
+    assert a.switch_times[1] == pytest.approx(b.switch_times[1], abs=1e-8)
 
 
 @pytest.mark.parametrize("c,L,omega,F_mean", [

@@ -18,15 +18,14 @@ import numpy as np
 
 from ..model.jit import kernel
 from ..model.rules import EPS
-from ._bounds import PLAIN as BOUNDS_PLAIN, derivative_bound, envelope, global_exit_bound, probe
+from ._bounds import PLAIN as BOUNDS_PLAIN, envelope, global_exit_bound, probe
 from ._bounds import probe_x
-from ._core import core, exit3, higher
-from ._harm import exit_level, full_x, higher_x, limit_at
-from ._harm_bounds import aux_bound
-from .layout import (CF_CPHI, CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_SPHI, CF_T0,
-                     CF_V0, CF_VC0, CF_Y0, RC_A, RC_C, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP,
-                     RC_KEXIT, RC_L, RC_NH, RC_NUMAX, RC_P, RC_Q, RC_R, RC_S, RC_SFACT, RC_TAR,
-                     RC_THRMIN, RC_W, RC_XM2, RC_XNOISE)
+from ._core import exit3
+from ._harm import exit_level, limit_at
+from ._start import PLAIN as START_PLAIN, high_order_start, start_noise, taylor_start
+from .layout import (CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_T0, CF_V0, CF_VC0,
+                     CF_Y0, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP, RC_NH, RC_P, RC_Q, RC_S,
+                     RC_SFACT, RC_THRMIN, RC_XM2)
 from ._variants import plain_instances
 from .taylor import SAFE, first_root, start_step, steps
 
@@ -63,93 +62,6 @@ def scale(rc: np.ndarray, cf: np.ndarray) -> float:
     v0 = cf[CF_V0]
     return ((rc[RC_FTERMS] + abs(rc[RC_P] * v0) + abs(rc[RC_Q] * cf[CF_Y0]) + abs(v0)
              + abs(cf[CF_VC0])) * rc[RC_SFACT])
-
-
-@kernel
-def _start_noise(rc: np.ndarray, cf: np.ndarray, H: float) -> float:
-    """Evaluation error of the exit function next to the segment start (a few ulps of
-    the largest term in it), the size below which a crossing is a tie."""
-    if rc[RC_NH] != 0.0:
-        # with the extra harmonics' forcing (and the moving limit's, rolling) added
-        if rc[RC_S] == 0.0:
-            return 16.0 * EPS * (abs(rc[RC_KEXIT]) * (abs(rc[RC_A]) + abs(rc[RC_P] * cf[CF_V0])
-                                                      + abs(rc[RC_Q] * cf[CF_Y0])
-                                                      + abs(rc[RC_C])) + rc[RC_XNOISE])
-        return 16.0 * EPS * (abs(cf[CF_V0]) + abs(cf[CF_VC0])
-                             + (abs(rc[RC_A]) + abs(rc[RC_TAR]) + rc[RC_XNOISE]) * H)
-    if rc[RC_S] == 0.0:
-        return 16.0 * EPS * abs(rc[RC_KEXIT]) * (abs(rc[RC_A]) + abs(rc[RC_P] * cf[CF_V0])
-                                                 + abs(rc[RC_Q] * cf[CF_Y0]) + abs(rc[RC_C]))
-    return 16.0 * EPS * (abs(cf[CF_V0]) + abs(cf[CF_VC0]) + (abs(rc[RC_A]) + abs(rc[RC_TAR])) * H)
-
-
-@kernel
-def _high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
-                      noise: float) -> float:
-    """A first interval ``(sig, sig + h]`` proven inside a slip that starts on the boundary
-    with ``vc`` vanishing to order 3 or 4 (its first two derivatives at rounding level:
-    e.g. a frictionless start where the applied force and its first two derivatives
-    vanish, ``vc ~ t^4``); 0 if none is proven.
-
-    With ``g = -s vc`` and its first non-negligible derivative ``g^(k)`` (``k = 3, 4``)
-    negative, ``g(sig + h) <= g^(k) h^k/k! + M h^(k+1)/(k+1)! < 0`` for
-    ``h < (k+1) |g^(k)| / M``, ``M`` the bound of ``|g^(k+1)| = |y^(k+2)|`` on the window;
-    the lower-order terms, each within its rounding, are accepted where together they stay
-    below the exit function's evaluation error ``noise`` (a crossing that small is a tie,
-    as in ``start_step``): ``h`` is shortened until they do."""
-    A, p, q, w, C = rc[RC_A], rc[RC_P], rc[RC_Q], rc[RC_W], rc[RC_C]
-    harm = HARM and rc[RC_NH] != 0.0
-    # the extra harmonics' forcing g, and R times theta's extra acceleration ra (k-th rates)
-    g = np.zeros(4)
-    ra = np.zeros(4)
-    if harm:
-        y, yd, sa, ca, _, g[0], g[1], g[2], g[3], ra[0], ra[1], ra[2], ra[3], _, _ = \
-            full_x(rc, cf, sig)
-        for i in range(4):
-            ra[i] *= rc[RC_R]
-    elif sig == 0.0:
-        y, yd, sa, ca = cf[CF_Y0], cf[CF_V0], cf[CF_SPHI], cf[CF_CPHI]
-    else:
-        y, yd, sa, ca, _ = core(rc, cf, sig, False)
-    # y^(0..5) from the regime's ODE, and the sizes of their terms (their rounding scale)
-    d = np.empty(6)
-    T = np.empty(6)
-    aA = abs(A)
-    d[0], d[1] = y, yd
-    T[0], T[1] = abs(y) + abs(rc[RC_L]), abs(yd)
-    wT = w
-    if harm:
-        d[2], d[3], d[4] = higher_x(rc, y, yd, sa, ca, g[0], g[1], g[2])
-        aA += rc[RC_XNOISE]             # the harmonics' forcing sizes (nu <= nu_max)
-        wT = max(w, rc[RC_NUMAX])
-    else:
-        d[2], d[3], d[4] = higher(rc, y, yd, sa, ca)
-    T[2] = aA + abs(p * yd) + q * T[0] + abs(C)
-    T[3] = aA * wT + p * T[2] + q * T[1]
-    T[4] = aA * wT * wT + p * T[3] + q * T[2]
-    d[5] = -A * w * w * w * ca - p * d[4] - q * d[3] + g[3]
-    T[5] = aA * wT * wT * wT + p * T[4] + q * T[3]
-    s, taR = rc[RC_S], rc[RC_TAR]
-    for k in range(1, 5):
-        gk = -s * (d[2] - taR - ra[0]) if k == 1 else -s * (d[k + 1] - ra[k - 1])
-        nk = 16.0 * EPS * ((T[2] + abs(taR)) if k == 1 else T[k + 1])
-        if abs(gk) <= nk:
-            continue
-        if gk > 0.0 or k <= 2:
-            return 0.0          # outward, or an order start_step has judged already
-        M = derivative_bound(rc, cf, k + 2, sig, sig + H)
-        if harm:
-            M += aux_bound(rc, k, True) * (1.0 + 1e-9)
-        h = H if not M > 0.0 else min(H, (k + 1) * (-gk) / M * SAFE)
-        # shorten h until each lower-order term is at most noise / (k - 1)
-        fact = 1.0
-        for j in range(1, k):
-            fact *= j
-            nj = 16.0 * EPS * ((T[2] + abs(taR)) if j == 1 else T[j + 1])
-            if nj > 0.0:
-                h = min(h, math.pow(noise / (k - 1) * fact / nj, 1.0 / j) * SAFE)
-        return h
-    return 0.0
 
 
 @kernel
@@ -311,7 +223,7 @@ def _both_sides(rc: np.ndarray, cf: np.ndarray, sig: float, v: float, v1: float,
         if f >= 0.0:
             if sig != sig0:
                 return EVENT, sig
-            h0 = start_step(d1, d2, M2, M3, H, _start_noise(rc, cf, H))
+            h0 = start_step(d1, d2, M2, M3, H, start_noise(rc, cf, H))
             if h0 <= 0.0:
                 return EVENT, sig
             best_safe = min(best_safe, h0)
@@ -453,10 +365,14 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             if sig != sig0:
                 return EVENT, sig
             # start on the boundary: prove a first interval, or exit at once
-            noise = _start_noise(rc, cf, H)
+            noise = start_noise(rc, cf, H)
             h0 = start_step(d1, d2, M2, M3, H, noise)
             if h0 <= 0.0 and not rolling:
-                h0 = _high_order_start(rc, cf, sig, H, noise)
+                h0 = high_order_start(rc, cf, sig, H, noise)
+            elif not rolling and -d1 * h0 <= noise:
+                # the proven interval ends inside the rounding of vc (the next point could
+                # read a rounding-level zero): a longer one from the Taylor polynomial
+                h0 = max(h0, taylor_start(rc, cf, sig, H))
             if h0 <= 0.0:
                 return EVENT, sig
             if rolling:
@@ -497,6 +413,6 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
 
 
 #: The plain instances (no extra harmonics compiled in, :mod:`._variants`).
-PLAIN = plain_instances(globals(), ("_high_order_start", "_fun", "_brent", "_refine",
-                                     "_both_sides", "find_exit"), **BOUNDS_PLAIN)
+PLAIN = plain_instances(globals(), ("_fun", "_brent", "_refine", "_both_sides", "find_exit"),
+                        **BOUNDS_PLAIN, **START_PLAIN)
 find_exit_plain = PLAIN["find_exit"]

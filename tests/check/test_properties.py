@@ -198,6 +198,15 @@ KNOWN_COUNTEREXAMPLES = {
                     mu_s=0.001, mu_k=0.0, I=0.5, g=9.81),
         t_end=18.84955592153876, y0=(0.08829000000000001, 0.0073575, 0.0, 0.0073575),
         strict=False),
+    # the same run, every property after 1412 examples (EventSearchError): frictionless,
+    # undamped, vc0 = 4.4e-16; after a reversal at 4.4e-4 s vc stays inside its rounding for
+    # ~2e-5 s and the scan met more than MAX_RESUME rounding-level zeros (fixed by the
+    # Taylor start of exact/_start.py)
+    "slow_frictionless_reversal": dict(
+        params=dict(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
+                    mu_k=0.0, I=0.5, g=9.81),
+        t_end=6.283185307179586, y0=(0.1962, 0.1962, 0.0, 0.19619999999999957),
+        strict=False),
 }
 
 
