@@ -470,10 +470,10 @@ def test_frictionless_quartic_slip_start_exact_solver():
 def test_frictionless_slow_reversal_clears_the_rounding_of_vc():
     """rollslip verify --examples 2000 --seed 2026 at 1bce579 (every property after 1412
     examples): undamped, frictionless, ``x' = F omega / k`` and ``vc0 = 4.4e-16`` (one
-    rounding of ``theta'``).  ``vc`` falls like ``F t^4 / 24`` and reverses at 4.4e-4 s;
-    after the reversal ``g = -s vc`` has a significant rate (1.4e-11) but the interval the
-    start step proves from it ends while ``g`` is still inside its rounding, and the scan
-    met more than MAX_RESUME rounding-level zeros of ``vc``.  The Taylor start
+    rounding of ``theta'``).  ``vc`` falls like ``F t^4 / 24`` and reverses at 4.2e-4 s;
+    after the reversal ``g = -s vc`` has a real rate (-3.7e-12) but the interval the start
+    step proves from it (3e-7 s) ends with ``g`` at 1e-18, inside its rounding (1.5e-15),
+    and the scan met more than MAX_RESUME rounding-level zeros of ``vc``.  The Taylor start
     (``exact/_start.taylor_start``) proves an interval past the rounding."""
     p = DiskParams(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
                    mu_k=0.0, I=0.5)

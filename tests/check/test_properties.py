@@ -200,7 +200,7 @@ KNOWN_COUNTEREXAMPLES = {
         strict=False),
     # the same run, every property after 1412 examples (EventSearchError): frictionless,
     # undamped, vc0 = 4.4e-16; after a reversal at 4.4e-4 s vc stays inside its rounding for
-    # ~2e-5 s and the scan met more than MAX_RESUME rounding-level zeros (fixed by the
+    # ~4e-4 s and the scan met more than MAX_RESUME rounding-level zeros (fixed by the
     # Taylor start of exact/_start.py)
     "slow_frictionless_reversal": dict(
         params=dict(m=1.0, R=1.0, k=1.5, c=0.0, L=0.1962, F=0.2943, omega=1.0, mu_s=0.0,
