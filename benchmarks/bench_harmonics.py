@@ -53,7 +53,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=None, help="folder for bench_harmonics.json and .md")
     args = ap.parse_args(argv)
     if args.out is not None:
-        check_out_dir(args.out)
+        try:
+            check_out_dir(args.out)       # before any work: the folder or its parent exists
+            os.makedirs(args.out, exist_ok=True)
+        except (OSError, ValueError) as exc:
+            print(f"bench_harmonics: error: {exc}", file=sys.stderr)
+            return 2
     command = "python benchmarks/bench_harmonics.py " + shlex.join(
         sys.argv[1:] if argv is None else list(argv))
     meta = {"commit": git_commit(), "modified": modified_files(), "command": command,
@@ -88,7 +93,10 @@ def main(argv: list[str] | None = None) -> int:
         with open(os.path.join(args.out, "bench_harmonics.json"), "w") as fh:
             json.dump({"meta": meta, "rows": rows}, fh, indent=1)
         with open(os.path.join(args.out, "bench_harmonics.md"), "w") as fh:
-            fh.write(f"Produced by `{command}` at commit `{meta['commit']}` (load average "
+            mod = meta["modified"]        # of the package and the scripts; None: not known
+            dirty = ("" if mod is None else f"; modified: {', '.join(mod)}" if mod
+                     else "; package and scripts unmodified")
+            fh.write(f"Produced by `{command}` at commit `{meta['commit']}`{dirty} (load average "
                      f"{meta['load_before']} before, {meta['load_after']} after; best of "
                      f"{args.rounds} x {args.repeats} per case, cases alternating).\n\n"
                      f"```\n{text}\n```\n")
