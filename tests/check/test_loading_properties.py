@@ -169,3 +169,32 @@ def test_loading_family_on_the_exact_kernel(name):
         prop.check(case, Method(solve))
 
     run()
+
+
+#: Counterexamples of ``rollslip verify --loading --examples 10000 --seed 2026`` (at
+#: 1bce579), kept as fixed examples of every loading property.
+LOADING_COUNTEREXAMPLES = {
+    # `segment_agreement`, `trajectory_agreement` after 290 (EventSearchError): frictionless,
+    # undamped, x' = F omega / k with vc0 one rounding off zero; after a slow reversal vc
+    # stays inside its rounding (fixed by the Taylor start, exact/_start.py)
+    "slow_frictionless_reversal": (
+        DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=0.2943, F=0.2943, omega=1.0, mu_s=0.0,
+                   mu_k=0.0, I=0.5, g=9.81),
+        6.283185307179586, (0.2943, 0.2943, 0.0, 0.2942999999999986)),
+    # `energy_segment` after 9141: frictionless, undamped, one shear harmonic, L = 43.7 and a
+    # motion of ~5e-6 m: the ledger (1.5e-11 J) differed by 1.8e-20 J, below the ulps of x
+    # itself in the spring energy, which the allowance now counts
+    "ledger_at_a_large_spring_length": (
+        DiskParams(m=1.0, R=1.0, k=1.0, c=0.0, L=43.677992723888295, F=0.0,
+                   omega=1.0067379469990854, mu_s=0.0, mu_k=0.0, I=0.5, g=9.81,
+                   harmonics=((2, 0.00019829778018308532, 0.0),)),
+        6.241132884588977, (43.677992723888295, 0.0, 0.0, 0.0)),
+}
+
+
+@pytest.mark.parametrize("name", list(LOADING_PROPERTIES))
+@pytest.mark.parametrize("key", sorted(LOADING_COUNTEREXAMPLES))
+def test_loading_counterexamples(key, name):
+    from rollslip_analytic import solve
+    p, t_end, y0 = LOADING_COUNTEREXAMPLES[key]
+    LOADING_PROPERTIES[name].check(Case(p, t_end, y0, 0.0, key), Method(solve))

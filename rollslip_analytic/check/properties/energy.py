@@ -49,7 +49,9 @@ def ledger(p: DiskParams, seg: Segment, scale: np.ndarray | None = None
     (a closed form's terms have the size of the run's motion, not of the segment's:
     a slip of 1.5e-4 s with a velocity of 1.6e-9 m/s in a run moving at 0.5 m/s has
     its velocity to ~1e-7 relative): the integrals of ``|F(t)|``, ``2 c |x'|`` and
-    ``|P|`` times those errors, and the end energies' error."""
+    ``|P|`` times those errors, and the end energies' error, the positions' error at
+    least ``ULP_DISCOUNT`` ulps of ``|x|`` itself (with ``L = 43.7`` and a motion of
+    5e-6 m, 1.8e-20 J of a 1.5e-11 J ledger)."""
     nodes, w, _ = panels(p, seg.t_start, seg.t_end)
     E0 = float(energy(p, np.array(seg.y_start)))
     E1 = float(energy(p, np.array(seg.y_end)))
@@ -88,6 +90,10 @@ def ledger(p: DiskParams, seg: Segment, scale: np.ndarray | None = None
     tres = float(w @ (rates * np.spacing(np.abs(nodes))))
     if scale is not None:
         ex, ev, eth = (ULP_DISCOUNT * EPS * float(scale[i]) for i in (0, 1, 3))
+        # a position is stored as x itself, near L: its ulps are those of |x|, however
+        # small the motion x - L is (the spring energy k (x - L)^2 / 2 carries them)
+        xmag = max(abs(seg.y_start[0]), abs(seg.y_end[0]), float(np.max(np.abs(Y[0]))))
+        ex = max(ex, ULP_DISCOUNT * EPS * xmag)
         tres += float(w @ (np.abs(fs) * ev + 2.0 * p.c * np.abs(Y[1]) * ev
                            + np.abs(P) * (ev + p.R * eth)))
         for y in (seg.y_start, seg.y_end):
