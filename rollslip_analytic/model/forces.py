@@ -45,7 +45,7 @@ from .params import DiskParams
 #: three share no static protocol for their arithmetic.
 Real = Any
 
-__all__ = ["harmonic_from", "shear_forcing", "normal_load", "kinetic_friction",
+__all__ = ["harmonic_from", "phase_step", "shifted_from", "shear_forcing", "normal_load", "kinetic_friction",
            "applied_from", "applied_rate_from", "applied_accel_from",
            "applied_force", "rolling_force", "rolling_force_and_rate", "rolling_force_rates",
            "rolling_force_rate",
@@ -68,6 +68,22 @@ def harmonic_from(amp: float, jw: float, sn: Real, cs: Real
     d1 = amp * jw * cs
     jw2 = jw * jw
     return v, d1, -v * jw2, -d1 * jw2
+
+
+def phase_step(zr: Real, zi: Real, c1: Real, s1: Real) -> tuple[Real, Real]:
+    """The next power of the phase factor: ``(zr + i zi) (c1 + i s1)``.  The
+    harmonic ``j`` of the loading is read from ``e^{i j omega t}``, the ``j``-th power of
+    ``e^{i omega t} = (cos, sin)(omega t)`` taken by ``j - 1`` such steps from it (one
+    sine and cosine for all harmonics; each step adds about two ulps, so harmonic ``j``
+    carries about ``3 j`` ulps more than ``sin(j omega t + phi)`` would, which the
+    rulebook's evaluation errors count, :func:`rollslip_analytic.model.rules.p_noise`)."""
+    return zr * c1 - zi * s1, zr * s1 + zi * c1
+
+
+def shifted_from(zr: Real, zi: Real, sp: float, cp: float) -> tuple[Real, Real]:
+    """``(sin, cos)(j omega t + phi)`` from ``e^{i j omega t} = (zr, zi)`` and ``(sp, cp)
+    = (sin, cos)(phi)``."""
+    return zi * cp + zr * sp, zr * cp - zi * sp
 
 
 def applied_from(fs: Real, c: float, k: float, L: float, x: Real, x_dot: Real) -> Real:
@@ -99,14 +115,25 @@ def shear_forcing(params: DiskParams, t: Real, lib: ModuleType = math
     p = params
     w = p.omega
     wt = w * t
-    f, fd, fdd, f3 = harmonic_from(p.F, w, lib.sin(wt), lib.cos(wt))
+    s1, c1 = lib.sin(wt), lib.cos(wt)
+    f, fd, fdd, f3 = harmonic_from(p.F, w, s1, c1)
     if p.harmonics or p.F_mean != 0.0:
         f = f + p.F_mean
         for j, amp, phase in p.harmonics:
-            arg = j * wt + phase
-            a, a1, a2, a3 = harmonic_from(amp, j * w, lib.sin(arg), lib.cos(arg))
+            sn, cs = _harmonic_phase(j, phase, s1, c1, lib)
+            a, a1, a2, a3 = harmonic_from(amp, j * w, sn, cs)
             f, fd, fdd, f3 = f + a, fd + a1, fdd + a2, f3 + a3
     return f, fd, fdd, f3
+
+
+def _harmonic_phase(j: int, phase: float, s1: Real, c1: Real, lib: ModuleType
+                    ) -> tuple[Real, Real]:
+    """``(sin, cos)(j omega t + phase)`` from ``(s1, c1) = (sin, cos)(omega t)``: the
+    ``j``-th power by :func:`phase_step`, turned by the phase (:func:`shifted_from`)."""
+    zr, zi = c1, s1
+    for _ in range(j - 1):
+        zr, zi = phase_step(zr, zi, c1, s1)
+    return shifted_from(zr, zi, lib.sin(phase), lib.cos(phase))
 
 
 def normal_load(params: DiskParams, t: Real, lib: ModuleType = math
@@ -118,10 +145,11 @@ def normal_load(params: DiskParams, t: Real, lib: ModuleType = math
     if not p.normal_harmonics:
         return n, 0.0, 0.0
     wt = p.omega * t
+    s1, c1 = lib.sin(wt), lib.cos(wt)
     nd = ndd = 0.0
     for j, amp, phase in p.normal_harmonics:
-        arg = j * wt + phase
-        a, a1, a2, _ = harmonic_from(amp, j * p.omega, lib.sin(arg), lib.cos(arg))
+        sn, cs = _harmonic_phase(j, phase, s1, c1, lib)
+        a, a1, a2, _ = harmonic_from(amp, j * p.omega, sn, cs)
         n, nd, ndd = n + a, nd + a1, ndd + a2
     return n, nd, ndd
 

@@ -11,9 +11,9 @@ are the one place they are defined.
 The loading beyond the single sinusoid (``DiskParams.F_mean``, ``harmonics``,
 ``N_mean``, ``normal_harmonics``) follows the fixed part: ``F_MEAN``, ``N_MEAN``,
 the counts ``N_FH`` (shear harmonics) and ``N_NH`` (normal-load harmonics), then
-from ``HARM`` one triple ``(j, A_j, phi_j)`` per shear harmonic and after them
-one triple ``(j, B_j, psi_j)`` per normal-load harmonic (:func:`shear_term`,
-:func:`normal_term` give their offsets).  With the loading unset the counts are
+from ``HARM`` one term of ``TERM`` values ``(j, A_j, phi_j, sin phi_j, cos phi_j)``
+per shear harmonic and after them one ``(j, B_j, psi_j, sin psi_j, cos psi_j)`` per
+normal-load harmonic (:func:`shear_term`, :func:`normal_term` give their offsets).  With the loading unset the counts are
 zero and the fixed part is bit for bit what it always was.
 """
 
@@ -27,7 +27,7 @@ from .params import DiskParams
 
 __all__ = ["M", "K", "C", "R", "I", "L", "F", "W", "MU_S", "MU_K", "G", "M_EFF", "OMG",
            "THR", "FK", "RESUME", "N_PARAMS", "ROLL", "SLIP_POS", "SLIP_NEG", "SLIP_ONSET",
-           "STICK", "REVERSAL", "T_END", "NO_END", "F_MEAN", "N_MEAN", "N_FH", "N_NH", "HARM",
+           "STICK", "REVERSAL", "T_END", "NO_END", "F_MEAN", "N_MEAN", "N_FH", "N_NH", "HARM", "TERM",
            "shear_term", "normal_term", "params_vector"]
 
 # indices into the vector
@@ -36,8 +36,9 @@ M_EFF, OMG, THR, FK, RESUME = range(11, 16)
 #: The fixed part's length (the single-harmonic model's whole vector before the loading).
 N_PARAMS = 16
 F_MEAN, N_MEAN, N_FH, N_NH = range(16, 20)
-#: Offset of the first harmonic triple.
+#: Offset of the first harmonic term, and the length of one.
 HARM = 20
+TERM = 5
 
 #: Regime codes: rolling, positive slip, negative slip (``Regime`` in this order).
 ROLL, SLIP_POS, SLIP_NEG = 0, 1, 2
@@ -47,13 +48,15 @@ NO_END = -1
 
 
 def shear_term(i: int) -> int:
-    """Offset of shear harmonic ``i`` (0-based): ``P[o], P[o+1], P[o+2] = j, A_j, phi_j``."""
-    return HARM + 3 * i
+    """Offset of shear harmonic ``i`` (0-based): ``P[o:o+5] = j, A_j, phi_j, sin phi_j,
+    cos phi_j``."""
+    return HARM + TERM * i
 
 
 def normal_term(P: np.ndarray, i: int) -> int:
-    """Offset of normal-load harmonic ``i`` (0-based) in ``P``: ``j, B_j, psi_j``."""
-    return HARM + 3 * (int(P[N_FH]) + i)
+    """Offset of normal-load harmonic ``i`` (0-based) in ``P``: ``j, B_j, psi_j, sin psi_j,
+    cos psi_j``."""
+    return HARM + TERM * (int(P[N_FH]) + i)
 
 
 def params_vector(params: DiskParams) -> np.ndarray:
@@ -66,7 +69,7 @@ def params_vector(params: DiskParams) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(HARM + 3 (len(harmonics) + len(normal_harmonics)),)``; shared, not to
+        Shape ``(HARM + TERM (len(harmonics) + len(normal_harmonics)),)``; shared, not to
         be modified.
     """
     vec = params._derived.get("_vector")
@@ -78,7 +81,7 @@ def params_vector(params: DiskParams) -> np.ndarray:
                 p.F_mean, p.normal_load, float(len(p.harmonics)),
                 float(len(p.normal_harmonics))]
         for j, amp, phase in p.harmonics + p.normal_harmonics:
-            head += [float(j), amp, phase]
+            head += [float(j), amp, phase, math.sin(phase), math.cos(phase)]
         vec = np.array(head, dtype=np.float64)
         p._derived["_vector"] = vec
     return vec

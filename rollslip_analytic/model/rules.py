@@ -23,10 +23,11 @@ import math
 
 import numpy as np
 
-from .forces import applied_accel_from, applied_from, applied_rate_from, harmonic_from
+from .forces import (applied_accel_from, applied_from, applied_rate_from, harmonic_from,
+                     phase_step, shifted_from)
 from .jit import kernel
 from .packed import (C, F, F_MEAN, HARM, K, L, M_EFF, MU_S, N_FH, N_MEAN, N_NH, NO_END, OMG, R,
-                     REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, THR, W)
+                     REVERSAL, ROLL, SLIP_NEG, SLIP_ONSET, SLIP_POS, STICK, TERM, THR, W)
 
 __all__ = ["EPS", "TIE_BAND", "VC_ZERO_ULPS", "TOUCH_ULPS", "shear_rates", "threshold_rates",
            "forcing_bounds", "load_bounds", "rolling_rates", "vc_is_zero",
@@ -47,6 +48,9 @@ _applied = kernel(applied_from)
 _applied_rate = kernel(applied_rate_from)
 _applied_accel = kernel(applied_accel_from)
 _harmonic = kernel(harmonic_from)
+_step = kernel(phase_step)
+_shifted = kernel(shifted_from)
+
 
 
 @kernel
@@ -54,15 +58,24 @@ def shear_rates(P: np.ndarray, t: float) -> tuple[float, float, float, float]:
     """The shear forcing ``F(t)`` and its first three rates (:func:`.forces.shear_forcing`)."""
     w = P[W]
     wt = w * t
-    f, fd, fdd, f3 = _harmonic(P[F], w, math.sin(wt), math.cos(wt))
+    s1, c1 = math.sin(wt), math.cos(wt)
+    f, fd, fdd, f3 = _harmonic(P[F], w, s1, c1)
     n = int(P[N_FH])
     if n > 0 or P[F_MEAN] != 0.0:
         f = f + P[F_MEAN]
+        zr, zi = c1, s1
+        jp = 1
         for i in range(n):
-            o = HARM + 3 * i
-            j = P[o]
-            arg = j * wt + P[o + 2]
-            a, a1, a2, a3 = _harmonic(P[o + 1], j * w, math.sin(arg), math.cos(arg))
+            o = HARM + TERM * i
+            j = int(P[o])
+            if j < jp:
+                zr, zi = c1, s1
+                jp = 1
+            while jp < j:
+                zr, zi = _step(zr, zi, c1, s1)
+                jp += 1
+            sn, cs = _shifted(zr, zi, P[o + 3], P[o + 4])
+            a, a1, a2, a3 = _harmonic(P[o + 1], P[o] * w, sn, cs)
             f, fd, fdd, f3 = f + a, fd + a1, fdd + a2, f3 + a3
     return f, fd, fdd, f3
 
@@ -76,13 +89,22 @@ def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
         return P[THR], 0.0, 0.0
     w = P[W]
     wt = w * t
+    s1, c1 = math.sin(wt), math.cos(wt)
     N, Nd, Ndd = P[N_MEAN], 0.0, 0.0
-    o0 = HARM + 3 * int(P[N_FH])
+    o0 = HARM + TERM * int(P[N_FH])
+    zr, zi = c1, s1
+    jp = 1
     for i in range(n):
-        o = o0 + 3 * i
-        j = P[o]
-        arg = j * wt + P[o + 2]
-        a, a1, a2, _ = _harmonic(P[o + 1], j * w, math.sin(arg), math.cos(arg))
+        o = o0 + TERM * i
+        j = int(P[o])
+        if j < jp:
+            zr, zi = c1, s1
+            jp = 1
+        while jp < j:
+            zr, zi = _step(zr, zi, c1, s1)
+            jp += 1
+        sn, cs = _shifted(zr, zi, P[o + 3], P[o + 4])
+        a, a1, a2, _ = _harmonic(P[o + 1], P[o] * w, sn, cs)
         N, Nd, Ndd = N + a, Nd + a1, Ndd + a2
     mu = P[MU_S]
     return mu * N, mu * Nd, mu * Ndd
@@ -99,7 +121,7 @@ def forcing_bounds(P: np.ndarray) -> tuple[float, float, float]:
     if n > 0 or P[F_MEAN] != 0.0:
         s0 += abs(P[F_MEAN])
         for i in range(n):
-            o = HARM + 3 * i
+            o = HARM + TERM * i
             aj = abs(P[o + 1])
             jw = P[o] * w
             s0, s1, s2 = s0 + aj, s1 + aj * jw, s2 + aj * jw * jw
@@ -111,12 +133,26 @@ def load_bounds(P: np.ndarray) -> tuple[float, float]:
     """Bounds on ``|N(t)|`` and ``|N'(t)|`` of a varying normal load: ``N_mean + sum
     |B_j|`` and ``sum |B_j| j omega``."""
     s0, s1 = P[N_MEAN], 0.0
-    o0 = HARM + 3 * int(P[N_FH])
+    o0 = HARM + TERM * int(P[N_FH])
     for i in range(int(P[N_NH])):
-        o = o0 + 3 * i
+        o = o0 + TERM * i
         b = abs(P[o + 1])
         s0, s1 = s0 + b, s1 + b * P[o] * P[W]
     return s0, s1
+
+
+@kernel
+def power_bound(P: np.ndarray, o0: int, n: int, rate: bool) -> float:
+    """``sum |A_j| j / 4`` (``rate``: ``sum |A_j| j omega j / 4``) over the ``n``
+    harmonic terms of ``P`` from offset ``o0``: what the powers of ``e^{i omega t}`` add
+    to the rounding of the terms (of their rates), about ``3 j`` ulps of ``|A_j|``
+    (``|A_j| j omega``, :func:`.forces.phase_step`), in units of ``TOUCH_ULPS`` ulps."""
+    s = 0.0
+    for i in range(n):
+        o = o0 + TERM * i
+        a = abs(P[o + 1]) * P[o]
+        s += a * P[o] * P[W] if rate else a
+    return 0.25 * s
 
 
 @kernel
@@ -163,8 +199,12 @@ def p_noise(P: np.ndarray, t: float, x: float, x_dot: float, rel: float) -> floa
     """The evaluation error of ``P_r`` at a state: ``rel (1 - gamma)`` times the sizes
     of its terms, ``|F(t)| + |F'(t)| |t| + |c x'| + k (|x| + |L|)`` (bounds of
     :func:`forcing_bounds`; the second term is the rounding of the phases ``j omega t``,
-    which grows with the time)."""
+    which grows with the time), and with shear harmonics the rounding of the powers
+    that give them (:func:`power_bound`)."""
     s0, s1, _ = forcing_bounds(P)
+    n = int(P[N_FH])
+    if n > 0:
+        s0 = s0 + power_bound(P, HARM, n, False)
     return rel * P[OMG] * (s0 + s1 * abs(t) + abs(P[C] * x_dot)
                            + P[K] * (abs(x) + abs(P[L])))
 
@@ -187,6 +227,8 @@ def frictionless_decision(P: np.ndarray, t: float, x: float, x_dot: float) -> in
         return SLIP_POS if Pr > 0.0 else SLIP_NEG
     me = P[M_EFF]
     _, s1, s2 = forcing_bounds(P)
+    if int(P[N_FH]) > 0:
+        s1 = s1 + power_bound(P, HARM, int(P[N_FH]), True)
     Q = Pr / P[OMG]
     rate_noise = noise * (math.sqrt(P[K] / me) + P[C] / me) + rel * P[OMG] * (
         s1 + s2 * abs(t) + abs(P[C] * Q) / me + P[K] * abs(x_dot))
@@ -233,7 +275,8 @@ def touch(P: np.ndarray, t: float, Pr: float, dP: float, d2P: float, x: float, x
     """Whether ``|P_r|`` reaching ``mu_s N(t)`` with these rates is a tangential touch:
     the gap ``g = |P_r| - mu_s N(t)`` curving inward and its excursion ``g'^2 / (2 |g''|)``
     within the evaluation error of ``P_r`` (plus that of the limit when it moves, ``rel``
-    times ``mu_s`` times the bounds of :func:`load_bounds`, ``|N| + |N'| |t|``; see
+    times ``mu_s`` times the bounds of :func:`load_bounds`, ``|N| + |N'| |t|``, and the
+    rounding of the powers, :func:`power_bound`; see
     :mod:`.switching`).  For a constant load
     ``g' = sign(P_r) dP``, ``g'' = sign(P_r) d2P``: the tests are sign comparisons."""
     if Pr == 0.0:
@@ -245,6 +288,7 @@ def touch(P: np.ndarray, t: float, Pr: float, dP: float, d2P: float, x: float, x
         _, dthr, d2thr = threshold_rates(P, t)
         gd, gdd = (dP - dthr, d2P - d2thr) if Pr > 0.0 else (-dP - dthr, -d2P - d2thr)
         n0, n1 = load_bounds(P)
+        n0 = n0 + power_bound(P, HARM + TERM * int(P[N_FH]), int(P[N_NH]), False)
         noise += rel * P[MU_S] * (n0 + n1 * abs(t))
     if not gdd < 0.0:
         return False

@@ -79,8 +79,8 @@ def test_packed_vector_layout():
     assert P[packed.F_MEAN] == 0.0005
     assert tuple(P[packed.shear_term(1):packed.shear_term(1) + 3]) == (3.0, 0.0007, 0.4)
     o = packed.normal_term(P, 1)
-    assert tuple(P[o:o + 3]) == (2.0, 1.5, 0.3)
-    assert P.size == packed.HARM + 12
+    assert tuple(P[o:o + 5]) == (2.0, 1.5, 0.3, math.sin(0.3), math.cos(0.3))
+    assert P.size == packed.HARM + 4 * packed.TERM
     P0 = packed.params_vector(BASE)
     assert P0.size == packed.HARM and P0[packed.N_FH] == 0 and P0[packed.N_NH] == 0
 
