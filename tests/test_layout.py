@@ -133,3 +133,53 @@ def test_the_rule_checker_sees_a_violation(tmp_path):
 def test_modules_stay_small(path, parts):
     n = len(path.read_text().splitlines())
     assert n <= MAX_LINES, f"{'/'.join(parts)} has {n} lines (at most {MAX_LINES})"
+
+
+# ---------------------------------------------------------------- kernel reference counting
+#: numpy calls that create an array (inside a compiled kernel function).
+_ALLOCATING = {"empty", "zeros", "ones", "full", "array", "empty_like", "zeros_like", "copy"}
+
+
+def _kernel_functions():
+    """``(module, name, allocates, creates an array, returns arrays, called names)`` of
+    every ``@kernel`` function of the package."""
+    for path, parts in _modules():
+        tree = ast.parse(path.read_text(), filename=str(path))
+        for node in tree.body:
+            if not isinstance(node, ast.FunctionDef):
+                continue
+            kind = None
+            for dec in node.decorator_list:
+                if isinstance(dec, ast.Name) and dec.id == "kernel":
+                    kind = False
+                elif (isinstance(dec, ast.Call) and isinstance(dec.func, ast.Name)
+                      and dec.func.id == "kernel"):
+                    kind = any(k.arg == "allocates" and isinstance(k.value, ast.Constant)
+                               and k.value.value is True for k in dec.keywords)
+            if kind is None:
+                continue
+            creates = any(isinstance(n, ast.Call) and isinstance(n.func, ast.Attribute)
+                          and isinstance(n.func.value, ast.Name) and n.func.value.id == "np"
+                          and n.func.attr in _ALLOCATING for n in ast.walk(node))
+            returns = node.returns is not None and "ndarray" in ast.unparse(node.returns)
+            called = {n.func.id for n in ast.walk(node)
+                      if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
+            yield "/".join(parts), node.name, kind, creates, returns, called
+
+
+def test_kernel_functions_that_allocate_say_so():
+    """A kernel function compiled without reference counting (``model/jit.py``) must not
+    create an array, nor take one returned by another function (it would never free it):
+    such a function is declared ``@kernel(allocates=True)``; and the declaration is not
+    spent where nothing is allocated (it costs a third of a segment)."""
+    funcs = list(_kernel_functions())
+    returning = {name for _, name, _, _, ret, _ in funcs if ret}
+    assert {"_slip_rates", "_run_sums"} <= returning        # the checker sees them
+    for module, name, allocates, creates, _, called in funcs:
+        takes = sorted(called & returning)
+        needed = creates or bool(takes)
+        assert allocates == needed, (
+            f"{module}: {name} {'creates an array' if creates else ''}"
+            f"{' takes arrays from ' + ', '.join(takes) if takes else ''}"
+            f"{'' if needed else 'allocates nothing'} but is declared "
+            f"@kernel{'(allocates=True)' if allocates else ''}")

@@ -16,8 +16,8 @@ import numpy as np
 from ..model.jit import kernel
 from ._inline import inline_kernel
 from ..model.packed import L as P_L, R as P_R
-from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_REG, CF_SPHI, CF_T0, CF_TH0,
-                     CF_THD0, CF_U0, CF_U1, CF_V0, CF_VC0, CF_WI, CF_WR, CF_X0, CF_Y0,
+from .layout import (CF_AL0, CF_AL1, CF_BKIND, CF_CPHI, CF_ENV, CF_PHI, CF_REG, CF_SPHI, CF_T0,
+                     CF_TH0, CF_THD0, CF_U0, CF_U1, CF_V0, CF_VC0, CF_WI, CF_WR, CF_X0, CF_Y0,
                      KIND_CRITICAL, KIND_UNDER, N_CF, RC_A, RC_A1I, RC_A1R, RC_A2I, RC_A2R,
                      RC_C, RC_DD, RC_HP, RC_INVDI, RC_INVDR, RC_INVR, RC_IZI, RC_IZR, RC_KAPPA,
                      RC_KEXIT, RC_KIND, RC_L, RC_LFAST, RC_LSLOW, RC_OM, RC_OMH, RC_OML, RC_OMM,
@@ -55,6 +55,7 @@ def cf_init(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
     sphi, cphi = math.sin(phi), math.cos(phi)
     cf[CF_SPHI] = sphi
     cf[CF_CPHI] = cphi
+    cf[CF_PHI] = phi
     y0 = x0 - P[P_L]
     u0 = y0 - rc[RC_YC]
     cf[CF_Y0] = y0
@@ -285,7 +286,7 @@ def derivatives(rc: np.ndarray, cf: np.ndarray, sig: float
     return y, yd, ydd, yddd, y4
 
 
-@kernel
+@kernel(allocates=True)
 def evaluate(P: np.ndarray, RC: np.ndarray, regime: np.ndarray, t_start: np.ndarray,
              y_start: np.ndarray, coef: np.ndarray, idx: np.ndarray, t: np.ndarray,
              out: np.ndarray) -> None:

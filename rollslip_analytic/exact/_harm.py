@@ -46,11 +46,12 @@ from .phases import PHASE_EXACT_ABOVE, product_error
 from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF_HARM, CF_HH0,
                      CF_HH1, CF_SPHI, CF_TH0, CF_THD0, CF_V0, CF_VC0, CF_Y0, HB_A1I, HB_A1R,
                      HB_A2I, HB_A2R, HB_DD, HB_INU, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI,
-                     HB_KR, HB_N, HB_NU, HB_XI, HB_XR, HB_OMM, N_CF, N_RC, RC_A, RC_C, RC_DD, RC_HDD, RC_HP, RC_INVR,
+                     HB_KR, HB_N, HB_NU, HB_XI, HB_XR, HB_OMM, N_CF, N_LBIN, N_RC,
+                     RC_A, RC_C, RC_DD, RC_HDD, RC_HP, RC_INVR,
                      RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH,
                      RC_WL)
 
-__all__ = ["harm_init", "cf_init_x", "limit_at", "core_x", "start_x", "full_x", "higher_x", "theta_x",
+__all__ = ["harm_init", "cf_init_x", "limit_at", "limit_skip", "core_x", "start_x", "full_x", "higher_x", "theta_x",
            "state_x", "state_rate_x", "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
 
 
@@ -116,11 +117,12 @@ def _sums(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float
         nu = rc[o + HB_NU]
         nu2 = nu * nu
         Kr, Ki = cf[c + CB_KR], cf[c + CB_KI]
-        ur, ui = Kr * zr - Ki * zi, Kr * zi + Ki * zr
-        g0 += ui
-        g1 += nu * ur
-        g2 -= nu2 * ui
-        g3 -= nu2 * nu * ur
+        if Kr != 0.0 or Ki != 0.0:
+            ur, ui = Kr * zr - Ki * zi, Kr * zi + Ki * zr
+            g0 += ui
+            g1 += nu * ur
+            g2 -= nu2 * ui
+            g3 -= nu2 * nu * ur
         Xr, Xi = cf[c + CB_XR], cf[c + CB_XI]
         if Xr != 0.0 or Xi != 0.0:
             vr, vi = Xr * zr - Xi * zi, Xr * zi + Xi * zr
@@ -163,12 +165,6 @@ def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, p
             jp += 1
         nu = rc[o + HB_NU]
         nu2 = nu * nu
-        Kr, Ki = cf[c + CB_KR], cf[c + CB_KI]
-        ur, ui = Kr * zr - Ki * zi, Kr * zi + Ki * zr
-        g0 += ui
-        g1 += nu * ur
-        g2 -= nu2 * ui
-        g3 -= nu2 * nu * ur
         Xr, Xi = cf[c + CB_XR], cf[c + CB_XI]
         if Xr != 0.0 or Xi != 0.0:
             vr, vi = Xr * zr - Xi * zi, Xr * zi + Xi * zr
@@ -179,6 +175,14 @@ def _terms(rc: np.ndarray, cf: np.ndarray, sig: float, zr1: float, zi1: float, p
             a3 -= nu2 * nu * vr
             am1 -= (vr - Xr) * inu
             am2 -= (vi - Xi - (nu * sig) * Xr) * (inu * inu)
+        Kr, Ki = cf[c + CB_KR], cf[c + CB_KI]
+        if Kr == 0.0 and Ki == 0.0:
+            continue                        # no forcing at this j in this regime (all terms 0)
+        ur, ui = Kr * zr - Ki * zi, Kr * zi + Ki * zr
+        g0 += ui
+        g1 += nu * ur
+        g2 -= nu2 * ui
+        g3 -= nu2 * nu * ur
         if rc[o + HB_DD] == 0.0:
             Wr, Wi = cf[c + CB_WR], cf[c + CB_WI]
             y += Wr * zi + Wi * zr
@@ -227,6 +231,50 @@ def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float]:
         tot += cf[c + CB_XR] * zi + cf[c + CB_XI] * zr
         rate += rc[o + HB_NU] * (cf[c + CB_XR] * zr - cf[c + CB_XI] * zi)
     return tot, rate
+
+
+#: Largest forcing phase ``|omega t|`` [rad] at which :func:`limit_skip` reads the bin
+#: table: its rounding (about ``|omega t| 1e-16``) stays far inside the bins' widening
+#: (``LBIN_WIDEN 2 pi / N_LBIN``, 1e-7 rad).
+LBIN_PHASE_MAX = 1e6
+_LBIN_WIDTH = 2.0 * math.pi / N_LBIN
+_LBIN_PER_RAD = N_LBIN / (2.0 * math.pi)
+
+
+@kernel
+def limit_skip(rc: np.ndarray, phase: float, sig: float, amp: float, lip: float,
+               level: float, margin: float, rem: float) -> float:
+    """How far past local time ``sig`` a bound ``amp + lip d`` (``lip >= 0``) stays below
+    ``margin (level + h)``, ``h`` the friction limit's harmonic part, for every ``d`` in
+    ``[0, w)``: ``w``, found by walking the bin table (:data:`.layout.N_LBIN`) from the
+    bin of the phase ``phase + omega sig`` (``phase``: the segment start's, reduced), and
+    at most one forcing period and ``rem`` ahead; ``0`` where it does not hold at ``sig``;
+    ``-1`` where the phase is beyond :data:`LBIN_PHASE_MAX` (the caller bounds the limit
+    otherwise).  Each bin is a lower bound of ``h`` over its (widened) phase interval, so
+    the bound is proven on every bin it crosses."""
+    w = rc[RC_W]
+    theta = phase + w * sig
+    if not abs(theta) < LBIN_PHASE_MAX:
+        return -1.0
+    off = N_RC + HB_N * int(rc[RC_NH])
+    kf = math.floor(theta * _LBIN_PER_RAD)
+    k = int(kf) % N_LBIN
+    step = _LBIN_WIDTH / w
+    d_end = ((kf + 1.0) * _LBIN_WIDTH - theta) / w     # where the phase leaves bin k
+    d = 0.0
+    for _ in range(N_LBIN + 1):
+        lim = margin * (level + rc[off + k])
+        if not amp + lip * d < lim:
+            return d
+        if amp + lip * d_end < lim:
+            d = d_end
+            if d >= rem:
+                return d
+            d_end += step
+            k = k + 1 if k + 1 < N_LBIN else 0
+        else:
+            return min(d_end, (lim - amp) / lip)
+    return d
 
 
 @inline_kernel
@@ -358,7 +406,7 @@ def derivatives_x(rc: np.ndarray, cf: np.ndarray, sig: float
     return y, yd, ydd, yddd, y4
 
 
-@kernel
+@kernel(allocates=True)
 def evaluate_x(P: np.ndarray, RC: np.ndarray, regime: np.ndarray, t_start: np.ndarray,
                y_start: np.ndarray, coef: np.ndarray, idx: np.ndarray, t: np.ndarray,
                out: np.ndarray) -> None:

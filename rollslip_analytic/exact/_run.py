@@ -145,7 +145,7 @@ def advance(P: np.ndarray, RC: np.ndarray, r: int, t_start: float, x0: float, v0
             sig_from = sig + 2.0 * abs(dP) / abs(d2P)
 
 
-@kernel
+@kernel(allocates=True)
 def run_chunk(P: np.ndarray, RC: np.ndarray, method: int, t_final: float, max_segments: int,
               max_resume: int, run: np.ndarray, ts: np.ndarray, te: np.ndarray,
               reg: np.ndarray, why: np.ndarray, ys: np.ndarray, ye: np.ndarray,

@@ -21,9 +21,10 @@ from ..model.rules import EPS
 from ._bounds import PLAIN as BOUNDS_PLAIN, envelope, global_exit_bound, probe
 from ._bounds import probe_x
 from ._core import exit3
-from ._harm import exit_level, limit_at
+from ._harm import exit_level, limit_at, limit_skip
 from ._start import PLAIN as START_PLAIN, high_order_start, start_noise, taylor_start
-from .layout import (CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_T0, CF_V0, CF_VC0,
+from .layout import (CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_PHI, CF_T0, CF_V0,
+                     CF_VC0,
                      CF_Y0, RC_CAP, RC_ENVX, RC_FTERMS, RC_HP, RC_NH, RC_P, RC_Q, RC_S,
                      RC_SFACT, RC_THRMIN, RC_XM2)
 from ._variants import plain_instances
@@ -309,32 +310,37 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
             dec = math.exp(-hp * sig)
             z = ea + eb * complex(math.cos(beat * sig), -math.sin(beat * sig)) * dec
             amp = abs(z) + env_x
-            lim = env_thr
+            lip = abs_b * abs_a1 * dec        # the rate bound of amp
             if HARM and moving:
-                # a moving limit: mu_s N(sig + d) >= l0 + l1 d - M2t d^2 / 2 (its value,
-                # rate and second-rate bound), so |P_r| - mu_s N stays below 0 while
-                # amp + lip d - margin (l0 + l1 d - M2t d^2 / 2) does
-                e_l0, e_l1 = limit_at(rc, cf, sig)
-                lim = (thr + e_l0) * _ENV_MARGIN
-            if amp < lim:
-                lip = abs_b * abs_a1 * dec
-                if moving:
-                    w = first_root(amp - lim, lip - _ENV_MARGIN * e_l1,
-                                   0.5 * _ENV_MARGIN * env_lipx)
-                else:
-                    w = math.inf if lip == 0.0 else (env_thr - amp) / lip
-                if w >= rem:
-                    return NONE, sig
-                if w > cap:
-                    stats[1] += 1
-                    sig += w
-                    continue
-                if moving and w > _MOVING_SKIP * cap:
-                    # shorter skips pay off under a moving limit; look again from there
-                    stats[1] += 1
-                    sig += w
-                    next_env = sig
-                    continue
+                # a moving limit: |P_r| - mu_s N(t) stays below 0 while amp + lip d stays
+                # below margin mu_s N(t), whose harmonic part the bin table bounds from
+                # below bin by bin
+                w = limit_skip(rc, cf[CF_PHI], sig, amp, lip, thr, _ENV_MARGIN, rem)
+                if w < 0.0:
+                    # a phase beyond the table's: mu_s N(sig + d) >= l0 + l1 d - M2t d^2 / 2
+                    # (its value, rate and second-rate bound)
+                    e_l0, e_l1 = limit_at(rc, cf, sig)
+                    lim = (thr + e_l0) * _ENV_MARGIN
+                    w = 0.0
+                    if amp < lim:
+                        w = first_root(amp - lim, lip - _ENV_MARGIN * e_l1,
+                                       0.5 * _ENV_MARGIN * env_lipx)
+            elif amp < env_thr:
+                w = math.inf if lip == 0.0 else (env_thr - amp) / lip
+            else:
+                w = 0.0
+            if w >= rem:
+                return NONE, sig
+            if w > cap:
+                stats[1] += 1
+                sig += w
+                continue
+            if moving and w > _MOVING_SKIP * cap:
+                # shorter skips pay off under a moving limit; look again from there
+                stats[1] += 1
+                sig += w
+                next_env = sig
+                continue
         if global_check and it >= next_global:
             if global_exit_bound(rc, cf, sig) < env_thr:
                 return NONE, sig

@@ -65,7 +65,7 @@ def start_noise(rc: np.ndarray, cf: np.ndarray, H: float) -> float:
     return 16.0 * EPS * (abs(cf[CF_V0]) + abs(cf[CF_VC0]) + (abs(rc[RC_A]) + abs(rc[RC_TAR])) * H)
 
 
-@kernel
+@kernel(allocates=True)
 def _slip_rates(rc: np.ndarray, cf: np.ndarray, sig: float
                 ) -> tuple[np.ndarray, np.ndarray]:
     """``(g, n)``: the rates ``g[k] = d^k/dsig^k (-s vc)`` at local time ``sig`` for
@@ -124,7 +124,7 @@ def _remainder(rc: np.ndarray, cf: np.ndarray, k: int, sig: float, H: float) -> 
     return M
 
 
-@kernel
+@kernel(allocates=True)
 def high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
                      noise: float) -> float:
     """A first interval ``(sig, sig + h]`` proven inside a slip that starts on the boundary
@@ -156,7 +156,7 @@ def high_order_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float,
     return 0.0
 
 
-@kernel
+@kernel(allocates=True)
 def taylor_start(rc: np.ndarray, cf: np.ndarray, sig: float, H: float) -> float:
     """A first interval ``(sig, sig + h]`` proven inside a slip that starts on the boundary
     with ``g'`` significant and negative (``g = -s vc``), from the Taylor polynomial of

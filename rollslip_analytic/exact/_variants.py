@@ -34,7 +34,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..model.jit import JIT_ENABLED, kernel
+from ..model.jit import JIT_ENABLED, allocates, kernel
 from .layout import RC_NH
 
 __all__ = ["plain_instances", "has_harmonics", "PLAIN_SUFFIX"]
@@ -69,6 +69,6 @@ def plain_instances(namespace: dict[str, Any], names: tuple[str, ...],
         copy.__qualname__ = func.__qualname__ + PLAIN_SUFFIX
         copy.__doc__ = func.__doc__
         copy.__annotations__ = dict(func.__annotations__)
-        out[name] = kernel(copy)
+        out[name] = kernel(copy, allocates=allocates(namespace[name]))
     glob.update(out)
     return out

@@ -36,11 +36,15 @@ from ..model.params import DiskParams
 from .constants import RESONANCE_SWITCH, UNDER, RegimeConstants
 from .layout import (HB_A1I, HB_A1R, HB_A2I, HB_A2R, HB_CAP0, HB_DA0, HB_DA1, HB_DB0, HB_DB1,
                      HB_DD, HB_INU, HB_INVDI, HB_INVDR, HB_IZI, HB_IZR, HB_J, HB_KI, HB_KMAG, HB_KR,
-                     HB_N, HB_NU, HB_OMM, HB_XI, HB_XR, MAX_BLOCKS, N_RC, RC_ENVX,
+                     HB_N, HB_NU, HB_OMM, HB_XI, HB_XR, LBIN_WIDEN, MAX_BLOCKS, N_LBIN, N_RC,
+                     RC_ENVX,
                      RC_FTERMS, RC_HDD, RC_HFA, RC_HFB, RC_NH, RC_NUMAX, RC_SFACT, RC_XLIP, RC_THRMIN,
                      RC_XM2, RC_XM3, RC_XNOISE)
 
-__all__ = ["harmonic_numbers", "harmonic_columns"]
+__all__ = ["harmonic_numbers", "harmonic_columns", "limit_table"]
+
+#: Sample intervals per bin of :func:`limit_table`.
+_LBIN_SAMPLES = 16
 
 
 def harmonic_numbers(params: DiskParams) -> tuple[int, ...]:
@@ -50,6 +54,32 @@ def harmonic_numbers(params: DiskParams) -> tuple[int, ...]:
     if len(js) > MAX_BLOCKS:      # cannot happen with load_terms.MAX_HARMONICS = 16
         raise ValueError(f"at most {MAX_BLOCKS} distinct harmonics, got {len(js)}")
     return tuple(js)
+
+
+def limit_table(js: tuple[int, ...], X: list[complex]) -> np.ndarray:
+    """Rigorous lower bounds of ``h(theta) = sum_j Im(X_j e^{i j theta})`` (the rolling
+    friction limit's harmonic part at the forcing phase ``theta = omega t``) on the
+    ``N_LBIN`` bins ``[k, k + 1] 2 pi / N_LBIN`` of ``[0, 2 pi)``, each widened by
+    ``LBIN_WIDEN`` of its width on both sides.
+
+    On a sample interval of width ``d`` a function with ``|h''| <= M`` stays above the
+    smaller end value less ``M d^2 / 8`` (its chord less the largest deviation of a
+    parabola of curvature ``M``); here ``M = sum |X_j| j^2``, and the evaluation's own
+    rounding (``|h| <= sum |X_j|``, arguments below ``2 pi j``) is covered by taking off
+    ``1e-12 sum |X_j| max(1, j)`` more."""
+    width = 2.0 * math.pi / N_LBIN
+    widen = LBIN_WIDEN * width
+    edges = np.arange(N_LBIN) * width
+    th = np.linspace(edges - widen, edges + width + widen, _LBIN_SAMPLES + 1, axis=1)
+    h = np.zeros_like(th)
+    curv = mag = 0.0
+    for j, x in zip(js, X):
+        if x != 0:
+            h += (x * np.exp(1j * j * th)).imag
+            curv += abs(x) * j * j
+            mag += abs(x) * max(1, j)
+    d = (width + 2.0 * widen) / _LBIN_SAMPLES
+    return np.minimum(h[:, :-1], h[:, 1:]).min(axis=1) - curv * d * d / 8.0 - 1e-12 * mag
 
 
 def _comb(n: int, k: int) -> float:
@@ -73,6 +103,7 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
     hfa = hfb = xm2 = xm3 = envx = kmag = xmag = 0.0
     any_dd = False
     nu_max = w
+    xs = []
     for b, j in enumerate(js):
         o = N_RC + HB_N * b
         nu = j * w
@@ -80,6 +111,7 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
         if s == 0:
             c = shear.get(j, 0j) / params.m_eff
             X = params.mu_s * normal.get(j, 0j)
+            xs.append(X)
         else:
             c = (shear.get(j, 0j) - s * params.mu_k * normal.get(j, 0j)) / params.m
             X = s * params.mu_k * params.R * normal.get(j, 0j) / I
@@ -132,6 +164,8 @@ def harmonic_columns(params: DiskParams, rc: RegimeConstants, row: np.ndarray) -
                                        row[N_RC + HB_N * b + HB_XI])) * row[N_RC + HB_N * b + HB_NU]
                            for b in range(len(js))) * (1.0 + 1e-12)
         row[RC_XNOISE] = rc.k_exit * kmag + xmag
+        o = N_RC + HB_N * len(js)
+        row[o:o + N_LBIN] = limit_table(js, xs)
     else:
         row[RC_THRMIN] = 0.0
         row[RC_XNOISE] = kmag + params.R * xmag

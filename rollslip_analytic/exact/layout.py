@@ -8,7 +8,8 @@ named column indices (the one place they are defined):
   :class:`~rollslip_analytic.exact.constants.RegimeConstants` computes (built
   once per parameter set by :func:`regime_table`); with shear harmonics or a varying
   normal load each row carries one more block of ``HB_N`` columns per harmonic
-  (:mod:`.harm_constants`), and ``RC[r, RC_NH]`` says how many (0 by default);
+  (:mod:`.harm_constants`), ``RC[r, RC_NH]`` says how many (0 by default), and ends
+  in the rolling friction limit's bin table (:data:`N_LBIN` columns);
 * the **segment record** ``CF``, length ``N_CF``: a segment's start, its
   closed-form coefficients (columns up to ``N_COEF_END``) and the per-segment
   constants of the bounds and of the rolling envelope, filled lazily by the scan;
@@ -49,8 +50,8 @@ KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
  CF_LIMINF, CF_M0CAP, CF_HA0, CF_HA1, CF_FA, CF_HB0, CF_HB1, CF_FB, CF_CAP0, CF_DDA0, CF_DDA1,
  CF_DDB0, CF_DDB1,
  CF_ENV, CF_EAR, CF_EAI, CF_EBR, CF_EBI, CF_EA1R, CF_EA1I,
- CF_HH0, CF_HH1,
- CF_HARM) = range(53)
+ CF_HH0, CF_HH1, CF_PHI,
+ CF_HARM) = range(54)
 
 #: Columns of one extra harmonic's block in a regime-table row (the blocks follow
 #: column ``N_RC``, ``RC[r, RC_NH]`` of them, stride ``HB_N``; see :mod:`.harm_constants`).
@@ -63,6 +64,14 @@ KIND_UNDER, KIND_CRITICAL, KIND_OVER = 0, 1, 2
 CB_KR, CB_KI, CB_WR, CB_WI, CB_XR, CB_XI, CB_N = range(7)
 #: The largest number of distinct extra harmonics (shear and normal-load ones together).
 MAX_BLOCKS = 32
+#: With extra harmonics every regime-table row ends, after its harmonic blocks, in a
+#: table of ``N_LBIN`` columns: rolling, a rigorous lower bound of the friction limit's
+#: harmonic part ``mu_s N(t) - mu_s N_mean`` on each of ``N_LBIN`` equal bins of the
+#: forcing phase ``omega t`` modulo ``2 pi`` (each bin widened by ``LBIN_WIDEN`` of its
+#: width on both sides, for the rounding of the phase); zeros in slip.  The envelope
+#: skip walks it (:func:`._harm.limit_skip`).
+N_LBIN = 64
+LBIN_WIDEN = 1e-6
 #: Length of the segment record.
 N_CF = CF_HARM + CB_N * MAX_BLOCKS
 
@@ -88,9 +97,10 @@ def regime_table(params: DiskParams) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape ``(3, N_RC + HB_N n)``, one row per regime code, with one block of
-        ``HB_N`` columns per distinct extra harmonic (``n = RC[r, RC_NH]``, 0 for the
-        single-harmonic model; :mod:`.harm_constants`); shared, not to be modified.
+        Shape ``(3, N_RC + HB_N n + N_LBIN)``, one row per regime code, with one block
+        of ``HB_N`` columns per distinct extra harmonic (``n = RC[r, RC_NH]``) and the
+        friction limit's bin table (:data:`N_LBIN`; :mod:`.harm_constants`); ``(3,
+        N_RC)`` for the single-harmonic model; shared, not to be modified.
     """
     tab = params._derived.get("_regime_table")
     if tab is not None:
@@ -98,7 +108,7 @@ def regime_table(params: DiskParams) -> np.ndarray:
     extra = params.harmonics or params.normal_harmonics
     if extra:
         from .harm_constants import harmonic_columns, harmonic_numbers
-        tab = np.zeros((3, N_RC + HB_N * len(harmonic_numbers(params))))
+        tab = np.zeros((3, N_RC + HB_N * len(harmonic_numbers(params)) + N_LBIN))
     else:
         tab = np.zeros((3, N_RC))
     for row, regime in zip(tab, _ORDER):

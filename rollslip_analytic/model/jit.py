@@ -15,6 +15,19 @@ fused multiply-adds, no reassociation).  Integer powers are written as
 products or ``math.pow`` (the interpreter and the compiler call the same
 ``pow``), never ``**`` on floats.
 
+**No reference counting.**  Kernel functions take float arrays, index them and
+return numbers; they never keep an array beyond the call, and only a few create
+one.  So they are compiled without numba's reference counting of arrays
+(``_nrt=False``): with it every call between compiled functions increments and
+decrements the counts of its array arguments with atomic instructions, which
+cost about a third of a segment.  A function that allocates an array (or
+returns one) is declared ``@kernel(allocates=True)`` and keeps the counting
+(numba refuses to compile an allocation without it, so a missing declaration
+fails loudly; ``tests/test_layout.py`` also checks the declarations against the
+sources).  Calls between the two kinds are safe: an allocating function frees
+what it creates before it returns numbers, and a borrowed array stays alive in
+its caller.
+
 **Stale caches.**  numba keys a function's cached machine code on its own source
 file only, but a kernel function inlines callees and constants from other
 modules: after an edit of ``exact/_scan.py`` alone, the cached ``exact/_run.py``
@@ -34,7 +47,7 @@ from typing import Any, Callable, TypeVar
 
 import numba
 
-__all__ = ["kernel", "JIT_ENABLED", "KERNEL_SOURCES", "kernel_digest"]
+__all__ = ["kernel", "allocates", "JIT_ENABLED", "KERNEL_SOURCES", "kernel_digest"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -89,10 +102,13 @@ def _refresh(cache_dir: str, stem: str) -> None:
         pass
 
 
-def kernel(func: F) -> F:
-    """Compile ``func`` for the kernel (numba ``njit``, cached, no fastmath); the
-    function itself when the JIT is disabled."""
-    disp = numba.njit(cache=True, nogil=True)(func)
+def kernel(func: F | None = None, *, allocates: bool = False) -> Any:
+    """Compile ``func`` for the kernel (numba ``njit``, cached, no fastmath, without
+    reference counting unless it ``allocates`` arrays; module docstring); the function
+    itself when the JIT is disabled.  Use as ``@kernel`` or ``@kernel(allocates=True)``."""
+    if func is None:
+        return lambda f: kernel(f, allocates=allocates)
+    disp = numba.njit(cache=True, nogil=True, _nrt=allocates)(func)
     if JIT_ENABLED:
         try:
             cache_dir = getattr(disp, "_cache")._cache_path
@@ -102,3 +118,9 @@ def kernel(func: F) -> F:
         else:
             _refresh(cache_dir, stem)
     return disp  # type: ignore[return-value]
+
+
+def allocates(disp: Any) -> bool:
+    """Whether the compiled kernel function ``disp`` was declared ``allocates=True``
+    (it keeps numba's reference counting)."""
+    return bool(getattr(disp, "targetoptions", {}).get("_nrt", True))

@@ -170,7 +170,7 @@ class SteadyStateMetrics:
         return {name: getattr(self, name) for name in METRIC_NAMES}
 
 
-@kernel
+@kernel(allocates=True)
 def _run_sums(values: np.ndarray, cuts: np.ndarray) -> np.ndarray:
     """The sums of ``values`` over the runs starting at ``cuts``, each in index order
     (compiled, no fastmath: the same bits in every process, whatever the alignment of

@@ -16,8 +16,8 @@ import pytest
 from rollslip_analytic import DiskParams, solve
 from rollslip_analytic.exact import _bounds, _core, _harm
 from rollslip_analytic.exact.closed_form import ClosedForm
-from rollslip_analytic.exact.layout import (CF_HARM, CB_N, HB_N, MAX_BLOCKS, N_CF, N_RC, RC_NH,
-                                            regime_table)
+from rollslip_analytic.exact.layout import (CF_HARM, CB_N, HB_N, MAX_BLOCKS, N_CF, N_LBIN, N_RC,
+                                            RC_NH, regime_table)
 from rollslip_analytic.model.regimes import Regime
 
 T = DiskParams.thesis(omega=0.815, mu_s=0.004)
@@ -31,7 +31,7 @@ CASES = {
 def test_layout():
     assert regime_table(T).shape == (3, N_RC) and not regime_table(T)[:, RC_NH].any()
     p = T.replace(harmonics=[(2, 0.001, 0.0), (3, 0.001, 0.0)], normal_harmonics=[(2, 1.0, 0.0)])
-    assert regime_table(p).shape == (3, N_RC + 2 * HB_N)
+    assert regime_table(p).shape == (3, N_RC + 2 * HB_N + N_LBIN)
     assert (regime_table(p)[:, RC_NH] == 2).all()
     assert N_CF == CF_HARM + CB_N * MAX_BLOCKS
 

@@ -1,0 +1,111 @@
+"""The rolling friction limit's bin table and the envelope skip that walks it.
+
+With a varying normal load the rolling exit is ``|P_r| = mu_s N(t)``; the scan skips a
+stretch where a bound ``amp + lip d`` of ``|P_r|`` stays below the limit, and reads the
+limit's harmonic part from a table of lower bounds on bins of the forcing phase
+(``exact/harm_constants.limit_table``, ``exact/_harm.limit_skip``).  A table entry above
+the true minimum of its bin would let the scan skip a slip onset, so the tests compare
+every entry with a dense sampling of the limit, and every skip with the limit itself.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rollslip_analytic import DiskParams
+from rollslip_analytic.exact import _harm
+from rollslip_analytic.exact.closed_form import ClosedForm
+from rollslip_analytic.exact.harm_constants import harmonic_numbers, limit_table
+from rollslip_analytic.exact.layout import (CF_PHI, HB_N, LBIN_WIDEN, N_LBIN, N_RC, RC_NH,
+                                            regime_table)
+from rollslip_analytic.model.regimes import Regime
+
+T = DiskParams.thesis(omega=0.815, mu_s=0.004)
+LOADS = {
+    "gait": [(1, 1.0, 0.0), (2, 0.8, 0.5), (4, 0.3, 0.0)],
+    "one_high_harmonic": [(9, 2.0, -1.2)],
+    "near_cancel": [(1, 4.0, 0.0), (3, 4.0 / 9.0, math.pi)],     # a flat minimum
+    "many": [(j, 0.5 / j, 0.3 * j) for j in range(1, 8)],
+}
+
+
+def _h(js, xs, theta):
+    return sum((x * np.exp(1j * j * theta)).imag for j, x in zip(js, xs))
+
+
+@pytest.mark.parametrize("name", sorted(LOADS))
+def test_every_entry_is_below_its_bin(name):
+    p = T.replace(normal_harmonics=LOADS[name])
+    js = harmonic_numbers(p)
+    normal = {j: b * np.exp(1j * ps) for j, b, ps in p.normal_harmonics}
+    xs = [p.mu_s * normal.get(j, 0j) for j in js]
+    table = limit_table(js, xs)
+    width = 2 * math.pi / N_LBIN
+    mag = sum(abs(x) for x in xs)
+    for k in range(N_LBIN):
+        # 4001 points over the widened bin: the sampled minimum is a (tight) upper bound
+        # of the true one, so the entry must not exceed it
+        th = np.linspace((k - LBIN_WIDEN) * width, (k + 1 + LBIN_WIDEN) * width, 4001)
+        low = _h(js, xs, th).min()
+        assert table[k] <= low
+        # and it is tight: within the curvature allowance of the 16 samples a bin
+        # (|h''| <= sum |X| j^2, samples 1/16 of a bin apart) and the rounding slack
+        curv = sum(abs(x) * j * j for j, x in zip(js, xs))
+        assert low - table[k] <= curv * (width / 16) ** 2 / 8 * 1.01 + 1e-11 * mag
+
+
+def test_the_table_sits_in_the_rolling_row_only():
+    p = T.replace(normal_harmonics=LOADS["gait"])
+    tab = regime_table(p)
+    off = N_RC + HB_N * int(tab[0, RC_NH])
+    assert tab.shape[1] == off + N_LBIN
+    assert tab[0, off:].any() and not tab[1:, off:].any()
+    # shear harmonics alone: the limit does not move, its table is zeros
+    q = T.replace(harmonics=[(2, 0.001, 0.0)])
+    assert not regime_table(q)[:, N_RC + HB_N:].any()
+
+
+@pytest.mark.parametrize("name", sorted(LOADS))
+@pytest.mark.parametrize("t0", [0.0, 3.7, 1.0e4])
+def test_a_skip_never_passes_the_limit(name, t0):
+    """Every ``d`` in ``[0, w)`` of a skip ``w``: ``amp + lip d`` below the margin times the
+    limit ``level + h``, the limit evaluated as the kernel does (``_harm.limit_at``)."""
+    p = T.replace(normal_harmonics=LOADS[name])
+    seg = ClosedForm(p, Regime.ROLL, t0, (p.L + 0.01, 0.0, 0.0, 0.0))
+    rc, cf = seg._row, seg._cf
+    level = p.mu_s * p.normal_load
+    xmag = sum(abs(b) for _, b, _ in p.normal_harmonics) * p.mu_s
+    margin = 1.0 - 1e-9
+    rng = np.random.default_rng(7)
+    skips = 0
+    for _ in range(60):
+        sig = float(rng.uniform(0.0, 20.0))
+        amp = float(level + xmag * rng.uniform(-1.2, 0.2))
+        lip = float(rng.choice([0.0, 1e-6, 1e-3, 0.05]) * level)
+        w = _harm.limit_skip(rc, cf[CF_PHI], sig, amp, lip, level, margin, 1e3)
+        assert w >= 0.0
+        if w == 0.0:
+            continue
+        skips += 1
+        for d in np.linspace(0.0, w, 2001)[:-1]:
+            lim = margin * (level + _harm.limit_at(rc, cf, sig + d)[0])
+            assert amp + lip * d < lim
+    assert skips >= 10          # the walk does skip (the test would pass with w = 0)
+
+
+def test_a_skip_walks_at_most_a_period_and_stops_at_rem():
+    p = T.replace(normal_harmonics=LOADS["gait"])
+    seg = ClosedForm(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
+    rc, cf = seg._row, seg._cf
+    level = p.mu_s * p.normal_load
+    # a bound far below the limit: the walk goes on to its end (one period and a bin)
+    w = _harm.limit_skip(rc, cf[CF_PHI], 0.0, 0.0, 0.0, level, 1.0 - 1e-9, 1e9)
+    assert p.period < w <= p.period * (1 + 1.0 / N_LBIN) * (1 + 1e-12)
+    # ... or to the first bin end past rem
+    w = _harm.limit_skip(rc, cf[CF_PHI], 0.0, 0.0, 0.0, level, 1.0 - 1e-9, 1.0)
+    assert 1.0 <= w < 1.0 + p.period / N_LBIN
+    # a phase beyond the table's reach: -1, the caller bounds the limit otherwise
+    assert _harm.limit_skip(rc, 0.0, 2e6 / p.omega, 0.0, 0.0, level, 1.0, 1.0) == -1.0
