@@ -8,11 +8,13 @@ Usage::
 Cases (omega = 0.815, mu_s = 0.004, from rest, ``P`` periods, default 1400): the thesis
 case; the same with 3 shear harmonics; with a normal load of 3 harmonics; with both
 (3 + 3, the target of issue 13: within 1.5x per segment of the thesis case).  Each is
-solved once untimed (compile, caches), then ``N`` times (default 7); the best wall time
-per segment is reported with the ratio to the thesis case.  Prints a table; with
-``--out DIR`` also writes ``bench_harmonics.json`` and ``.md`` there (commit, command,
-load averages).  The cases alternate in each round (``--rounds``, default 3), so a
-change of the machine's load hits all of them alike.
+solved once untimed (compile, caches), then ``rounds x repeats`` times (default 3 x 7),
+the four cases alternating solve by solve.  Reported per case: the best wall time per
+segment and its ratio to the thesis case's, and the paired ratio, the median (and
+quartiles) over the cycles of the ratio of each cycle's two solves, made one after the
+other under the same moment's load (robust to bursts of load from elsewhere, which the
+best times are not).  Prints a table; with ``--out DIR`` also writes
+``bench_harmonics.json`` and ``.md`` there (commit, command, load averages).
 """
 
 from __future__ import annotations
@@ -64,28 +66,36 @@ def main(argv: list[str] | None = None) -> int:
     meta = {"commit": git_commit(), "modified": modified_files(), "command": command,
             "load_before": loadavg()}
     sols = {name: solve(p, args.periods * p.period) for name, p in CASES.items()}   # untimed
-    best = {name: float("inf") for name in CASES}
-    for _ in range(args.rounds):
-        for name, p in CASES.items():
+    times: dict[str, list[float]] = {name: [] for name in CASES}
+    for _ in range(args.rounds * args.repeats):
+        for name, p in CASES.items():       # one solve of each case in turn
             t_end = args.periods * p.period
-            for _ in range(args.repeats):
-                w = time.perf_counter()
-                solve(p, t_end)
-                best[name] = min(best[name], time.perf_counter() - w)
+            w = time.perf_counter()
+            solve(p, t_end)
+            times[name].append(time.perf_counter() - w)
     meta["load_after"] = loadavg()
     first = next(iter(CASES))
-    base = best[first] / sols[first].n_segments
+    n0 = sols[first].n_segments
+    base = min(times[first]) / n0
     rows = []
     for name in CASES:
         n = sols[name].n_segments
-        per = best[name] / n
+        best = min(times[name])
+        per = best / n
+        # the ratio of each cycle's two solves (the same moment's load), then the median
+        paired = sorted((t / n) / (t0 / n0) for t, t0 in zip(times[name], times[first]))
         rows.append({"case": name, "segments": n, "n_eval": sols[name].stats["n_eval"],
-                     "best_s": best[name], "us_per_segment": per * 1e6, "ratio": per / base})
+                     "best_s": best, "us_per_segment": per * 1e6, "ratio": per / base,
+                     "ratio_median_paired": paired[len(paired) // 2],
+                     "ratio_paired_quartiles": [paired[len(paired) // 4],
+                                                paired[(3 * len(paired)) // 4]]})
     lines = [f"{'case':28s} {'segments':>9s} {'evals':>8s} {'best [ms]':>10s} "
-             f"{'us/segment':>11s} {'ratio':>6s}"]
+             f"{'us/segment':>11s} {'ratio':>6s} {'paired ratio (quartiles)':>25s}"]
     for r in rows:
+        q1, q3 = r["ratio_paired_quartiles"]
         lines.append(f"{r['case']:28s} {r['segments']:9d} {r['n_eval']:8d} "
-                     f"{r['best_s'] * 1e3:10.2f} {r['us_per_segment']:11.3f} {r['ratio']:6.2f}")
+                     f"{r['best_s'] * 1e3:10.2f} {r['us_per_segment']:11.3f} {r['ratio']:6.2f} "
+                     f"{r['ratio_median_paired']:11.2f} ({q1:.2f}-{q3:.2f})")
     text = "\n".join(lines)
     print(text)
     print(f"load average: {meta['load_before']} -> {meta['load_after']}")
@@ -98,7 +108,10 @@ def main(argv: list[str] | None = None) -> int:
                      else "; package and scripts unmodified")
             fh.write(f"Produced by `{command}` at commit `{meta['commit']}`{dirty} (load average "
                      f"{meta['load_before']} before, {meta['load_after']} after; best of "
-                     f"{args.rounds} x {args.repeats} per case, cases alternating).\n\n"
+                     f"{args.rounds} x {args.repeats} per case, the cases alternating solve by "
+                     f"solve; "
+                     f"the paired ratio is the median over the cycles of the ratio of each cycle's "
+                     f"solves).\n\n"
                      f"```\n{text}\n```\n")
     return 0
 
