@@ -52,46 +52,16 @@ _step = kernel(phase_step)
 _shifted = kernel(shifted_from)
 
 
-
 @kernel
-def shear_rates(P: np.ndarray, t: float) -> tuple[float, float, float, float]:
-    """The shear forcing ``F(t)`` and its first three rates (:func:`.forces.shear_forcing`)."""
+def _add_terms(P: np.ndarray, o0: int, n: int, s1: float, c1: float, v: float, v1: float,
+               v2: float, v3: float) -> tuple[float, float, float, float]:
+    """``(v, v1, v2, v3)`` plus, one after the other, the ``n`` harmonic terms of ``P``
+    from offset ``o0`` and their first three rates, from ``(s1, c1) = (sin, cos)(omega
+    t)``: harmonic ``j`` from the ``j``-th power of ``e^{i omega t}``
+    (:func:`.forces.phase_step`; the power carried from one term to the next while ``j``
+    grows, else taken afresh: the same products either way, and the same sums, as
+    :func:`.forces.shear_forcing` and :func:`.forces.normal_load` form them)."""
     w = P[W]
-    wt = w * t
-    s1, c1 = math.sin(wt), math.cos(wt)
-    f, fd, fdd, f3 = _harmonic(P[F], w, s1, c1)
-    n = int(P[N_FH])
-    if n > 0 or P[F_MEAN] != 0.0:
-        f = f + P[F_MEAN]
-        zr, zi = c1, s1
-        jp = 1
-        for i in range(n):
-            o = HARM + TERM * i
-            j = int(P[o])
-            if j < jp:
-                zr, zi = c1, s1
-                jp = 1
-            while jp < j:
-                zr, zi = _step(zr, zi, c1, s1)
-                jp += 1
-            sn, cs = _shifted(zr, zi, P[o + 3], P[o + 4])
-            a, a1, a2, a3 = _harmonic(P[o + 1], P[o] * w, sn, cs)
-            f, fd, fdd, f3 = f + a, fd + a1, fdd + a2, f3 + a3
-    return f, fd, fdd, f3
-
-
-@kernel
-def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
-    """The static limit ``mu_s N(t)`` and its first two rates (:func:`.forces.normal_load`);
-    the constant ``P[THR]`` and zeros for a constant normal load."""
-    n = int(P[N_NH])
-    if n == 0:
-        return P[THR], 0.0, 0.0
-    w = P[W]
-    wt = w * t
-    s1, c1 = math.sin(wt), math.cos(wt)
-    N, Nd, Ndd = P[N_MEAN], 0.0, 0.0
-    o0 = HARM + TERM * int(P[N_FH])
     zr, zi = c1, s1
     jp = 1
     for i in range(n):
@@ -104,8 +74,35 @@ def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
             zr, zi = _step(zr, zi, c1, s1)
             jp += 1
         sn, cs = _shifted(zr, zi, P[o + 3], P[o + 4])
-        a, a1, a2, _ = _harmonic(P[o + 1], P[o] * w, sn, cs)
-        N, Nd, Ndd = N + a, Nd + a1, Ndd + a2
+        a, a1, a2, a3 = _harmonic(P[o + 1], P[o] * w, sn, cs)
+        v, v1, v2, v3 = v + a, v1 + a1, v2 + a2, v3 + a3
+    return v, v1, v2, v3
+
+
+@kernel
+def shear_rates(P: np.ndarray, t: float) -> tuple[float, float, float, float]:
+    """The shear forcing ``F(t)`` and its first three rates (:func:`.forces.shear_forcing`)."""
+    w = P[W]
+    wt = w * t
+    s1, c1 = math.sin(wt), math.cos(wt)
+    f, fd, fdd, f3 = _harmonic(P[F], w, s1, c1)
+    n = int(P[N_FH])
+    if n > 0 or P[F_MEAN] != 0.0:
+        f, fd, fdd, f3 = _add_terms(P, HARM, n, s1, c1, f + P[F_MEAN], fd, fdd, f3)
+    return f, fd, fdd, f3
+
+
+@kernel
+def threshold_rates(P: np.ndarray, t: float) -> tuple[float, float, float]:
+    """The static limit ``mu_s N(t)`` and its first two rates (:func:`.forces.normal_load`);
+    the constant ``P[THR]`` and zeros for a constant normal load."""
+    n = int(P[N_NH])
+    if n == 0:
+        return P[THR], 0.0, 0.0
+    wt = P[W] * t
+    s1, c1 = math.sin(wt), math.cos(wt)
+    N, Nd, Ndd, _ = _add_terms(P, HARM + TERM * int(P[N_FH]), n, s1, c1, P[N_MEAN], 0.0, 0.0,
+                               0.0)
     mu = P[MU_S]
     return mu * N, mu * Nd, mu * Ndd
 
