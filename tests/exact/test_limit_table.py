@@ -109,3 +109,33 @@ def test_a_skip_walks_at_most_a_period_and_stops_at_rem():
     assert 1.0 <= w < 1.0 + p.period / N_LBIN
     # a phase beyond the table's reach: -1, the caller bounds the limit otherwise
     assert _harm.limit_skip(rc, 0.0, 2e6 / p.omega, 0.0, 0.0, level, 1.0, 1.0) == -1.0
+
+
+
+def test_late_in_a_long_roll_the_scan_bounds_the_limit_without_the_table():
+    """Where a rolling segment's own phase ``omega sigma`` passes ``LBIN_PHASE_MAX`` (a roll
+    of some 160,000 periods) the skip bounds the moving limit from its value, rate and
+    curvature bound instead of the table.  Scanned from such a late point, a segment must
+    find the exit that a segment started there, with the same state, finds through the
+    table."""
+    from rollslip_analytic.exact.events import ScanStats, find_exit
+    p = T.replace(c=0.05, mu_s=0.0024, mu_k=0.0024, normal_harmonics=LOADS["gait"])
+    late = 2.0 * _harm.LBIN_PHASE_MAX / p.omega          # [s], local phase 2e6 rad
+    a = ClosedForm(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
+    thr = p.mu_s * p.normal_load
+    span = 20 * p.period
+    # start where the next exit is furthest (a stretch the envelope skip has to cross)
+    best = None
+    for off in np.linspace(0.0, p.period, 17)[:-1]:
+        b = ClosedForm(p, Regime.ROLL, late + off, a.state_scalar(late + off))
+        eb = find_exit(b, span, thr)
+        if eb is not None and (best is None or eb > best[1]):
+            best = (off, eb)
+    assert best is not None and best[1] > p.period / 3     # the steady roll exits, later on
+    off, eb = best
+    stats = ScanStats()
+    ea = find_exit(a, late + off + span, thr, sigma_from=late + off, stats=stats)
+    assert ea is not None and stats.n_skip > 0              # it skipped (without the table)
+    # the two closed forms agree to the rounding of the late state (|omega late| 1e-16 in
+    # the phase, ~1e-10 s); the exit is a crossing, not a graze, so times agree as closely
+    assert abs((ea - late - off) - eb) < 1e-7
