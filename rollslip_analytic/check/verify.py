@@ -171,8 +171,8 @@ def _repro(name: str, case: Case, loading: bool = False) -> str:
 
 def run_property(name: str, examples: int, seed: int, time_budget: float | None = None,
                  on_example: Callable[[str, PropertyStats], None] | None = None, *,
-                 method: Method | Callable[..., Solution], loading: bool = False
-                 ) -> PropertyStats:
+                 method: Method | Callable[..., Solution], loading: bool = False,
+                 extra_time: Callable[[], float] | None = None) -> PropertyStats:
     """Run one property through hypothesis.
 
     Parameters
@@ -194,6 +194,11 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
         Draw the examples from the loading strategies
         (:data:`~rollslip_analytic.check.properties.registry.LOADING_PROPERTIES`:
         shear harmonics, a preload, a varying normal load; keyword only).
+    extra_time : callable, optional
+        ``extra_time()`` gives the seconds granted on top of ``time_budget`` since
+        the start; it is asked when the budget has run out, before the run is
+        stopped (keyword only; :func:`verify` passes it to a property running
+        beside others, so that time one of them leaves goes to the rest).
 
     Returns
     -------
@@ -215,6 +220,15 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
     deadline = None if time_budget is None else start + float(time_budget)
     state: dict[str, Any] = {"failing": None, "failed": False, "message": None}
 
+    def out_of_time(allowance: float) -> bool:
+        nonlocal deadline
+        now = time.monotonic()
+        if deadline is None or now <= deadline + allowance:
+            return False
+        if extra_time is not None:
+            deadline = start + float(time_budget or 0.0) + max(float(extra_time()), 0.0)
+        return now > deadline + allowance
+
     @hseed(int(seed))
     @settings(max_examples=int(examples), deadline=None, database=None, derandomize=False,
               print_blob=False, report_multiple_bugs=False,
@@ -222,12 +236,8 @@ def run_property(name: str, examples: int, seed: int, time_budget: float | None 
               suppress_health_check=list(HealthCheck))
     @given(prop.strategy())
     def test(case: Case) -> None:
-        now = time.monotonic()
-        if deadline is not None:
-            if not state["failed"] and now > deadline:
-                raise _BudgetExhausted()
-            if state["failed"] and now > deadline + SHRINK_ALLOWANCE:
-                raise _BudgetExhausted()
+        if out_of_time(SHRINK_ALLOWANCE if state["failed"] else 0.0):
+            raise _BudgetExhausted()
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
@@ -306,9 +316,22 @@ class _Progress:
             print(file=sys.stderr)
 
 
-def _worker(args: tuple[str, int, int, float | None, Method, bool]) -> PropertyStats:
-    name, examples, seed, budget, method, loading = args
-    return run_property(name, examples, seed, budget, method=method, loading=loading)
+def _worker(args: tuple[str, int, int, float | None, Method, bool, Any]) -> PropertyStats:
+    name, examples, seed, budget, method, loading, granted = args
+    extra = None if granted is None else (lambda: granted.get(name, 0.0))
+    return run_property(name, examples, seed, budget, method=method, loading=loading,
+                        extra_time=extra)
+
+
+def _regrant(stops: dict[str, float], now: float, deadline: float, unfinished: int,
+             workers: int) -> dict[str, float]:
+    """The stop times of the running properties once one of them has finished: each
+    is moved to ``now`` plus the fair share of the time left (``left x workers /
+    unfinished``, the properties running or waiting counted, at most ``left``) when
+    that is later than the stop time it has; never earlier."""
+    left = max(deadline - now, 0.0)
+    fair = now + min(left, left * workers / max(unfinished, 1))
+    return {name: max(stop, fair) for name, stop in stops.items()}
 
 
 def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
@@ -326,8 +349,11 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
     time_budget : float or None
         Total wall-clock budget [s].  Properties run one after the other (or
         ``jobs`` at a time); each is given the remaining budget divided by the
-        number of properties still to run (times ``jobs``), so time left over by a
-        fast property goes to the later ones.  ``None``: no limit.
+        number of properties still to run (times ``jobs``) when it starts, and with
+        ``jobs > 1`` the properties still running are given more when one finishes
+        (their share of what is then left, if later than their stop time), so time
+        left over by a fast property goes to the others, whichever order they run
+        in.  ``None``: no limit.
     properties : sequence of str or None
         Names (keys of :data:`~rollslip_analytic.check.properties.PROPERTIES`);
         ``None`` means all.
@@ -396,18 +422,33 @@ def verify(examples: int = 100, seed: int = 0, time_budget: float | None = None,
                 bar.update(name, done, results[name].worst_error, results[name].tol)
     else:
         from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+        from contextlib import ExitStack
+        from multiprocessing import Manager
         pending = list(names)
         running: dict[Future[PropertyStats], str] = {}
-        with ProcessPoolExecutor(max_workers=int(jobs)) as ex:
+        first_stop: dict[str, float] = {}  # start + share, this process's clock
+        stops: dict[str, float] = {}       # the running properties' stop times
+        with ExitStack() as stack:
+            ex = stack.enter_context(ProcessPoolExecutor(max_workers=int(jobs)))
+            # seconds granted to each running property on top of its share
+            granted = None if deadline is None else stack.enter_context(Manager()).dict()
             while pending or running:
+                if granted is not None and deadline is not None and stops:
+                    stops = _regrant(stops, time.monotonic(), deadline,
+                                     len(pending) + len(running), int(jobs))
+                    for name, stop in stops.items():
+                        granted[name] = stop - first_stop[name]
                 while pending and len(running) < int(jobs):
                     name = pending.pop(0)
                     budget = share(len(pending) + len(running) + 1, int(jobs))
+                    if budget is not None:
+                        first_stop[name] = stops[name] = time.monotonic() + budget
                     running[ex.submit(_worker, (name, examples, seed, budget, method,
-                                                loading))] = name
+                                                loading, granted))] = name
                 finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
                 for fut in finished:
                     name = running.pop(fut)
+                    stops.pop(name, None)
                     results[name] = fut.result()
                     bar.update(name, results[name].examples, results[name].worst_error,
                                results[name].tol)

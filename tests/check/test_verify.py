@@ -51,6 +51,48 @@ def test_verify_in_two_processes():
     assert all(s.examples == 2 for s in rep.properties.values())
 
 
+def test_verify_in_two_processes_under_a_budget():
+    # a budget the run never reaches: the shares and the grants (through the
+    # manager process) are made, and no example is lost to them
+    rep = V.verify(examples=2, seed=1, properties=CHEAP + ["slip_sign"], progress=False,
+                   jobs=2, time_budget=3600.0, method=solve)
+    assert rep.ok and list(rep.properties) == CHEAP + ["slip_sign"]
+    assert all(s.examples == 2 and not s.budget_exhausted for s in rep.properties.values())
+
+
+def test_regrant_gives_running_properties_their_share_of_what_is_left():
+    # 80 s left at t = 20 s, to the deadline at 100 s
+    assert V._regrant({"a": 30.0, "b": 50.0}, 20.0, 100.0, 4, 2) == {"a": 60.0, "b": 60.0}
+    # a stop time later than the fair share is kept, never moved earlier
+    assert V._regrant({"a": 90.0}, 20.0, 100.0, 4, 2) == {"a": 90.0}
+    # the last property running gets all that is left, and never more
+    assert V._regrant({"a": 30.0}, 20.0, 100.0, 1, 2) == {"a": 100.0}
+    # past the deadline nothing is granted
+    assert V._regrant({"a": 30.0}, 120.0, 100.0, 2, 2) == {"a": 120.0}
+
+
+def test_granted_time_lets_a_property_run_past_its_budget():
+    asked = []
+
+    def plenty() -> float:
+        asked.append(1)
+        return 1e6
+
+    # 1 ms: gone before the first example (test_time_budget_stops_early)
+    ran = V.run_property("continuity", 4, 3, 1e-3, method=solve, extra_time=plenty)
+    assert ran.examples == 4 and not ran.budget_exhausted and asked
+    cut = V.run_property("continuity", 4, 3, 1e-3, method=solve, extra_time=lambda: 0.0)
+    assert cut.budget_exhausted and cut.examples < 4
+
+
+def test_a_worker_reads_its_grant_from_the_manager():
+    from multiprocessing import Manager
+    with Manager() as mgr:
+        granted = mgr.dict({"continuity": 1e6})
+        ran = V._worker(("continuity", 3, 3, 1e-3, Method(solve), False, granted))
+    assert ran.examples == 3 and not ran.budget_exhausted
+
+
 def test_time_budget_stops_early(capsys):
     rep = V.verify(examples=1000, seed=0, time_budget=1e-3, properties=CHEAP, progress=True,
                    method=solve)
