@@ -51,7 +51,7 @@ from .layout import (CB_KI, CB_KR, CB_N, CB_WI, CB_WR, CB_XI, CB_XR, CF_CPHI, CF
                      RC_KEXIT, RC_L, RC_NH, RC_P, RC_Q, RC_R, RC_S, RC_TACC, RC_TAR, RC_W, RC_WH,
                      RC_WL)
 
-__all__ = ["harm_init", "cf_init_x", "limit_at", "limit_skip", "core_x", "start_x", "full_x", "higher_x", "theta_x",
+__all__ = ["harm_init", "cf_init_x", "limit_at", "limit_skip", "limit_least", "core_x", "start_x", "full_x", "higher_x", "theta_x",
            "state_x", "state_rate_x", "exit3_x", "exit_level", "derivatives_x", "evaluate_x"]
 
 
@@ -239,6 +239,8 @@ def limit_at(rc: np.ndarray, cf: np.ndarray, sig: float) -> tuple[float, float]:
 LBIN_PHASE_MAX = 1e6
 _LBIN_WIDTH = 2.0 * math.pi / N_LBIN
 _LBIN_PER_RAD = N_LBIN / (2.0 * math.pi)
+#: Most periods one walk of :func:`limit_skip` extends its skip by (beyond any horizon).
+_LBIN_MAX_PERIODS = 1e12
 
 
 @kernel
@@ -247,8 +249,10 @@ def limit_skip(rc: np.ndarray, phase: float, sig: float, amp: float, lip: float,
     """How far past local time ``sig`` a bound ``amp + lip d`` (``lip >= 0``) stays below
     ``margin (level + h)``, ``h`` the friction limit's harmonic part, for every ``d`` in
     ``[0, w)``: ``w``, found by walking the bin table (:data:`.layout.N_LBIN`) from the
-    bin of the phase ``phase + omega sig`` (``phase``: the segment start's, reduced), and
-    at most one forcing period and ``rem`` ahead; ``0`` where it does not hold at ``sig``;
+    bin of the phase ``phase + omega sig`` (``phase``: the segment start's, reduced) to
+    ``rem`` ahead or for a forcing period and a bin, then, the table repeating each period
+    while the bound rises by ``lip T``, by as many periods as the room left at the walk's
+    bins allows; ``0`` where it does not hold at ``sig``;
     ``-1`` where the phase is beyond :data:`LBIN_PHASE_MAX` (the caller bounds the limit
     otherwise).  Each bin is a lower bound of ``h`` over its (widened) phase interval, so
     the bound is proven on every bin it crosses."""
@@ -262,11 +266,14 @@ def limit_skip(rc: np.ndarray, phase: float, sig: float, amp: float, lip: float,
     step = _LBIN_WIDTH / w
     d_end = ((kf + 1.0) * _LBIN_WIDTH - theta) / w     # where the phase leaves bin k
     d = 0.0
+    slack = math.inf
     for _ in range(N_LBIN + 1):
         lim = margin * (level + rc[off + k])
         if not amp + lip * d < lim:
             return d
-        if amp + lip * d_end < lim:
+        top = amp + lip * d_end
+        if top < lim:
+            slack = min(slack, lim - top)
             d = d_end
             if d >= rem:
                 return d
@@ -274,7 +281,27 @@ def limit_skip(rc: np.ndarray, phase: float, sig: float, amp: float, lip: float,
             k = k + 1 if k + 1 < N_LBIN else 0
         else:
             return min(d_end, (lim - amp) / lip)
-    return d
+    # every bin crossed: in the periods after the walk the bins come back in the same
+    # order while the bound rises by lip T a period, so n more periods hold while
+    # n lip T < slack, the least room the walk left at a bin's far end
+    if lip == 0.0:
+        return math.inf
+    per = 2.0 * math.pi / w
+    n = math.floor(min(slack / (lip * per), _LBIN_MAX_PERIODS))
+    if not n * lip * per < slack:
+        n -= 1
+    return d + max(n, 0) * per
+
+
+@kernel
+def limit_least(rc: np.ndarray) -> float:
+    """The least entry of the bin table: a lower bound of the friction limit's harmonic
+    part at every phase (the skip's bound where the phase is beyond the table's reach)."""
+    off = N_RC + HB_N * int(rc[RC_NH])
+    low = rc[off]
+    for k in range(1, N_LBIN):
+        low = min(low, rc[off + k])
+    return low
 
 
 @inline_kernel

@@ -21,7 +21,7 @@ from ..model.rules import EPS
 from ._bounds import PLAIN as BOUNDS_PLAIN, envelope, global_exit_bound, probe
 from ._bounds import probe_x
 from ._core import exit3
-from ._harm import exit_level, limit_at, limit_skip
+from ._harm import exit_level, limit_at, limit_least, limit_skip
 from ._start import PLAIN as START_PLAIN, high_order_start, start_noise, taylor_start
 from .layout import (CF_EA1I, CF_EA1R, CF_EAI, CF_EAR, CF_EBI, CF_EBR, CF_PHI, CF_T0, CF_V0,
                      CF_VC0,
@@ -325,6 +325,10 @@ def find_exit(rc: np.ndarray, cf: np.ndarray, smax: float, thr: float, method: i
                     if amp < lim:
                         w = first_root(amp - lim, lip - _ENV_MARGIN * e_l1,
                                        0.5 * _ENV_MARGIN * env_lipx)
+                    # or from the table's least bin, a bound at every phase
+                    low = (thr + limit_least(rc)) * _ENV_MARGIN
+                    if amp < low:
+                        w = max(w, math.inf if lip == 0.0 else (low - amp) / lip)
             elif amp < env_thr:
                 w = math.inf if lip == 0.0 else (env_thr - amp) / lip
             else:

@@ -90,26 +90,73 @@ def test_a_skip_never_passes_the_limit(name, t0):
         if w == 0.0:
             continue
         skips += 1
-        for d in np.linspace(0.0, w, 2001)[:-1]:
+        # the start of the skip, and its last periods (where a skip extended by whole
+        # periods has the least room); a skip without end (lip = 0) over three periods,
+        # the limit being periodic
+        ds = np.linspace(0.0, min(w, 3 * p.period), 2001)[:-1]
+        if math.isfinite(w) and w > 3 * p.period:
+            ds = np.concatenate([ds, np.linspace(w - 2 * p.period, w, 2001)[:-1]])
+        for d in ds:
             lim = margin * (level + _harm.limit_at(rc, cf, sig + d)[0])
             assert amp + lip * d < lim
     assert skips >= 10          # the walk does skip (the test would pass with w = 0)
 
 
-def test_a_skip_walks_at_most_a_period_and_stops_at_rem():
+def test_a_skip_walks_a_period_then_adds_the_periods_its_room_allows():
     p = T.replace(normal_harmonics=LOADS["gait"])
     seg = ClosedForm(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
     rc, cf = seg._row, seg._cf
     level = p.mu_s * p.normal_load
-    # a bound far below the limit: the walk goes on to its end (one period and a bin)
-    w = _harm.limit_skip(rc, cf[CF_PHI], 0.0, 0.0, 0.0, level, 1.0 - 1e-9, 1e9)
-    assert p.period < w <= p.period * (1 + 1.0 / N_LBIN) * (1 + 1e-12)
-    # ... or to the first bin end past rem
+    margin = 1.0 - 1e-9
+    off = N_RC + HB_N * int(rc[RC_NH])
+    assert _harm.limit_least(rc) == rc[off:off + N_LBIN].min()
+    low = margin * (level + _harm.limit_least(rc))
+    assert 0.0 < low < margin * level            # the limit's least bin, below its mean
+    # a bound that does not grow, below every bin: the skip has no end
+    assert _harm.limit_skip(rc, cf[CF_PHI], 0.0, 0.0, 0.0, level, margin, 1e9) == math.inf
+    # growing by lip a second from amp: the walk (a period and at most a bin) leaves at
+    # least low - amp - lip d_walk of room at every bin, and each lip T of it buys a period
+    amp, lip = 0.5 * low, 1e-6 * low
+    w = _harm.limit_skip(rc, cf[CF_PHI], 0.0, amp, lip, level, margin, 1e9)
+    d_walk = p.period * (1 + 1.0 / N_LBIN)
+    periods = (w - d_walk) / p.period
+    assert periods >= math.floor((low - amp - lip * d_walk) / (lip * p.period)) - 1
+    assert periods > 60_000                      # ~(low - amp) / (lip T) = 64,900
+    # the last two periods of the skip, where the bound is highest, below the limit
+    for d in np.linspace(w - 2 * p.period, w, 4001)[:-1]:
+        assert amp + lip * d < margin * (level + _harm.limit_at(rc, cf, d)[0])
+    # ... and past it the bound meets the limit within a period (the room is used up)
+    ds = np.linspace(w, w + p.period, 4001)
+    gap = [margin * (level + _harm.limit_at(rc, cf, d)[0]) - amp - lip * d for d in ds]
+    assert min(gap) < lip * 2 * p.period
+
+
+def test_a_skip_stops_at_rem():
+    p = T.replace(normal_harmonics=LOADS["gait"])
+    seg = ClosedForm(p, Regime.ROLL, 0.0, (p.L, 0.0, 0.0, 0.0))
+    rc, cf = seg._row, seg._cf
+    level = p.mu_s * p.normal_load
+    # a bound far below the limit stops at the first bin end past rem
     w = _harm.limit_skip(rc, cf[CF_PHI], 0.0, 0.0, 0.0, level, 1.0 - 1e-9, 1.0)
     assert 1.0 <= w < 1.0 + p.period / N_LBIN
     # a phase beyond the table's reach: -1, the caller bounds the limit otherwise
     assert _harm.limit_skip(rc, 0.0, 2e6 / p.omega, 0.0, 0.0, level, 1.0, 1.0) == -1.0
 
+
+def test_a_steady_roll_of_millions_of_periods_is_one_segment():
+    """A roll that never exits, far past the table's reach (160,000 periods) and the
+    scan's point budget (200,000): one skip per walk of the table once the transient
+    has decayed, the least bin's bound beyond it.  (Before: an ``EventSearchError`` after
+    200,000 scan points, some 170,000 periods in.)"""
+    from rollslip_analytic import solve
+    p = T.replace(c=0.05, mu_s=0.5, mu_k=0.4, normal_harmonics=LOADS["gait"])
+    sol = solve(p, 3e6 * p.period, y0=(p.L + 0.3, 0.0, 0.0, 0.0))
+    assert [s.regime for s in sol.segments] == [Regime.ROLL]
+    # and it does roll: |P_r| stays below mu_s N(t) (checked late, over a period)
+    a = ClosedForm(p, Regime.ROLL, 0.0, (p.L + 0.3, 0.0, 0.0, 0.0))
+    for t in np.linspace(2e6 * p.period, 2e6 * p.period + p.period, 401):
+        pr = abs(a.exit_scalar(t)[0])
+        assert pr < p.mu_s * p.normal_load + a.moving_limit(t)[0]
 
 
 def test_late_in_a_long_roll_the_scan_bounds_the_limit_without_the_table():
