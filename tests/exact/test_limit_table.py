@@ -162,7 +162,7 @@ def test_a_steady_roll_of_millions_of_periods_is_one_segment():
 def test_late_in_a_long_roll_the_scan_bounds_the_limit_without_the_table():
     """Where a rolling segment's own phase ``omega sigma`` passes ``LBIN_PHASE_MAX`` (a roll
     of some 160,000 periods) the skip bounds the moving limit from its value, rate and
-    curvature bound instead of the table.  Scanned from such a late point, a segment must
+    curvature bound, or from the table's least bin, instead of walking the table.  Scanned from such a late point, a segment must
     find the exit that a segment started there, with the same state, finds through the
     table."""
     from rollslip_analytic.exact.events import ScanStats, find_exit
